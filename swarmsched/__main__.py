@@ -1,0 +1,5 @@
+import sys
+
+from swarmsched.cli import main
+
+sys.exit(main())

@@ -12,6 +12,23 @@ import sys
 import click
 import typer
 
+try:  # typer >= 0.25 vendors its own copy of click; its exceptions are not click's.
+    from typer import _click as _typer_click
+except ImportError:  # pragma: no cover - older typer runs on click itself
+    _typer_click = click
+
+
+def _both(name: str) -> tuple[type[BaseException], ...]:
+    """The exception class ``name`` as click, typer's copy of click and typer define it."""
+    homes = (click.exceptions, _typer_click.exceptions, typer)
+    return tuple({getattr(home, name) for home in homes if hasattr(home, name)})
+
+
+_USAGE_ERRORS = _both("UsageError")
+_NO_ARGS_HELP = _both("NoArgsIsHelpError")
+_EXIT = _both("Exit")
+_ABORT = _both("Abort")
+
 from swarmsched.errors import InputError
 
 app = typer.Typer(
@@ -35,6 +52,7 @@ from swarmsched.cli import access as _access  # noqa: E402,F401
 from swarmsched.cli import power as _power  # noqa: E402,F401
 from swarmsched.cli import budget as _budget  # noqa: E402,F401
 from swarmsched.cli import solve as _solve  # noqa: E402,F401
+from swarmsched.cli import trade as _trade  # noqa: E402,F401
 
 
 def fail(message: str) -> "typer.Exit":
@@ -52,15 +70,16 @@ def main(argv: list[str] | None = None) -> int:
         for line in error.lines()[:1]:
             print(f"error: {line}", file=sys.stderr)
         return 2
-    except click.exceptions.NoArgsIsHelpError as error:  # bare `swarmsched`
+    except _NO_ARGS_HELP as error:  # bare `swarmsched` or a group without a command
         print(error.ctx.get_help() if error.ctx else "", file=sys.stderr)
         return 2
-    except click.UsageError as error:
-        print(f"error: {error.format_message()}", file=sys.stderr)
+    except _USAGE_ERRORS as error:
+        where = f"{error.ctx.command_path}: " if getattr(error, "ctx", None) else ""
+        print(f"error: {where}{error.format_message()}", file=sys.stderr)
         return 2
-    except click.exceptions.Exit as error:
+    except _EXIT as error:
         return error.exit_code
-    except click.exceptions.Abort:
+    except _ABORT:
         print("error: aborted", file=sys.stderr)
         return 1
     if isinstance(result, int):

@@ -1,0 +1,81 @@
+"""Sanity checks of an orbit as written (TLE, OMM, elements).  Building the
+sgp4 ``Satrec`` is the geometry package's job; here we only refuse orbits that
+cannot be right, each with a clear reason."""
+from __future__ import annotations
+
+import math
+
+from swarmsched.constants import EARTH_MU_KM3_S2, EARTH_RADIUS_KM
+from swarmsched.errors import Problem
+
+__all__ = ["EARTH_RADIUS_KM", "tle_checksum", "check_tle", "check_elements", "check_omm",
+           "sma_from_mean_motion_km"]
+
+
+def tle_checksum(line: str) -> int:
+    """Modulo-10 checksum of the first 68 characters: digits count, '-' counts 1."""
+    return sum(int(c) if c.isdigit() else 1 if c == "-" else 0 for c in line[:68]) % 10
+
+
+def sma_from_mean_motion_km(mean_motion_rev_day: float) -> float:
+    """Semi-major axis from the mean motion by Kepler's third law [km] (WGS-72 mu, as sgp4)."""
+    n_rad_s = mean_motion_rev_day * 2.0 * math.pi / 86400.0
+    return (EARTH_MU_KM3_S2 / n_rad_s**2) ** (1.0 / 3.0)
+
+
+def _perigee(file, field, a_km, e):
+    perigee_km = a_km * (1.0 - e)
+    if perigee_km <= EARTH_RADIUS_KM:
+        return [Problem(file, field, round(perigee_km - EARTH_RADIUS_KM, 3),
+                        f"perigee altitude a*(1-e) - {EARTH_RADIUS_KM} km > 0 km (the perigee is below the Earth's surface)")]
+    return []
+
+
+def check_tle(file: str, field: str, lines: list[str]) -> list[Problem]:
+    """Line length (69), line numbers, checksums, matching catalogue numbers, eccentricity, perigee."""
+    problems: list[Problem] = []
+    # Trailing blanks / line ends are harmless (a line ends with its checksum digit).
+    l1, l2 = lines[-2].rstrip(), lines[-1].rstrip()
+    for i, (line, number) in enumerate(((l1, "1"), (l2, "2"))):
+        at = f"{field}[{len(lines) - 2 + i}]"
+        if len(line) != 69:
+            problems.append(Problem(file, at, f"{len(line)} characters", "a TLE line of exactly 69 characters"))
+            continue
+        if line[0] != number or line[1] != " ":
+            problems.append(Problem(file, at, line[:2], f"a line starting with '{number} '"))
+            continue
+        if not line[68].isdigit() or int(line[68]) != tle_checksum(line):
+            problems.append(Problem(file, at, f"checksum {line[68]}",
+                                    f"checksum {tle_checksum(line)} (mod-10 sum of digits, '-' = 1)"))
+    if problems:
+        return problems
+    if l1[2:7] != l2[2:7]:
+        problems.append(Problem(file, f"{field}[{len(lines) - 1}]", l2[2:7].strip(),
+                                f"the catalogue number of line 1 ({l1[2:7].strip()})"))
+    try:
+        e = float("0." + l2[26:33].strip())
+        n = float(l2[52:63])
+    except ValueError:
+        return problems + [Problem(file, f"{field}[{len(lines) - 1}]", l2[26:63], "numeric eccentricity and mean motion")]
+    if n <= 0:
+        return problems + [Problem(file, f"{field}[{len(lines) - 1}]", n, "a mean motion > 0 rev/day")]
+    try:
+        from sgp4.api import Satrec
+        Satrec.twoline2rv(l1, l2)
+    except Exception as error:  # sgp4 raises ValueError with its own text
+        problems.append(Problem(file, field, str(error)[:60], "a TLE sgp4 can read"))
+    return problems + _perigee(file, field, sma_from_mean_motion_km(n), e)
+
+
+def check_elements(file: str, field: str, el) -> list[Problem]:
+    problems: list[Problem] = []
+    given = [k for k in ("semi_major_axis_km", "altitude_km") if getattr(el, k) is not None]
+    if len(given) != 1:
+        problems.append(Problem(file, field, given or "neither",
+                                "exactly one of semi_major_axis_km and altitude_km"))
+        return problems
+    return _perigee(file, f"{field}.{given[0]}", el.sma_km, el.eccentricity)
+
+
+def check_omm(file: str, field: str, omm) -> list[Problem]:
+    return _perigee(file, f"{field}.MEAN_MOTION", sma_from_mean_motion_km(omm.MEAN_MOTION), omm.ECCENTRICITY)

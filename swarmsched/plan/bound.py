@@ -1,0 +1,78 @@
+"""The upper bound on capacity, seed 002 Eq. 16.
+
+    C_max = (eta_sol P_sol - P_op) T / (K_pr + 1 / alpha)
+
+Energy balance over the horizon with perfect storage (Eq. 15) and the link active
+(Eq. 9, r = alpha P_dl): every joule left after nominal operations goes either to
+processing (K_pr per bit) or to transmitting (1/alpha per bit).  It ignores the
+maximum rate, visibility and the battery limits, hence an upper bound.
+
+From a `ScheduleProblem` (per satellite and radio):
+
+* ``eta_sol P_sol - P_op`` is the best time-mean net power of a mode that keys no
+  radio (the "idle" mode: mean solar minus load);
+* the transmit power ``P_dl`` is how much less net power the best mode keying the
+  radio has than that idle mode (the transmitter in its load);
+* alpha is the bits per joule of transmit power at the link's rate cap,
+  ``min(alpha P_tx, max rate) / P_dl``, taken at the best station for that radio
+  (mean over the samples in view, the maximum model's constant path length).
+
+The LP of the maximum model (`swarmsched.plan.fidelity.maximum_model`) equals this
+exactly when processing needs no mode costlier than idle and neither the duty
+cycles nor the processing rate bind (tested).
+"""
+from __future__ import annotations
+
+import numpy as np
+
+from swarmsched.plan.fidelity import maximum_model
+from swarmsched.plan.problem import ScheduleProblem
+
+__all__ = ["eq16_cmax_bits", "cmax_bits", "implied_net_power_w"]
+
+
+def eq16_cmax_bits(net_power_w, horizon_s, k_pr_j_per_bit, alpha_bpj):
+    """Seed 002 Eq. 16 [bit].
+
+    Parameters
+    ----------
+    net_power_w : eta_sol P_sol - P_op [W] (time-mean power left after nominal ops)
+    horizon_s : T [s]
+    k_pr_j_per_bit : K_pr, processing energy per bit [J/bit]
+    alpha_bpj : alpha = r / P_dl [bit/J]
+    """
+    net = np.asarray(net_power_w, float)
+    alpha = np.asarray(alpha_bpj, float)
+    with np.errstate(divide="ignore"):
+        per_bit = np.asarray(k_pr_j_per_bit, float) + np.where(alpha > 0, 1.0 / np.where(alpha > 0, alpha, 1.0), np.inf)
+    return np.where((net > 0) & np.isfinite(per_bit), net * horizon_s / per_bit, 0.0)
+
+
+def implied_net_power_w(cmax_bits, horizon_s, k_pr_j_per_bit, alpha_bpj):
+    """Invert Eq. 16: the eta_sol P_sol - P_op that gives ``cmax_bits`` [W]."""
+    return np.asarray(cmax_bits, float) * (k_pr_j_per_bit + 1.0 / np.asarray(alpha_bpj, float)) / horizon_s
+
+
+def cmax_bits(problem: ScheduleProblem) -> dict:
+    """Eq. 16 from a problem: ``{"radios": {name: (S,) bits}, "horizon_s", "net_power_w" (S,),
+    "alpha_bpj": {name: (S,)}}``.  A radio no station receives gets 0.
+    """
+    mp = maximum_model(problem)
+    S, K = mp.n_sat, mp.n_radios
+    net = mp.net_power_w[:, 0, :]                # (S, M) time-mean (the model is stationary)
+    allowed = mp.mode_allowed[:, 0, :]
+    keys_any = mp.mode_radio.any(axis=2)
+    idle_net = np.where(allowed & ~keys_any, net, -np.inf).max(axis=1)   # (S,)
+    idle_net = np.where(np.isfinite(idle_net), idle_net, np.where(allowed, net, -np.inf).max(axis=1))
+    cap = mp.rate_cap_bps(with_eta=False)[:, 0]  # (S, G, K)
+    out, alphas = {}, {}
+    for k, name in enumerate(mp.radio_names):
+        radio_net = np.where(allowed & mp.mode_radio[:, :, k], net, -np.inf).max(axis=1)  # (S,)
+        p_dl = idle_net - radio_net
+        rate = cap[:, :, k].max(axis=1)
+        with np.errstate(divide="ignore", invalid="ignore"):
+            alpha = np.where((p_dl > 0) & np.isfinite(radio_net), rate / np.where(p_dl > 0, p_dl, 1.0), 0.0)
+        alpha = np.where(np.isfinite(radio_net) & (p_dl <= 0) & (rate > 0), np.inf, alpha)
+        out[name] = eq16_cmax_bits(idle_net, mp.horizon_s, mp.processing_j_per_bit, alpha)
+        alphas[name] = alpha
+    return {"radios": out, "horizon_s": mp.horizon_s, "net_power_w": idle_net, "alpha_bpj": alphas}

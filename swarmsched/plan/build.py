@@ -1,0 +1,409 @@
+"""Scenario + geometry + power -> :class:`~swarmsched.plan.problem.ScheduleProblem`.
+
+This is the one place where the YAML world (models, stations, radios) meets the
+scheduler's plain arrays.  The mapping, field by field (seed 002 Sec. II-III,
+DESIGN.md Sec. 6):
+
+* ``load_w`` (S, M): each mode's component sum times ``1 + contingency``
+  (:func:`swarmsched.power.loads.mode_loads`), the transmitters of the radios it
+  keys scaled by their data-rate factor, and *without* the processor when the
+  processor is drawn per bit (below).
+* ``solar_w`` (S, T, M): :func:`swarmsched.power.generation.mode_power_w`, the
+  geometric array output of each mode's attitude profile.
+* ``mode_allowed``: all True (collecting modes stay allowed everywhere; they collect
+  nothing outside a target zone because ``collect_bps`` is 0 there).
+* ``mode_radio`` (S, M, K): the mode holds the radio's transmitter component.
+* ``visible`` (S, T, G): the share of each step ``[t_k, t_k + dt)`` inside a refined
+  access window (AOS/LOS to 0.05 s from the geometry, above the station's mask),
+  not the sample at ``t_k``.
+* ``alpha_bpj``, ``max_rate_bps`` (S, T, G, K), only for the radios a station lists
+  (a station that lists none receives every radio it can close a link with):
+  a fixed rate ``r`` of the station (the RAX paper's way) gives ``alpha = r / P_tx``
+  and ``max rate = r`` (seed 002 Sec. IV-C: 9600 bit/s and 115.2 kbit/s at 3.2 W);
+  otherwise the link budget (:func:`swarmsched.comms.link.bits_per_joule`) at the
+  slant range of each sample, per watt of RF power, turned into bits per joule of the
+  transmitter's DC draw: ``alpha = alpha_rf * rf_power_w / P_tx``; the max rate is
+  the radio's highest rate.  ``rates_bps[k]``: the radio's rate set plus the fixed
+  rates of the stations that take it (the MILP picks one per pass).
+* Data-rate factor f_dr (seed 002 Sec. V-B-2): each radio's ``f_dr`` (the model's,
+  with the scenario's ``radio_overrides`` already applied at load) or, if given, the
+  ``f_dr`` argument, which *replaces* every radio's factor (``--f-dr 2`` on
+  ``rax-1day-fdr4`` means 2, not 8).  It scales the rates and the transmitter power
+  together (alpha unchanged) and is applied here once; do not call
+  ``ScheduleProblem.with_data_rate_factor`` on a built problem unless you mean to
+  multiply again.
+* Collection: ``collect_bps = data.collection_rate_bps`` times the share of the step
+  spent inside a target zone (refined entry/exit); a scenario with no targets
+  collects everywhere (in-situ science such as SWARM-EX's FIPEX and Langmuir probe).
+* Processing (seed 002 Eq. 15, K_pr): ``processing_j_per_bit =
+  (1 + contingency) * processing_power_w / processing_rate_bps``.  A model may also
+  list the processor as a component of its processing modes (RAX: ``Processor``
+  2.5 W in ``process`` *and* ``data.processing_power_w = 2.5``): the components that
+  are on only in processing modes and whose power adds up to ``processing_power_w``
+  are that processor, and they are taken out of those modes' loads, so the 2.5 W
+  are drawn once, per bit processed.  This choice (per bit rather than per mode)
+  makes Eq. 16 come out of the problem with the paper's K_pr = 2.5 W / 11.1 kbit/s.
+  A model with no processing stage (``processing_rate_bps = 0``, SWARM-EX) passes
+  collected data straight through: every mode processes, at the collection rate,
+  for free.
+* Battery: ``capacity_wh * 3600`` (times ``(1 - degradation_per_year) ** mission_year``
+  with ``eol``), floor ``min_soc * capacity``, initial ``soc0 * capacity`` (the
+  scenario's ``initial_soc`` override or the model's), charge/discharge efficiencies.
+* Buffers: ``data.raw_buffer_bits`` and ``downlink_buffer_bits``, both empty at the
+  start (seed 002 Sec. III, D_0 = 0).
+* ``eta`` (S, T, G) for the actualized model: the mean link efficiency of a pass from
+  its maximum elevation, the measured Vienna figures seed 002 Sec. V-B-4 quotes (ref.
+  20): just below 80 % at 10 deg rising nearly linearly to 97 % at 90 deg.  The
+  topological model ignores it (``at_fidelity``); exclusivity is added by the solver.
+* Set-up energy per pass: the radio's ``setup_energy_j``.
+"""
+from __future__ import annotations
+
+import time
+from dataclasses import dataclass, field
+from datetime import datetime, timedelta
+from typing import Any
+
+import numpy as np
+
+from swarmsched.constants import J_PER_WH
+from swarmsched.errors import InputError
+from swarmsched.plan.problem import ScheduleProblem
+
+__all__ = ["BuiltProblem", "build", "build_problem", "step_fractions", "pass_efficiency",
+           "processor_components", "LINK_EFFICIENCY_AT_10_DEG", "LINK_EFFICIENCY_AT_90_DEG"]
+
+#: Link efficiency of a pass culminating at 10 deg / 90 deg elevation (seed 002 Sec. V-B-4,
+#: quoting Cakaj et al. (ref. 20): "just below 80 %" at 10 deg, 97 % at 90 deg, nearly linear).
+LINK_EFFICIENCY_AT_10_DEG = 0.80
+LINK_EFFICIENCY_AT_90_DEG = 0.97
+
+
+@dataclass
+class BuiltProblem:
+    """A problem with what the reports need to put it back on the clock.
+
+    Attributes
+    ----------
+    problem : ScheduleProblem
+    scenario : the (possibly horizon/step-overridden) Scenario it came from
+    geometry : Geometry
+    times_utc : list of aware datetimes, the start of every step
+    f_dr : dict radio -> data-rate factor applied
+    windows : list of AccessWindow (geometry.windows)
+    k_pr_j_per_bit : (S,) processing energy per bit [J/bit]
+    p_op_w : (S,) load of the nominal mode (lowest-load mode keying no radio) [W]
+    build_seconds : wall time of the build (geometry included) [s]
+    """
+
+    problem: ScheduleProblem
+    scenario: Any
+    geometry: Any
+    times_utc: list
+    f_dr: dict
+    k_pr_j_per_bit: np.ndarray
+    p_op_w: np.ndarray
+    nominal_mode: list
+    build_seconds: float = 0.0
+    notes: list = field(default_factory=list)
+
+    @property
+    def windows(self):
+        return self.geometry.windows
+
+
+# ----------------------------------------------------------------------------- pure helpers
+def step_fractions(t_s: np.ndarray, step_s: float, intervals) -> np.ndarray:
+    """Share of each step ``[t_k, t_k + step_s)`` covered by the union of ``intervals``.
+
+    Parameters
+    ----------
+    t_s : (T,) step starts [s]
+    step_s : step length [s]
+    intervals : iterable of (start_s, end_s), disjoint (access windows of one pair are)
+
+    Returns
+    -------
+    (T,) fractions in [0, 1]
+    """
+    t_s = np.asarray(t_s, float)
+    out = np.zeros(t_s.size)
+    for a, b in intervals:
+        if not b > a:
+            continue
+        k0 = max(int(np.floor(a / step_s)) - 1, 0)
+        k1 = min(int(np.ceil(b / step_s)) + 1, t_s.size)
+        if k1 <= k0:
+            continue
+        lo = t_s[k0:k1]
+        out[k0:k1] += np.clip(np.minimum(b, lo + step_s) - np.maximum(a, lo), 0.0, None) / step_s
+    return np.clip(out, 0.0, 1.0)
+
+
+def pass_efficiency(max_elevation_deg) -> np.ndarray:
+    """Mean link efficiency of a pass from its culmination (seed 002 Sec. V-B-4), in [0.80, 0.97]."""
+    e = np.asarray(max_elevation_deg, float)
+    f = LINK_EFFICIENCY_AT_10_DEG + (LINK_EFFICIENCY_AT_90_DEG - LINK_EFFICIENCY_AT_10_DEG) * (e - 10.0) / 80.0
+    return np.clip(f, LINK_EFFICIENCY_AT_10_DEG, LINK_EFFICIENCY_AT_90_DEG)
+
+
+def processor_components(model) -> list[str]:
+    """Components that are the processor of ``data.processing_power_w`` (see module docstring).
+
+    Those on in at least one processing mode and in no other mode, if their powers add up
+    to ``processing_power_w`` (1e-6 W); else none (the processing power is then an extra draw).
+    """
+    p_pr = float(model.data.processing_power_w)
+    if p_pr <= 0 or float(model.data.processing_rate_bps) <= 0:
+        return []
+    in_proc, in_other = set(), set()
+    for m in model.modes:
+        (in_proc if m.processes else in_other).update(m.components)
+    only = [c.name for c in model.components if c.name in in_proc and c.name not in in_other]
+    total = sum(model.component_by_name(c).power_w for c in only)
+    return only if only and abs(total - p_pr) <= 1e-6 else []
+
+
+def _secs(when: datetime, start: datetime) -> float:
+    return (when - start).total_seconds()
+
+
+# ----------------------------------------------------------------------------- the builder
+def _with_horizon(scenario, horizon_s, step_s):
+    upd = {}
+    if horizon_s is not None:
+        upd["duration_s"] = float(horizon_s)
+    if step_s is not None:
+        upd["step_s"] = float(step_s)
+    if not upd:
+        return scenario
+    dur = upd.get("duration_s", float(scenario.duration_s))
+    stp = upd.get("step_s", float(scenario.step_s))
+    if not dur > 0:
+        raise InputError.one("--horizon", "horizon", horizon_s, "a duration > 0")
+    if not (0 < stp <= dur):
+        raise InputError.one("--step", "step", step_s, f"seconds in (0, horizon = {dur:g} s]")
+    return scenario.model_copy(update=upd)
+
+
+def build(scenario, geometry=None, *, fidelity: str = "topological", horizon_s: float | None = None,
+          step_s: float | None = None, f_dr: float | None = None, eol: bool = False,
+          progress: bool = False) -> BuiltProblem:
+    """Build the :class:`ScheduleProblem` of a loaded scenario (see the module docstring).
+
+    Parameters
+    ----------
+    scenario : Scenario (``swarmsched.scenario.load_scenario``)
+    geometry : Geometry, optional; computed when None (must match the horizon and step)
+    fidelity : recorded only; the fidelity is applied by ``solve`` / ``simulate``
+    horizon_s, step_s : override the scenario's ``duration_s`` / ``step_s`` [s]
+    f_dr : replaces every radio's data-rate factor (> 0)
+    eol : end-of-life array and battery at the entries' ``mission_year``
+    """
+    from swarmsched.comms.link import bits_per_joule
+    from swarmsched.geometry import compute_geometry
+    from swarmsched.power.generation import mode_power_w
+    from swarmsched.power.loads import mode_loads
+
+    t0 = time.perf_counter()
+    if f_dr is not None and not (np.isfinite(f_dr) and f_dr > 0):
+        raise InputError.one("--f-dr", "data-rate factor", f_dr, "a factor > 0")
+    scenario = _with_horizon(scenario, horizon_s, step_s)
+    file = str(scenario.path or scenario.name)
+    if geometry is None:
+        geometry = compute_geometry(scenario, progress=progress)
+    grid = geometry.grid
+    T, dt = grid.n_steps, float(grid.step_s)
+    sats = list(scenario.spacecraft)
+    S = len(sats)
+    stations = list(scenario.ground_stations)
+    G = len(stations)
+    # modes: every spacecraft of a scenario must share one mode list (the problem has one M)
+    mode_names = [m.name for m in sats[0].model.modes]
+    for sc in sats[1:]:
+        names = [m.name for m in sc.model.modes]
+        if names != mode_names:
+            raise InputError.one(file, f"spacecraft[{sc.name}].model", sc.model_path,
+                                 f"a model with the same modes as {sats[0].name} ({', '.join(mode_names)}): "
+                                 "one ScheduleProblem has one mode list")
+    radio_names: list[str] = []
+    for sc in sats:
+        for r in sc.model.radios:
+            if r.name not in radio_names:
+                radio_names.append(r.name)
+    M, K = len(mode_names), len(radio_names)
+
+    solar = mode_power_w(scenario, geometry, eol=eol)
+    solar_w = np.stack([solar[sc.name] for sc in sats])          # (S, T, M)
+
+    load_w = np.zeros((S, M))
+    mode_radio = np.zeros((S, M, K), bool)
+    tx_power_w = np.zeros((S, K))
+    setup_j = np.zeros((S, K))
+    f_used: dict[str, float] = {}
+    kpr = np.zeros(S)
+    proc_bps = np.zeros(S)
+    collect_rate = np.zeros(S)
+    mode_collects = np.zeros((S, M), bool)
+    mode_processes = np.zeros((S, M), bool)
+    cap_j = np.zeros(S); lo_j = np.zeros(S); e0_j = np.zeros(S)
+    eta_c = np.ones(S); eta_d = np.ones(S)
+    raw_cap = np.zeros(S); dl_cap = np.zeros(S)
+    rf_w = np.zeros((S, K))
+    notes: list[str] = []
+    for s, sc in enumerate(sats):
+        model = sc.model
+        loads = mode_loads(model, file=str(model.path or model.name))
+        cont = float(model.contingency or 0.0)
+        proc_parts = processor_components(model)
+        proc_part_w = sum(model.component_by_name(c).power_w for c in proc_parts) * (1.0 + cont)
+        for m, mode in enumerate(model.modes):
+            load_w[s, m] = loads[mode.name].load_w
+            mode_collects[s, m] = bool(mode.collects)
+            mode_processes[s, m] = bool(mode.processes)
+            if mode.processes and proc_parts:
+                load_w[s, m] -= proc_part_w
+        for r in model.radios:
+            k = radio_names.index(r.name)
+            f = float(f_dr) if f_dr is not None else float(r.f_dr)
+            f_used[r.name] = f
+            p_tx = model.component_by_name(r.transmitter).power_w * (1.0 + cont)
+            tx_power_w[s, k] = p_tx * f
+            rf_w[s, k] = (r.rf_power_w or 0.0) * f
+            setup_j[s, k] = r.setup_energy_j
+            for m, mode in enumerate(model.modes):
+                if r.transmitter in mode.components:
+                    mode_radio[s, m, k] = True
+                    load_w[s, m] += p_tx * (f - 1.0)
+        d = model.data
+        if d.processing_rate_bps > 0:
+            proc_bps[s] = d.processing_rate_bps
+            kpr[s] = (1.0 + cont) * d.processing_power_w / d.processing_rate_bps
+        else:  # no processing stage: collected data pass straight to the downlink buffer
+            proc_bps[s] = d.collection_rate_bps
+            mode_processes[s, :] = True
+            kpr[s] = 0.0
+        collect_rate[s] = d.collection_rate_bps
+        b = model.battery
+        years = float(sc.mission_year or 0.0) if eol else 0.0
+        cap = b.capacity_wh * J_PER_WH * (1.0 - b.degradation_per_year) ** years
+        cap_j[s], lo_j[s], e0_j[s] = cap, b.min_soc * cap, sc.soc0 * cap
+        eta_c[s], eta_d[s] = b.charge_efficiency, b.discharge_efficiency
+        raw_cap[s], dl_cap[s] = d.raw_buffer_bits, d.downlink_buffer_bits
+        if proc_parts:
+            notes.append(f"{sc.name}: {', '.join(proc_parts)} ({proc_part_w:g} W) drawn per bit processed "
+                         f"(K_pr = {kpr[s]:.6g} J/bit), not in the processing modes' loads")
+    if np.any(load_w < -1e-9):
+        raise InputError.one(file, "modes", "negative load", "mode loads >= 0 after the data-rate factor")
+
+    # ---- visibility from the refined windows, link efficiency per pass
+    sat_index = {sc.name: s for s, sc in enumerate(sats)}
+    st_index = {st.name: g for g, st in enumerate(stations)}
+    start = grid.start_utc
+    visible = np.zeros((S, T, G))
+    eta = np.ones((S, T, G))
+    for w in geometry.windows:
+        s, g = sat_index[w.satellite], st_index[w.station]
+        fr = step_fractions(grid.t_s, dt, [(_secs(w.aos_utc, start), _secs(w.los_utc, start))])
+        visible[s, :, g] = np.clip(visible[s, :, g] + fr, 0.0, 1.0)
+        eta[s, fr > 0, g] = pass_efficiency(w.max_elevation_deg)
+
+    # ---- links
+    alpha = np.zeros((S, T, G, K))
+    max_rate = np.zeros((S, T, G, K))
+    rate_sets: list[set] = [set() for _ in range(K)]
+    for s, sc in enumerate(sats):
+        model = sc.model
+        for r in model.radios:
+            k = radio_names.index(r.name)
+            f = f_used[r.name]
+            rate_sets[k].update(x * f for x in r.rates_bps)
+            for g, st in enumerate(stations):
+                listed = r.name in st.radios
+                if st.radios and not listed:
+                    continue
+                if r.name in st.fixed_rate_bps:
+                    rate = st.fixed_rate_bps[r.name] * f
+                    if tx_power_w[s, k] > 0:
+                        alpha[s, :, g, k] = rate / tx_power_w[s, k]
+                    max_rate[s, :, g, k] = rate
+                    rate_sets[k].add(rate)
+                    continue
+                terms = dict(rf_power_w=r.rf_power_w, antenna_gain_dbi=r.antenna_gain_dbi,
+                             required_ebn0_db=r.required_ebn0_db)
+                gr, tn = st.rx_gain_for(r.name), st.noise_temperature_for(r.name)
+                missing = [k_ for k_, v in terms.items() if v is None]
+                missing += [k_ for k_, v in (("rx_gain_dbi", gr), ("system_noise_temperature_k", tn)) if v is None]
+                if missing:
+                    if listed:
+                        raise InputError.one(file, f"ground_stations[{st.name}].fixed_rate_bps.{r.name}", None,
+                                             f"a fixed rate, or the link-budget terms ({', '.join(missing)}) "
+                                             f"of radio {r.name} and station {st.name}")
+                    continue
+                a_rf = bits_per_joule(geometry.range_km[s, :, g], r.frequency_hz,
+                                      tx_gain_dbi=r.antenna_gain_dbi, rx_gain_dbi=gr,
+                                      line_loss_db=r.line_loss_db or 0.0,
+                                      system_noise_temperature_k=tn, required_ebn0_db=r.required_ebn0_db)
+                if tx_power_w[s, k] > 0:
+                    # per joule of the transmitter's DC draw: alpha * P_tx = alpha_rf * P_rf
+                    alpha[s, :, g, k] = a_rf * rf_w[s, k] / tx_power_w[s, k]
+                max_rate[s, :, g, k] = r.max_rate_bps * f
+
+    # ---- collection over target zones (refined entries/exits)
+    tg_index = {t.name: j for j, t in enumerate(scenario.targets)}
+    if scenario.targets:
+        zone = np.zeros((S, T))
+        spans: dict[int, list] = {}
+        for tp in geometry.target_passes:
+            spans.setdefault(sat_index[tp.satellite], []).append(
+                (_secs(tp.entry_utc, start), _secs(tp.exit_utc, start)))
+        for s, iv in spans.items():
+            iv = _union(iv)
+            zone[s] = step_fractions(grid.t_s, dt, iv)
+        del tg_index
+    else:
+        zone = np.ones((S, T))
+    collect_bps = collect_rate[:, None] * zone
+
+    problem = ScheduleProblem(
+        step_s=dt, solar_w=solar_w, load_w=load_w, mode_allowed=np.ones((S, T, M), bool),
+        mode_radio=mode_radio, visible=visible, alpha_bpj=alpha, max_rate_bps=max_rate,
+        tx_power_w=tx_power_w, battery_capacity_j=cap_j, battery_min_j=lo_j, battery_initial_j=e0_j,
+        charge_efficiency=eta_c, discharge_efficiency=eta_d,
+        rates_bps=[sorted(rs) for rs in rate_sets], setup_energy_j=setup_j, eta=eta,
+        collect_bps=collect_bps, mode_collects=mode_collects, mode_processes=mode_processes,
+        processing_bps=proc_bps, processing_j_per_bit=kpr, raw_capacity_bits=raw_cap,
+        downlink_capacity_bits=dl_cap, raw_initial_bits=0.0, downlink_initial_bits=0.0,
+        satellite_names=[sc.name for sc in sats], mode_names=mode_names,
+        station_names=[st.name for st in stations], radio_names=radio_names, start_utc=start,
+    )
+    # nominal mode: the lowest-load mode that keys no radio, collects and processes nothing
+    # special (seed 002's P_op); falls back to the lowest-load mode keying no radio
+    nominal, p_op = [], np.zeros(S)
+    for s in range(S):
+        cand = [m for m in range(M) if not mode_radio[s, m].any()] or list(range(M))
+        m = min(cand, key=lambda j: (load_w[s, j], j))
+        nominal.append(mode_names[m])
+        p_op[s] = load_w[s, m]
+    times = [start + timedelta(seconds=float(t)) for t in grid.t_s]
+    return BuiltProblem(problem=problem, scenario=scenario, geometry=geometry, times_utc=times, f_dr=f_used,
+                        k_pr_j_per_bit=kpr, p_op_w=p_op, nominal_mode=nominal,
+                        build_seconds=time.perf_counter() - t0, notes=notes)
+
+
+def _union(intervals):
+    iv = sorted(intervals)
+    out = []
+    for a, b in iv:
+        if out and a <= out[-1][1]:
+            out[-1] = (out[-1][0], max(out[-1][1], b))
+        else:
+            out.append((a, b))
+    return out
+
+
+def build_problem(scenario, geometry=None, *, fidelity: str = "topological", horizon_s: float | None = None,
+                  step_s: float | None = None, f_dr: float | None = None, eol: bool = False) -> ScheduleProblem:
+    """The :class:`ScheduleProblem` of a scenario (:func:`build` without the extras)."""
+    return build(scenario, geometry, fidelity=fidelity, horizon_s=horizon_s, step_s=step_s, f_dr=f_dr,
+                 eol=eol).problem

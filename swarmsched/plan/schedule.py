@@ -1,0 +1,67 @@
+"""`Schedule`: the decisions of a plan, per satellite and step (dense arrays)."""
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+import numpy as np
+
+__all__ = ["Schedule"]
+
+
+@dataclass
+class Schedule:
+    """Decisions per step, as produced by any method, replayed by `simulate`.
+
+    Attributes
+    ----------
+    duty : (S, T, M) fraction of each step spent in each mode [-]
+    tx_time : (S, T, G, K) fraction of the step radio k transmits to station g [-]
+    bits : (S, T, G, K) bits sent to station g over radio k in the step [bit]
+    tx_energy_j : (S, T, G, K) transmit energy [J], only for ``link == "shannon"``
+    processed_bits, collected_bits : (S, T) [bit]
+    pass_used : (S, T, G, K) bool, True at the first step of each pass used
+        (pays the radio's set-up energy there)
+    link : "linear" (Eq. 9) or "shannon" (conic)
+    status : one of swarmsched.plan.status.STATUSES
+    objective_bits : the method's own count of downlinked bits (the simulator's
+        replay is what gets reported)
+    bound_bits : an upper bound on the optimum (LP: its objective; MILP: HiGHS's
+        dual bound), None for greedy
+    """
+
+    duty: np.ndarray
+    tx_time: np.ndarray
+    bits: np.ndarray
+    processed_bits: np.ndarray
+    collected_bits: np.ndarray
+    pass_used: np.ndarray
+    method: str
+    status: str = "optimal"
+    link: str = "linear"
+    tx_energy_j: np.ndarray | None = None
+    objective_bits: float = float("nan")
+    bound_bits: float | None = None
+    mip_gap: float | None = None
+    build_seconds: float = 0.0
+    solve_seconds: float = 0.0
+    fidelity: str = "topological"
+    reason: str = ""
+    info: dict = field(default_factory=dict)
+
+    @property
+    def has_plan(self) -> bool:
+        return self.status in ("optimal", "time_limit")
+
+    @classmethod
+    def idle(cls, problem, method: str, status: str, reason: str = "", **kw) -> "Schedule":
+        """A plan that does nothing but sit in the best-net-power allowed mode."""
+        S, T, M, G, K = (problem.n_sat, problem.n_steps, problem.n_modes,
+                         problem.n_stations, problem.n_radios)
+        net = np.where(problem.mode_allowed, problem.net_power_w, -np.inf)
+        best = np.argmax(net, axis=2)
+        duty = np.zeros((S, T, M))
+        np.put_along_axis(duty, best[..., None], 1.0, axis=2)
+        z4 = np.zeros((S, T, G, K))
+        return cls(duty=duty, tx_time=z4, bits=z4.copy(), processed_bits=np.zeros((S, T)),
+                   collected_bits=np.zeros((S, T)), pass_used=np.zeros((S, T, G, K), bool),
+                   method=method, status=status, reason=reason, objective_bits=0.0, **kw)

@@ -64,6 +64,37 @@ class Row:
 EXTRA_ROWS: list[Callable[[dict], Row]] = []
 
 
+def power_per_mode_row(ctx: dict) -> Row:
+    """Solar power per mode for all 21 SWARM-EX modes, 3 satellites, same grid (issue 3).
+
+    The geometry of ``instances/swarmex-sci.yaml`` is computed at this run's step and
+    horizon (not timed here: it is the "total" row's work); the row times
+    ``mode_power_w`` alone, best of 3, on top of it.
+    """
+    from pathlib import Path
+
+    from swarmsched.geometry import compute_geometry
+    from swarmsched.power.generation import mode_power_w
+    from swarmsched.scenario import load_scenario
+
+    grid = ctx["grid"]
+    path = Path(__file__).resolve().parents[1] / "instances" / "swarmex-sci.yaml"
+    scenario = load_scenario(path).model_copy(
+        update={"step_s": grid.step_s, "duration_s": grid.n_steps * grid.step_s})
+    geometry = compute_geometry(scenario, progress=False)
+    best = np.inf
+    for _ in range(3):
+        t0 = time.perf_counter()
+        power = mode_power_w(scenario, geometry)
+        best = min(best, time.perf_counter() - t0)
+    n_modes = next(iter(power.values())).shape[1]
+    return Row(f"power per mode ({n_modes} SWARM-EX modes)", best, None,
+               f"{len(power)} sat x {geometry.grid.n_steps} steps; goal < 0.5 s")
+
+
+EXTRA_ROWS.append(power_per_mode_row)
+
+
 def run(days: float, step_s: float) -> list[Row]:
     warnings.simplefilter("ignore")
     from skyfield.api import EarthSatellite, wgs84

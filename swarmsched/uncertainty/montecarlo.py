@@ -1,0 +1,190 @@
+"""Monte Carlo of a plan under random link efficiency (seed 002 Sec. V-B-4).
+
+Run ``i`` of ``N`` draws its efficiency history from its own random stream,
+``numpy.random.SeedSequence(seed).spawn(N)[i]``: the same seed gives the same
+histories whatever the number of runs done before, and runs are independent.
+
+The driver is independent of the scheduler; it takes three callables:
+
+* ``build_problem(rng) -> problem``: the schedule problem of one run, its link
+  efficiencies sampled from ``rng`` (:func:`pass_efficiency_builder` does this
+  for a :class:`~swarmsched.plan.problem.ScheduleProblem`: one efficiency per pass);
+* ``replay(problem, schedule) -> mapping``: the judge (``swarmsched.plan.simulate``),
+  returning at least ``downlinked_bits``, ``min_soc`` and ``perpetual``;
+* ``solve(problem) -> schedule``, used with ``replan=True`` to re-optimise on
+  each sample (the value of knowing the link in advance); otherwise the fixed
+  ``plan`` is replayed on every sample.
+"""
+from __future__ import annotations
+
+import json
+from dataclasses import dataclass, field
+from typing import Any, Callable, Mapping
+
+import numpy as np
+import pandas as pd
+
+from swarmsched.errors import InputError
+from swarmsched.uncertainty.efficiency import EfficiencyDistribution
+
+__all__ = ["MonteCarloResult", "run_montecarlo", "run_generators", "distribution_summary",
+           "pass_efficiency_builder", "trace_metrics", "REQUIRED_METRICS", "PERCENTILES"]
+
+#: Metrics every replay must return.
+REQUIRED_METRICS = ("downlinked_bits", "min_soc", "perpetual")
+#: Percentiles reported [%] (numpy's default linear interpolation between order statistics).
+PERCENTILES = (5, 50, 95)
+
+
+def run_generators(seed: int, runs: int) -> list[np.random.Generator]:
+    """One independent generator per run: ``SeedSequence(seed).spawn(runs)``."""
+    if not isinstance(runs, (int, np.integer)) or isinstance(runs, bool) or runs <= 0:
+        raise InputError.one("--runs", "", runs, "a positive number of runs")
+    if not isinstance(seed, (int, np.integer)) or isinstance(seed, bool) or seed < 0:
+        raise InputError.one("--seed", "", seed, "a non-negative integer seed")
+    return [np.random.default_rng(child) for child in np.random.SeedSequence(int(seed)).spawn(int(runs))]
+
+
+def distribution_summary(values) -> dict[str, float]:
+    """``{mean, p5, p50, p95}`` of a sample (NaN-free)."""
+    x = np.asarray(values, dtype=float)
+    pct = np.percentile(x, PERCENTILES)
+    return {"mean": float(x.mean()), **{f"p{p}": float(v) for p, v in zip(PERCENTILES, pct)}}
+
+
+@dataclass
+class MonteCarloResult:
+    """Per-run metrics and their distribution.
+
+    Attributes
+    ----------
+    runs : pandas.DataFrame
+        One row per run: ``run`` and every scalar metric of the replay.
+    summary : dict
+        ``{metric: {mean, p5, p50, p95}}`` for each numeric metric, plus
+        ``fraction_perpetual``, ``runs``, ``seed``, ``replan``.
+    """
+
+    runs: pd.DataFrame
+    summary: dict = field(default_factory=dict)
+
+    def to_json(self) -> str:
+        return json.dumps(self.summary, indent=2, sort_keys=True)
+
+
+def _metrics(result: Mapping[str, Any], run: int) -> dict:
+    missing = [k for k in REQUIRED_METRICS if k not in result]
+    if missing:
+        raise ValueError(f"replay of run {run} returned no {', '.join(missing)} (needs {', '.join(REQUIRED_METRICS)})")
+    out = {}
+    for key, value in result.items():
+        if isinstance(value, np.generic):
+            value = value.item()
+        if isinstance(value, (bool, int, float, str)):
+            out[key] = value
+    out["perpetual"] = bool(out["perpetual"])
+    return out
+
+
+def run_montecarlo(build_problem: Callable[[np.random.Generator], Any], plan: Any,
+                   replay: Callable[[Any, Any], Mapping[str, Any]], *, runs: int, seed: int,
+                   replan: bool = False, solve: Callable[[Any], Any] | None = None) -> MonteCarloResult:
+    """Replay ``plan`` (or re-solve, ``replan=True``) on ``runs`` sampled problems.
+
+    Parameters
+    ----------
+    build_problem : callable
+        ``build_problem(rng) -> problem`` with efficiencies drawn from ``rng``.
+    plan : object
+        The fixed schedule replayed on every sample (ignored with ``replan``).
+    replay : callable
+        ``replay(problem, schedule) -> mapping`` with ``downlinked_bits`` [bit],
+        ``min_soc`` [-] and ``perpetual`` [bool] (more scalar metrics are kept).
+    runs, seed : int
+        Number of samples and the seed of ``SeedSequence(seed).spawn(runs)``.
+    replan : bool
+        Re-optimise each sample with ``solve(problem)``.
+    solve : callable, optional
+        Required with ``replan``.
+
+    Returns
+    -------
+    MonteCarloResult
+    """
+    if replan and solve is None:
+        raise ValueError("replan=True needs solve(problem) -> schedule")
+    rows = []
+    for run, rng in enumerate(run_generators(seed, runs)):
+        problem = build_problem(rng)
+        schedule = solve(problem) if replan else plan
+        rows.append({"run": run, **_metrics(replay(problem, schedule), run)})
+    frame = pd.DataFrame(rows)
+    summary: dict[str, Any] = {}
+    for column in frame.columns:
+        if column in ("run", "perpetual"):
+            continue
+        if pd.api.types.is_numeric_dtype(frame[column]) and not pd.api.types.is_bool_dtype(frame[column]):
+            summary[column] = distribution_summary(frame[column])
+    summary["fraction_perpetual"] = float(frame["perpetual"].mean())
+    summary.update(runs=int(runs), seed=int(seed), replan=bool(replan))
+    return MonteCarloResult(frame, summary)
+
+
+def trace_metrics(trace: Any, schedule: Any = None) -> dict:
+    """Scalar figures of a replay (``swarmsched.plan.simulate`` Trace) for tables.
+
+    ``downlinked_bits`` [bit] (all satellites), ``min_soc`` and ``final_soc`` [-]
+    (lowest over satellites), ``perpetual`` (every battery ends at or above its
+    start, within the simulator's energy tolerance), ``violations`` (count); from the
+    schedule, when given: ``solver_status``, ``objective_bits``, ``bound_bits`` (no
+    timings: results must not depend on the machine, so serial and Dask sweeps and
+    repeated Monte Carlo runs agree exactly).  A trace offering ``summary()`` is taken as is.
+    """
+    if callable(getattr(trace, "summary", None)):
+        out = {k: (v.item() if isinstance(v, np.generic) else v) for k, v in dict(trace.summary()).items()}
+    else:
+        from swarmsched.plan.simulate import ABS_TOL_J, REL_TOL
+
+        energy = np.asarray(trace.energy_j, dtype=float)
+        soc = np.asarray(trace.soc, dtype=float)
+        tol_j = ABS_TOL_J + REL_TOL * np.abs(energy[:, 0])
+        out = {
+            "downlinked_bits": float(np.sum(trace.bits)),
+            "min_soc": float(soc.min()),
+            "final_soc": float(soc[:, -1].min()),
+            "perpetual": bool(np.all(energy[:, -1] >= energy[:, 0] - tol_j)),
+            "violations": len(getattr(trace, "violations", []) or []),
+        }
+    if schedule is not None:
+        for key, attr in (("solver_status", "status"), ("objective_bits", "objective_bits"),
+                          ("bound_bits", "bound_bits")):
+            value = getattr(schedule, attr, None)
+            if key not in out and isinstance(value, (bool, int, float, str, np.generic)):
+                out[key] = value.item() if isinstance(value, np.generic) else value
+    return out
+
+
+def pass_efficiency_builder(problem, distribution: EfficiencyDistribution) -> Callable[[np.random.Generator], Any]:
+    """``build_problem(rng)`` for a ScheduleProblem: one sampled efficiency per pass.
+
+    Each maximal run of in-view steps of a (satellite, station) pair is one
+    interval of seed 002 Sec. V-B-4 (the paper draws 39 per day for RAX); its
+    efficiency multiplies the link rate over the whole pass (``problem.eta``, times the
+    efficiency the problem was built with).
+    Passes are numbered satellite, station, time, so the draw order is fixed.
+    """
+    from swarmsched.plan.problem import find_passes
+
+    passes = find_passes(problem.visible)
+    index = passes.index
+
+    base_eta = np.asarray(problem.eta, dtype=float)
+
+    def build(rng: np.random.Generator):
+        levels = distribution.sample(len(passes), rng)
+        factor = np.where(index >= 0, levels[np.maximum(index, 0)] if len(passes) else 1.0, 1.0)
+        # The sample multiplies whatever efficiency the problem was built with.
+        return problem.copy(eta=base_eta * factor)
+
+    build.n_intervals = len(passes)  # type: ignore[attr-defined]
+    return build

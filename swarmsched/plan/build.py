@@ -43,9 +43,17 @@ DESIGN.md Sec. 6):
   are that processor, and they are taken out of those modes' loads, so the 2.5 W
   are drawn once, per bit processed.  This choice (per bit rather than per mode)
   makes Eq. 16 come out of the problem with the paper's K_pr = 2.5 W / 11.1 kbit/s.
-  A model with no processing stage (``processing_rate_bps = 0``, SWARM-EX) passes
-  collected data straight through: every mode processes, at the collection rate,
-  for free.
+  A model with no processing stage (``processing_rate_bps = 0``: SWARM-EX, CIRBE)
+  and a scenario with no targets (in-situ science, collecting everywhere): the raw
+  buffer starts with the measurements still to come (``collection_rate_bps x
+  horizon``) and "processing" at the collection rate in the collecting modes, for
+  free, *is* the measurement, straight into the downlink buffer (capped per step at
+  rate x dt x duty, so nothing is downlinked before it is measured).  With targets,
+  collected data pass through: every mode processes at the collection rate, for free.
+* Shannon link (``conic``): assumption, the occupied bandwidth is the radio's highest
+  rate (1 bit/s/Hz) times f_dr; ``c`` (SNR = c P / B) from the link budget
+  (:func:`swarmsched.comms.link.shannon_snr_per_w`, per watt of DC draw), or for a fixed
+  rate ``c = rate / P_tx`` so that the curve passes through the fixed operating point.
 * Battery: ``capacity_wh * 3600`` (times ``(1 - degradation_per_year) ** mission_year``
   with ``eol``), floor ``min_soc * capacity``, initial ``soc0 * capacity`` (the
   scenario's ``initial_soc`` override or the model's), charge/discharge efficiencies.
@@ -200,7 +208,7 @@ def build(scenario, geometry=None, *, fidelity: str = "topological", horizon_s: 
     f_dr : replaces every radio's data-rate factor (> 0)
     eol : end-of-life array and battery at the entries' ``mission_year``
     """
-    from swarmsched.comms.link import bits_per_joule
+    from swarmsched.comms.link import bits_per_joule, shannon_snr_per_w
     from swarmsched.geometry import compute_geometry
     from swarmsched.power.generation import mode_power_w
     from swarmsched.power.loads import mode_loads
@@ -250,6 +258,7 @@ def build(scenario, geometry=None, *, fidelity: str = "topological", horizon_s: 
     eta_c = np.ones(S); eta_d = np.ones(S)
     raw_cap = np.zeros(S); dl_cap = np.zeros(S)
     rf_w = np.zeros((S, K))
+    source = np.zeros(S, bool)
     notes: list[str] = []
     for s, sc in enumerate(sats):
         model = sc.model
@@ -279,10 +288,15 @@ def build(scenario, geometry=None, *, fidelity: str = "topological", horizon_s: 
         if d.processing_rate_bps > 0:
             proc_bps[s] = d.processing_rate_bps
             kpr[s] = (1.0 + cont) * d.processing_power_w / d.processing_rate_bps
-        else:  # no processing stage: collected data pass straight to the downlink buffer
+        elif scenario.targets:  # no processing stage: collected data pass straight through
             proc_bps[s] = d.collection_rate_bps
             mode_processes[s, :] = True
             kpr[s] = 0.0
+        else:  # no processing stage, collection everywhere: measuring *is* the processing step
+            proc_bps[s] = d.collection_rate_bps
+            mode_processes[s, :] = mode_collects[s, :]
+            kpr[s] = 0.0
+            source[s] = True
         collect_rate[s] = d.collection_rate_bps
         b = model.battery
         years = float(sc.mission_year or 0.0) if eol else 0.0
@@ -311,6 +325,8 @@ def build(scenario, geometry=None, *, fidelity: str = "topological", horizon_s: 
     # ---- links
     alpha = np.zeros((S, T, G, K))
     max_rate = np.zeros((S, T, G, K))
+    snr_c = np.zeros((S, T, G, K))      # Shannon c [Hz/W of DC draw] for the conic method
+    bandwidth = np.zeros((S, K))
     rate_sets: list[set] = [set() for _ in range(K)]
     for s, sc in enumerate(sats):
         model = sc.model
@@ -318,6 +334,9 @@ def build(scenario, geometry=None, *, fidelity: str = "topological", horizon_s: 
             k = radio_names.index(r.name)
             f = f_used[r.name]
             rate_sets[k].update(x * f for x in r.rates_bps)
+            # assumption (conic method): occupied bandwidth = the radio's highest rate,
+            # 1 bit/s/Hz, scaled with f_dr like the rate
+            bandwidth[s, k] = r.max_rate_bps * f
             for g, st in enumerate(stations):
                 listed = r.name in st.radios
                 if st.radios and not listed:
@@ -328,6 +347,9 @@ def build(scenario, geometry=None, *, fidelity: str = "topological", horizon_s: 
                         alpha[s, :, g, k] = rate / tx_power_w[s, k]
                     max_rate[s, :, g, k] = rate
                     rate_sets[k].add(rate)
+                    # Shannon curve B log2(1 + c P / B) through the fixed operating point
+                    # (P_tx, rate) with B = rate: c = rate / P_tx = alpha
+                    snr_c[s, :, g, k] = alpha[s, :, g, k] * bandwidth[s, k] / rate if rate > 0 else 0.0
                     continue
                 terms = dict(rf_power_w=r.rf_power_w, antenna_gain_dbi=r.antenna_gain_dbi,
                              required_ebn0_db=r.required_ebn0_db)
@@ -347,6 +369,10 @@ def build(scenario, geometry=None, *, fidelity: str = "topological", horizon_s: 
                 if tx_power_w[s, k] > 0:
                     # per joule of the transmitter's DC draw: alpha * P_tx = alpha_rf * P_rf
                     alpha[s, :, g, k] = a_rf * rf_w[s, k] / tx_power_w[s, k]
+                    c_rf = shannon_snr_per_w(geometry.range_km[s, :, g], r.frequency_hz,
+                                             tx_gain_dbi=r.antenna_gain_dbi, rx_gain_dbi=gr,
+                                             line_loss_db=r.line_loss_db or 0.0, system_noise_temperature_k=tn)
+                    snr_c[s, :, g, k] = c_rf * rf_w[s, k] / tx_power_w[s, k]
                 max_rate[s, :, g, k] = r.max_rate_bps * f
 
     # ---- collection over target zones (refined entries/exits)
@@ -364,6 +390,17 @@ def build(scenario, geometry=None, *, fidelity: str = "topological", horizon_s: 
     else:
         zone = np.ones((S, T))
     collect_bps = collect_rate[:, None] * zone
+    # in-situ science without a processing stage (SWARM-EX, CIRBE): the raw buffer holds the
+    # measurements still to come (rate x horizon) and "processing" at the collection rate, in the
+    # collecting modes, is the measurement itself, straight into the downlink buffer.  Per step it
+    # is capped at rate x dt x duty, so no bit is downlinked before it is measured; this keeps the
+    # greedy heuristic (which gives collection and processing separate shares of a step) able to
+    # measure and downlink at all.
+    raw0 = np.zeros(S)
+    for s in np.flatnonzero(source):
+        raw0[s] = collect_rate[s] * T * dt
+        raw_cap[s] = max(raw_cap[s], raw0[s])
+        collect_bps[s] = 0.0
 
     problem = ScheduleProblem(
         step_s=dt, solar_w=solar_w, load_w=load_w, mode_allowed=np.ones((S, T, M), bool),
@@ -373,7 +410,8 @@ def build(scenario, geometry=None, *, fidelity: str = "topological", horizon_s: 
         rates_bps=[sorted(rs) for rs in rate_sets], setup_energy_j=setup_j, eta=eta,
         collect_bps=collect_bps, mode_collects=mode_collects, mode_processes=mode_processes,
         processing_bps=proc_bps, processing_j_per_bit=kpr, raw_capacity_bits=raw_cap,
-        downlink_capacity_bits=dl_cap, raw_initial_bits=0.0, downlink_initial_bits=0.0,
+        downlink_capacity_bits=dl_cap, raw_initial_bits=raw0, downlink_initial_bits=0.0,
+        shannon_bandwidth_hz=bandwidth, shannon_snr_per_w=snr_c,
         satellite_names=[sc.name for sc in sats], mode_names=mode_names,
         station_names=[st.name for st in stations], radio_names=radio_names, start_utc=start,
     )

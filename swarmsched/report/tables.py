@@ -1,0 +1,216 @@
+"""Tables of a replayed plan: schedule.csv, passes.csv, timeline.csv and the summary dict.
+
+Every number comes from the replay (:func:`swarmsched.plan.simulate` -> ``Trace``), except
+the decisions themselves (duty per mode, transmit time), which are the schedule's, and
+the solver's bound and gap, which are labelled as such.
+"""
+from __future__ import annotations
+
+import csv
+import io
+import json
+import os
+import tempfile
+from pathlib import Path
+
+import numpy as np
+
+from swarmsched.constants import J_PER_WH
+
+__all__ = ["summary", "schedule_rows", "pass_rows", "timeline_rows", "ascending_node_orbits",
+           "rows_to_csv", "write_atomic", "SUMMARY_KEYS"]
+
+#: Keys of ``--json`` (issue 5), in order.
+SUMMARY_KEYS = ("instance", "method", "fidelity", "status", "downlinked_bits", "bound_bits", "mip_gap",
+                "per_satellite", "initial_soc", "min_soc", "final_soc", "violations", "build_seconds",
+                "solve_seconds")
+
+
+def _iso(dt) -> str:
+    from swarmsched.geometry.timegrid import iso_utc
+    return iso_utc(dt)
+
+
+def _seen(built, schedule):
+    """The problem as the schedule's fidelity sees it (the maximum model averages power)."""
+    from swarmsched.plan.fidelity import at_fidelity
+    return at_fidelity(built.problem, schedule.fidelity)
+
+
+def _num(x):
+    if x is None:
+        return None
+    x = float(x)
+    return x if np.isfinite(x) else None
+
+
+def summary(instance: str, built, schedule, trace) -> dict:
+    """The summary of a plan (keys :data:`SUMMARY_KEYS`; figures from the replay).
+
+    Overall ``initial_soc``, ``min_soc`` and ``final_soc`` are the lowest over the satellites
+    (the binding spacecraft); per-satellite values are in ``per_satellite``.
+    """
+    p = _seen(built, schedule)
+    soc0 = p.battery_initial_j / p.battery_capacity_j
+    per = {}
+    for s, name in enumerate(p.satellite_names):
+        per[name] = {"downlinked_bits": float(trace.bits[s].sum()), "min_soc": float(trace.soc[s].min()),
+                     "final_soc": float(trace.soc[s, -1]), "initial_soc": float(soc0[s])}
+    return {
+        "instance": instance,
+        "method": schedule.method,
+        "fidelity": schedule.fidelity,
+        "status": schedule.status,
+        "downlinked_bits": float(trace.downlinked_bits),
+        "bound_bits": _num(schedule.bound_bits),
+        "mip_gap": _num(schedule.mip_gap),
+        "per_satellite": per,
+        "initial_soc": float(soc0.min()),
+        "min_soc": float(trace.soc.min()),
+        "final_soc": float(trace.soc[:, -1].min()),
+        "violations": int(len(trace.violations)),
+        "build_seconds": float(built.build_seconds + schedule.build_seconds),
+        "solve_seconds": float(schedule.solve_seconds),
+    }
+
+
+def schedule_rows(built, schedule, trace) -> list[dict]:
+    """One row per satellite and step: time, duty per mode, bits per station, energy, SoC, buffers.
+
+    ``energy_j``, ``soc``, ``raw_bits`` and ``downlink_buffer_bits`` are at the end of the step.
+    """
+    p = _seen(built, schedule)
+    S, T = p.n_sat, p.n_steps
+    times = [_iso(t) for t in built.times_utc]
+    per_station = trace.bits.sum(axis=3)                   # (S, T, G)
+    solar = (schedule.duty * p.solar_w).sum(axis=2)
+    load = (schedule.duty * p.load_stm_w).sum(axis=2)
+    rows = []
+    for s, sat in enumerate(p.satellite_names):
+        for t in range(T):
+            row = {"satellite": sat, "step": t, "time_utc": times[t]}
+            for m, mode in enumerate(p.mode_names):
+                row[f"duty.{mode}"] = round(float(schedule.duty[s, t, m]), 9)
+            for g, st in enumerate(p.station_names):
+                row[f"bits.{st}"] = float(per_station[s, t, g])
+            row.update({"solar_w": float(solar[s, t]), "load_w": float(load[s, t]),
+                        "processed_bits": float(trace.processed_bits[s, t]),
+                        "collected_bits": float(trace.collected_bits[s, t]),
+                        "net_energy_j": float(trace.net_energy_j[s, t]),
+                        "curtailed_j": float(trace.curtailed_j[s, t]),
+                        "energy_j": float(trace.energy_j[s, t + 1]), "soc": float(trace.soc[s, t + 1]),
+                        "raw_bits": float(trace.raw_bits[s, t + 1]),
+                        "downlink_buffer_bits": float(trace.downlink_buffer_bits[s, t + 1])})
+            rows.append(row)
+    return rows
+
+
+def pass_rows(built, schedule, trace) -> list[dict]:
+    """One row per access window: satellite, station, AOS, LOS, used, rate, bits, energy.
+
+    ``rate_bps`` is bits over transmit time (0 if unused); ``energy_j`` the transmitters'
+    draw over the transmit time; ``radio`` the radios that carried bits.
+    """
+    p = _seen(built, schedule)
+    dt = p.step_s
+    start = built.times_utc[0]
+    sat_i = {n: i for i, n in enumerate(p.satellite_names)}
+    st_i = {n: i for i, n in enumerate(p.station_names)}
+    tx = np.minimum(np.clip(schedule.tx_time, 0, None), p.visible[..., None])
+    rows = []
+    for w in built.windows:
+        s, g = sat_i[w.satellite], st_i[w.station]
+        a = (w.aos_utc - start).total_seconds()
+        b = (w.los_utc - start).total_seconds()
+        k0 = max(int(np.floor(a / dt)), 0)
+        k1 = min(int(np.ceil(b / dt)), p.n_steps)
+        bits_k = trace.bits[s, k0:k1, g, :].sum(axis=0)          # (K,)
+        tx_s = tx[s, k0:k1, g, :].sum(axis=0) * dt                # (K,)
+        energy = float((tx_s * p.tx_power_w[s]).sum())
+        bits = float(bits_k.sum())
+        used = bits > 1.0  # more than one bit: solver round-off is not a pass
+        t_on = float(tx_s.sum())
+        rows.append({"satellite": w.satellite, "station": w.station, "aos_utc": _iso(w.aos_utc),
+                     "los_utc": _iso(w.los_utc), "duration_s": float(w.duration_s),
+                     "max_elevation_deg": float(w.max_elevation_deg), "used": used,
+                     "radio": "+".join(p.radio_names[k] for k in range(p.n_radios) if bits_k[k] > 1.0),
+                     "tx_s": t_on, "rate_bps": bits / t_on if used and t_on > 0 else 0.0,
+                     "bits": bits, "energy_j": energy if used else 0.0})
+    return rows
+
+
+def ascending_node_orbits(r_eci_km: np.ndarray) -> np.ndarray:
+    """Orbit number of every step (S, T): +1 at each ascending node (z from < 0 to >= 0).
+
+    Orbit 0 is the part before the first node in the horizon.
+    """
+    z = np.asarray(r_eci_km)[..., 2]
+    up = (z[:, 1:] >= 0) & (z[:, :-1] < 0)
+    return np.concatenate([np.zeros((z.shape[0], 1), int), np.cumsum(up, axis=1)], axis=1)
+
+
+def timeline_rows(built, schedule, trace) -> list[dict]:
+    """The orbital timeline of a plan: per satellite and orbit (from the ascending node),
+    duty % per mode, generated / used / curtailed Wh, bits, SoC at the orbit's end."""
+    p = _seen(built, schedule)
+    dt = p.step_s
+    orbit = ascending_node_orbits(built.geometry.r_eci_km)
+    gen = (schedule.duty * p.solar_w).sum(axis=2) * dt
+    use = (schedule.duty * p.load_stm_w).sum(axis=2) * dt + p.processing_j_per_bit[:, None] * trace.processed_bits
+    use = use + (np.asarray(schedule.pass_used, bool) * p.setup_energy_j[:, None, None, :]).sum(axis=(2, 3))
+    bits = trace.bits.sum(axis=(2, 3))
+    rows = []
+    for s, sat in enumerate(p.satellite_names):
+        for o in np.unique(orbit[s]):
+            k = np.flatnonzero(orbit[s] == o)
+            a, b = int(k[0]), int(k[-1]) + 1
+            n = b - a
+            row = {"satellite": sat, "orbit": int(o), "start_utc": _iso(built.times_utc[a]),
+                   "duration_s": n * dt, "full_orbit": bool(0 < o < orbit[s, -1])}
+            for m, mode in enumerate(p.mode_names):
+                row[f"duty_pct.{mode}"] = round(100.0 * float(schedule.duty[s, a:b, m].sum()) / n, 6)
+            row.update({"generated_wh": float(gen[s, a:b].sum()) / J_PER_WH,
+                        "used_wh": float(use[s, a:b].sum()) / J_PER_WH,
+                        "curtailed_wh": float(trace.curtailed_j[s, a:b].sum()) / J_PER_WH,
+                        "bits": float(bits[s, a:b].sum()), "soc_end": float(trace.soc[s, b])})
+            rows.append(row)
+    return rows
+
+
+def rows_to_csv(rows: list[dict]) -> str:
+    buf = io.StringIO()
+    if not rows:
+        return ""
+    w = csv.DictWriter(buf, fieldnames=list(rows[0].keys()), lineterminator="\n")
+    w.writeheader()
+    w.writerows(rows)
+    return buf.getvalue()
+
+
+def write_atomic(path: str | Path, data: str | bytes | None = None, writer=None) -> None:
+    """Write ``data`` (or call ``writer(tmp_path)``) to a temporary file beside ``path``, then rename."""
+    path = Path(path)
+    path.parent.mkdir(parents=True, exist_ok=True)
+    fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", suffix=".tmp", dir=str(path.parent))
+    try:
+        if writer is not None:
+            os.close(fd)
+            writer(tmp)
+        else:
+            mode = "wb" if isinstance(data, bytes) else "w"
+            with os.fdopen(fd, mode) as fh:
+                fh.write(data)
+        umask = os.umask(0)
+        os.umask(umask)
+        os.chmod(tmp, 0o666 & ~umask)   # mkstemp makes 0600; give the file the usual mode
+        os.replace(tmp, path)
+    except BaseException:
+        try:
+            os.unlink(tmp)
+        except OSError:
+            pass
+        raise
+
+
+def dumps(obj) -> str:
+    return json.dumps(obj, indent=2, allow_nan=False)

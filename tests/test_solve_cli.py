@@ -1,0 +1,148 @@
+"""``swarmsched solve / compare / bound`` through ``swarmsched.cli.main`` (issue 5)."""
+from __future__ import annotations
+
+import csv
+import json
+from pathlib import Path
+
+import pytest
+
+from swarmsched.cli import main
+from swarmsched.cli.solve import parse_duration
+from swarmsched.errors import InputError
+
+ROOT = Path(__file__).resolve().parents[1]
+RAX = str(ROOT / "instances" / "rax-1day.yaml")
+
+SUMMARY_KEYS = {"instance", "method", "fidelity", "status", "downlinked_bits", "bound_bits", "mip_gap",
+                "per_satellite", "initial_soc", "min_soc", "final_soc", "violations", "build_seconds",
+                "solve_seconds"}
+
+
+def _run(capsys, *args):
+    code = main(list(args))
+    out, err = capsys.readouterr()
+    return code, out, err
+
+
+@pytest.mark.parametrize("text, seconds", [("86400", 86400.0), ("86400s", 86400.0), ("24h", 86400.0),
+                                           ("1d", 86400.0), ("90m", 5400.0), ("1.5h", 5400.0)])
+def test_parse_duration(text, seconds):
+    assert parse_duration(text) == seconds
+
+
+@pytest.mark.parametrize("text", ["", "abc", "10x", "-5", "0", "1 day", "h"])
+def test_parse_duration_rejects(text):
+    with pytest.raises(InputError):
+        parse_duration(text)
+
+
+@pytest.mark.parametrize("args", [
+    ["--method", "simplex"], ["--fidelity", "best"], ["--horizon", "tomorrow"], ["--horizon", "0"],
+    ["--step", "0"], ["--step", "-60"], ["--horizon", "1h", "--step", "7200"], ["--step", "90000"],
+    ["--f-dr", "0"], ["--f-dr", "-1"], ["--time-limit", "-1"], ["--mip-gap", "1"], ["--mip-gap", "-0.1"],
+])
+def test_bad_input_one_line_exit_2_nothing_written(capsys, tmp_path, args):
+    out_dir = tmp_path / "out"
+    code, out, err = _run(capsys, "solve", RAX, "--out", str(out_dir), *args)
+    assert code == 2
+    lines = [ln for ln in err.splitlines() if ln.strip()]
+    assert len(lines) == 1 and lines[0].startswith("error:"), err
+    assert not out_dir.exists()
+
+
+def test_missing_instance_exit_2(capsys, tmp_path):
+    code, _, err = _run(capsys, "solve", str(tmp_path / "nope.yaml"))
+    assert code == 2 and len(err.strip().splitlines()) == 1
+
+
+def test_solve_json_and_files_agree_with_the_replay(capsys, tmp_path):
+    out_dir = tmp_path / "run"
+    code, out, _ = _run(capsys, "solve", RAX, "--method", "milp", "--no-perpetual", "--horizon", "12h",
+                        "--out", str(out_dir), "--plot", "--json")
+    assert code == 0
+    summ = json.loads(out)
+    assert set(summ) == SUMMARY_KEYS
+    assert summ["status"] == "optimal" and summ["violations"] == 0
+    assert set(summ["per_satellite"]) == {"RAX"}
+    for name in ("schedule.csv", "passes.csv", "timeline.csv", "summary.json",
+                 "energy.png", "data.png", "rates.png", "modes.png"):
+        assert (out_dir / name).stat().st_size > 0, name
+    assert not list(out_dir.glob(".*.tmp"))
+    rows = list(csv.DictReader(open(out_dir / "schedule.csv")))
+    assert len(rows) == 720                         # 12 h at the scenario's 60 s
+    step_bits = sum(float(r["bits.ann-arbor"]) + float(r["bits.sri"]) for r in rows)
+    passes = list(csv.DictReader(open(out_dir / "passes.csv")))
+    pass_bits = sum(float(r["bits"]) for r in passes)
+    timeline = list(csv.DictReader(open(out_dir / "timeline.csv")))
+    orbit_bits = sum(float(r["bits"]) for r in timeline)
+    # three views of the same replayed bits (float sums: 1e-9 relative)
+    for b in (step_bits, pass_bits, orbit_bits):
+        assert b == pytest.approx(summ["downlinked_bits"], rel=1e-9)
+    assert summ["downlinked_bits"] > 0
+    assert float(rows[-1]["soc"]) == pytest.approx(summ["final_soc"], rel=1e-12)
+    assert min(float(r["soc"]) for r in rows) == pytest.approx(summ["min_soc"], rel=1e-12)
+    # each used pass carries at most rate x duration (fixed rates, seed 002 Sec. IV-C)
+    cap = {"ann-arbor": 9600.0, "sri": 115200.0}
+    for r in passes:
+        assert float(r["bits"]) <= cap[r["station"]] * float(r["duration_s"]) * (1 + 1e-9) + 1.0
+    # orbits from the ascending node: RAX's ~98.3 min period (a = 7053 km)
+    full = [float(r["duration_s"]) for r in timeline if r["full_orbit"] == "True"]
+    assert full and all(abs(d - 98.3 * 60) <= 120 for d in full)   # 60 s steps: +- 2 samples
+    disk = json.loads((out_dir / "summary.json").read_text())
+    assert disk["downlinked_bits"] == summ["downlinked_bits"]
+
+
+def test_solve_perpetual_infeasible_is_a_result(capsys):
+    # rax-1day starts full and ends in eclipse: no plan can end with its starting energy
+    code, out, err = _run(capsys, "solve", RAX, "--method", "lp", "--json")
+    assert code == 0
+    summ = json.loads(out)
+    assert summ["status"] == "infeasible" and summ["downlinked_bits"] == 0.0
+    assert "perpetuity impossible" in err
+
+
+def test_compare_json(capsys):
+    code, out, _ = _run(capsys, "compare", RAX, "--json")
+    assert code == 0
+    res = json.loads(out)
+    assert set(res) == {"greedy", "lp", "milp", "milp_perpetual"}
+    for v in res.values():
+        assert set(v) == SUMMARY_KEYS
+    g, l, m = (res[k]["downlinked_bits"] for k in ("greedy", "lp", "milp"))
+    assert l >= m * (1 - 1e-9) - 1 and m >= g * (1 - 1e-4) - 1
+    assert res["lp"]["final_soc"] >= res["greedy"]["final_soc"] - 1e-6
+
+
+def test_compare_table(capsys):
+    code, out, _ = _run(capsys, "compare", RAX, "--horizon", "12h")
+    assert code == 0 and "milp_perpetual" in out and "gain over greedy" in out
+
+
+def test_bound_json_ratio(capsys):
+    code, out, _ = _run(capsys, "bound", RAX, "--json")
+    assert code == 0
+    res = json.loads(out)
+    assert set(res) == {"radios", "horizon_s"} and res["horizon_s"] == 86400.0
+    ratio = res["radios"]["sband"]["cmax_bits"] / res["radios"]["uhf"]["cmax_bits"]
+    assert ratio == pytest.approx(670 / 303, rel=5e-3)      # seed 002 Sec. V-A, rounded figures
+
+
+def test_bound_table(capsys):
+    code, out, _ = _run(capsys, "bound", RAX)
+    assert code == 0 and "303" in out and "670" in out
+
+
+@pytest.mark.parametrize("args", [["compare", RAX, "--fidelity", "best"], ["compare", RAX, "--mip-gap", "2"],
+                                  ["bound", RAX, "--horizon", "1y"], ["bound", RAX, "--f-dr", "0"],
+                                  ["solve", RAX, "--plot"]])
+def test_other_commands_bad_input(capsys, args):
+    code, _, err = _run(capsys, *args)
+    assert code == 2 and len(err.strip().splitlines()) == 1 and err.startswith("error:")
+
+
+def test_out_is_a_file(capsys, tmp_path):
+    f = tmp_path / "taken"
+    f.write_text("x")
+    code, _, err = _run(capsys, "solve", RAX, "--out", str(f))
+    assert code == 2 and f.read_text() == "x"

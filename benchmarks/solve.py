@@ -2,6 +2,7 @@
 
     python benchmarks/solve.py            # 1 sat x 1, 3, 7 days; 3 and 12 sats x 7 days; 60 s steps
     python benchmarks/solve.py --quick    # 1 sat x 1 day and 3 sats x 1 day
+    python benchmarks/solve.py --methods conic --cases 1x3,1x7   # some rows only
 
 The problems are synthetic but built from realistic arrays (the scenario builder
 comes later): a 95-minute orbit with a 35 % eclipse (sinusoidal sunlit pattern,
@@ -94,11 +95,17 @@ def main(argv=None) -> int:
     ap.add_argument("--quick", action="store_true")
     ap.add_argument("--methods", default="greedy,lp,milp,conic")
     ap.add_argument("--time-limit", type=float, default=120.0)
+    ap.add_argument("--cases", default=None,
+                    help="comma-separated SATSxDAYS, e.g. 1x3,1x7 (default: the full list)")
     args = ap.parse_args(argv)
     cases = [(1, 1), (3, 1)] if args.quick else [(1, 1), (1, 3), (1, 7), (3, 7), (12, 7)]
+    if args.cases:
+        cases = [(int(a), float(b) if "." in b else int(b))
+                 for a, b in (c.split("x") for c in args.cases.split(","))]
     methods = args.methods.split(",")
     head = (f"{'case':<14}{'method':<8}{'fidelity':<12}{'status':<11}{'vars':>9}{'cons':>9}{'bin':>7}"
-            f"{'build s':>9}{'solve s':>9}{'total s':>9}{'build %':>8}{'Mbit':>10}{'gap %':>8}{'viol':>6}")
+            f"{'build s':>9}{'solve s':>9}{'total s':>9}{'build %':>8}{'Mbit':>10}{'gap %':>8}{'viol':>6}"
+            f"{'rel dev':>9}  solver")
     print(head)
     print("-" * len(head))
     rows = []
@@ -123,11 +130,17 @@ def main(argv=None) -> int:
             build = s.build_seconds if m != "greedy" else 0.0
             solve_s = s.solve_seconds
             gap = f"{100 * s.mip_gap:.3f}" if s.mip_gap is not None else "-"
+            # replayed bits against the method's own objective (issue 5: 1e-6 relative)
+            dev = (f"{abs(tr.downlinked_bits - s.objective_bits) / s.objective_bits:.1e}"
+                   if s.has_plan and s.objective_bits > 0 else "-")
+            solver = info.get("solver", "-")
+            if len(info.get("attempts", ())) > 1:
+                solver += f" (attempt {len(info['attempts'])})"
             case = f"{n_sat} sat x {days} d"
             print(f"{case:<14}{m:<8}{fid:<12}{s.status:<11}{info.get('n_variables', 0):>9}"
                   f"{info.get('n_constraints', 0):>9}{info.get('n_binaries', 0):>7}{build:>9.2f}{solve_s:>9.2f}"
                   f"{wall:>9.2f}{(100 * build / wall if wall > 0 else 0):>8.1f}{tr.downlinked_bits / 1e6:>10.2f}"
-                  f"{gap:>8}{len(tr.violations):>6}")
+                  f"{gap:>8}{len(tr.violations):>6}{dev:>9}  {solver}")
             sys.stdout.flush()
             rows.append((n_sat, days, m, wall))
     # growth with horizon for one satellite

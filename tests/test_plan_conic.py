@@ -61,3 +61,51 @@ def test_conic_matches_fine_piecewise_linear_lp():
     best = np.max(f(e, C) + f(60 - e, 3 * C))
     assert s.objective_bits == pytest.approx(best, rel=1e-6)
     assert simulate(p, s).violations == []
+
+
+def _benchmark_problem(n_sat, days):
+    import pathlib
+    import sys
+    sys.path.insert(0, str(pathlib.Path(__file__).resolve().parents[1] / "benchmarks"))
+    from solve import synthetic  # the benchmark's synthetic week (RAX-like loads)
+    p = synthetic(n_sat, days)
+    return p.copy(shannon_bandwidth_hz=np.tile([15e3, 180e3], (p.n_sat, 1)))
+
+
+def test_multi_day_shannon_plan_is_optimal_and_replays():
+    # Regression for Clarabel "InsufficientProgress" on 1 sat x 3 d (issue 5 benchmark).
+    # Judged by the simulator, not by the solver: zero violations, replayed bits equal the
+    # objective to 1e-6 relative (the simulator's REL_TOL), the perpetual plan ends with
+    # its starting energy (to 1 J: Clarabel meets rows to ~1e-8 of 100 kJ), and the bits
+    # stay below full transmit power over all in-view time (Shannon at P_max, capped by
+    # the radio's maximum rate), computed here from the problem arrays.
+    p = _benchmark_problem(1, 3)
+    s = solve(p, "conic", fidelity="topological", perpetual=True)
+    assert s.status == "optimal", (s.reason, s.info.get("attempts"))
+    tr = simulate(p, s)
+    assert tr.violations == []
+    assert tr.downlinked_bits == pytest.approx(s.objective_bits, rel=1e-6)
+    assert tr.final_energy_j[0] >= p.battery_initial_j[0] - 1.0
+    shannon_max = p.shannon_bandwidth_hz[:, None, None, :] * np.log2(
+        1 + p.shannon_snr_per_w * p.tx_power_w[:, None, None, :] / p.shannon_bandwidth_hz[:, None, None, :])
+    full = np.minimum(shannon_max, p.max_rate_bps) * p.visible[..., None] * p.step_s
+    full = np.where(p.visible[..., None] > 0, full, 0.0)
+    assert 0 < tr.downlinked_bits <= full.sum()
+
+
+def test_last_resort_scs_matches_hand_optimum(monkeypatch):
+    # The ladder of CONIC_ATTEMPTS: a Clarabel run cut at one iteration (no plan) must
+    # fall through to SCS, which must reach the hand-derived one-step optimum (1e-6
+    # relative, as above) and be named in Schedule.info.
+    import swarmsched.plan.optimise as opt
+    monkeypatch.setattr(opt, "CONIC_ATTEMPTS",
+                        (("CLARABEL", "one iteration", dict(max_iter=1)), opt.CONIC_ATTEMPTS[-1]))
+    p = one_step(30.0)
+    s = solve(p, "conic", perpetual=False)
+    expect = B_HZ * 60.0 * np.log2(1.0 + C * 30.0 / (B_HZ * 60.0))
+    assert s.status == "optimal"
+    assert s.info["solver"] == "SCS"
+    assert [a["solver"] for a in s.info["attempts"]] == ["CLARABEL", "SCS"]
+    tr = simulate(p, s)
+    assert tr.violations == []
+    assert tr.downlinked_bits == pytest.approx(expect, rel=1e-6)

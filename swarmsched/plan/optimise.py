@@ -44,7 +44,7 @@ from swarmsched.plan.problem import ScheduleProblem, find_passes, link_support
 from swarmsched.plan.schedule import Schedule
 from swarmsched.plan.status import map_status
 
-__all__ = ["solve", "METHODS", "build_program", "END_ENERGY_WEIGHT"]
+__all__ = ["solve", "METHODS", "build_program", "END_ENERGY_WEIGHT", "CONIC_ATTEMPTS"]
 
 METHODS = ("lp", "milp", "conic", "greedy")
 #: Total weight [Mbit] of the end-energy tie-breaker: 1e-7 Mbit = 0.1 bit.
@@ -52,6 +52,30 @@ END_ENERGY_WEIGHT = 1e-7
 
 MBIT = 1e6
 KJ = 1e3
+
+#: The conic method's solver ladder (name, label, settings), tried in order until one
+#: returns an optimum.  Clarabel's defaults step 0.99 of the way to the cone boundary;
+#: on multi-day Shannon programs (most in-view steps sit at the transmitter's power
+#: cap, where the exponential cones are active together with the linear caps) the
+#: step length collapses to zero and Clarabel stops with InsufficientProgress, which
+#: points to iterates that got too close to the cone boundary (lost centrality).
+#: Shorter steps (0.9 of the way) with a firmer line search (0.5) converge on every
+#: benchmark case of benchmarks/solve.py, but not on every random seed of it: the
+#: other settings below rescue the seeds it misses.  Gap tolerances are set per problem in ``solve`` (1e-9 of the reachable
+#: Mbit, within [1e-10, 1e-8]); a flat 1e-10 is out of reach in double precision on
+#: multi-day programs and ends "AlmostSolved".  Then a second Clarabel variant, then
+#: SCS as the documented last resort (first order, tight eps); ``Schedule.info``
+#: records the solver that produced the plan and every attempt.
+CONIC_ATTEMPTS = (
+    ("CLARABEL", "step 0.9", dict(max_step_fraction=0.9, linesearch_backtrack_step=0.5)),
+    ("CLARABEL", "step 0.9, no equilibration",
+     dict(max_step_fraction=0.9, linesearch_backtrack_step=0.5, equilibrate_enable=False)),
+    ("CLARABEL", "step 0.95", dict(max_step_fraction=0.95, linesearch_backtrack_step=0.5)),
+    ("CLARABEL", "step 0.85, equilibration 30",
+     dict(max_step_fraction=0.85, linesearch_backtrack_step=0.5, equilibrate_max_iter=30)),
+    ("SCS", "eps 1e-8", dict(eps_abs=1e-8, eps_rel=1e-8, max_iters=200_000)),
+)
+_TIME_OPTION = {"CLARABEL": "time_limit", "HIGHS": "time_limit", "SCS": "time_limit_secs"}
 
 
 def _csr(rows, cols, vals, shape):
@@ -87,8 +111,10 @@ def build_program(p: ScheduleProblem, method: str, *, exclusive: bool, end_energ
     x_st, x_m = ax // M, ax % M
     x_s = x_st // T
     nx = ax.size
+    # conic: x <= 1 is implied by sum_m x = 1, x >= 0; the redundant bound only adds
+    # degenerate active rows for the interior-point solver
     x = cp.Variable(nx, boolean=True, name="x") if (milp and one_mode_per_step) else \
-        cp.Variable(nx, name="x", bounds=[0.0, 1.0])
+        cp.Variable(nx, name="x", bounds=[0.0, None if conic else 1.0])
     cons = prog.constraints
     cons.append(_csr(x_st, np.arange(nx), np.ones(nx), (ST, nx)) @ x == 1.0)
     net_w = p.net_power_w.reshape(ST, M)[x_st, x_m]
@@ -133,7 +159,15 @@ def build_program(p: ScheduleProblem, method: str, *, exclusive: bool, end_energ
     no = o_e.size
     o_s, o_t, o_g, o_k = e_s[o_e], e_t[o_e], e_g[o_e], e_k[o_e]
     o_st = o_s * T + o_t
-    w = cp.Variable(no, name="w", bounds=[0.0, e_vis[o_e]]) if no else None
+    if conic and no:
+        # w <= 1 is implied by the radio row (sum_g w <= duty of modes keying k <= 1):
+        # keep the view bound only where the station is in view for part of the step
+        w = cp.Variable(no, name="w", bounds=[0.0, None])
+        part = np.flatnonzero(e_vis[o_e] < 1.0)
+        if part.size:
+            cons.append(w[part] <= e_vis[o_e][part])
+    else:
+        w = cp.Variable(no, name="w", bounds=[0.0, e_vis[o_e]]) if no else None
     bits_coef = e_eta[o_e] * o_rate * dt / MBIT  # Mbit per unit w
 
     # radio time: sum over stations and options <= time in modes keying the radio
@@ -245,7 +279,9 @@ def build_program(p: ScheduleProblem, method: str, *, exclusive: bool, end_energ
 
     # ---- transmit bits (and energy, Shannon)
     if conic and no:
-        en = cp.Variable(no, name="en", bounds=[0.0, p.tx_power_w[o_s, o_k] * dt / KJ * e_vis[o_e]])
+        # no upper bound on en: en <= P dt w <= P dt visible already holds, and a second
+        # bound active at the power cap (most in-view steps) is a degenerate row
+        en = cp.Variable(no, name="en", bounds=[0.0, None])
         b = cp.Variable(no, name="b", bounds=[0.0, None])
         cons.append(en <= cp.multiply(p.tx_power_w[o_s, o_k] * dt / KJ, w))
         cons.append(b <= cp.multiply(bits_coef, w))  # max rate
@@ -255,6 +291,10 @@ def build_program(p: ScheduleProblem, method: str, *, exclusive: bool, end_energ
         # b <= eta B dt / ln2 * w ln(1 + kappa en / w)  (perspective of log: exp cone)
         cons.append(b <= cp.multiply(e_eta[o_e] * B * dt / np.log(2.0) / MBIT,
                                      -cp.rel_entr(w, w + cp.multiply(kappa, en))))
+        # most bits the program can reach [Mbit]: full power over all in-view time
+        prog.bits_ub_mbit = float(np.sum(np.minimum(
+            bits_coef, e_eta[o_e] * B * dt / MBIT * np.log2(1.0 + kappa * p.tx_power_w[o_s, o_k] * dt / KJ))
+            * e_vis[o_e]))
         bits_st = _csr(o_st, np.arange(no), np.ones(no), (ST, no)) @ b
         tx_energy_st = _csr(o_st, np.arange(no), np.ones(no), (ST, no)) @ en
         prog.variables.update(en=en, b=b)
@@ -413,44 +453,81 @@ def solve(problem: ScheduleProblem, method: str = "lp", *, fidelity: str = "topo
     prog = build_program(p, method, exclusive=is_exclusive(fidelity), end_energy_j=end_energy_j,
                          one_mode_per_step=one_mode_per_step)
     t1 = time.perf_counter()
-    opts = {}
     if method == "conic":
-        solver = "CLARABEL"
-        # tighter than Clarabel's 1e-8 defaults: objectives are O(1e-2..1e3) Mbit
-        opts.update(tol_gap_abs=1e-10, tol_gap_rel=1e-10, tol_feas=1e-10)
-        if time_limit_s is not None:
-            opts["time_limit"] = float(time_limit_s)
+        attempts = CONIC_ATTEMPTS
     else:
-        solver = "HIGHS"
-        if time_limit_s is not None:
-            opts["time_limit"] = float(time_limit_s)
+        opts = {}
         if method == "milp":
             opts["mip_rel_gap"] = float(mip_gap)
-    cvx_status = None
-    err = ""
-    try:
-        with warnings.catch_warnings(), _quiet_stdout(not verbose):
-            warnings.simplefilter("ignore")
-            # no parameters in the program: skip DPP analysis; the scipy backend
-            # canonicalises our few large sparse products fastest (~35 % less compile)
-            prog.problem.solve(solver=solver, verbose=verbose, ignore_dpp=True,
-                               canon_backend="SCIPY", **opts)
-        cvx_status = prog.problem.status
-    except cp.error.SolverError as exc:  # a solver crash is an outcome, not a crash
-        err = str(exc)
+        attempts = (("HIGHS", "default", opts),)
+    cvx_status, err, solve_s, stats, solver = None, "", 0.0, None, attempts[0][0]
+    tried = []
+    kept = None  # (status, stats, solver, values) of an inaccurate optimum to fall back on
+    for i, (name, label, opts) in enumerate(attempts):
+        if kept is not None and name != "CLARABEL":
+            break  # an inaccurate Clarabel optimum beats a first-order (SCS) one
+        opts = dict(opts)
+        if name == "CLARABEL":
+            # gap tolerance scaled to the most the plan can downlink (1e-9 of it, within
+            # [1e-10, 1e-8] Mbit).  Measured: at the 1e-8 defaults a 0.03 Mbit one-step
+            # plan came out 4e-6 low (tests/test_plan_conic.py), at 1e-10 1e-7 low; at
+            # 1e-10 the 100-750 Mbit multi-day plans never converge ("AlmostSolved")
+            tol = float(np.clip(1e-9 * getattr(prog, "bits_ub_mbit", 1.0), 1e-10, 1e-8))
+            opts.setdefault("tol_gap_abs", tol)
+            opts.setdefault("tol_gap_rel", tol)
+        if time_limit_s is not None:
+            left = float(time_limit_s) - (time.perf_counter() - t1)
+            if i and left <= 0:
+                break
+            opts[_TIME_OPTION[name]] = max(left, 1e-3) if i else float(time_limit_s)
+        ta = time.perf_counter()
+        st, e = None, ""
+        try:
+            with warnings.catch_warnings(), _quiet_stdout(not verbose):
+                warnings.simplefilter("ignore")
+                # no parameters in the program: skip DPP analysis; the scipy backend
+                # canonicalises our few large sparse products fastest (~35 % less compile)
+                prog.problem.solve(solver=name, verbose=verbose, ignore_dpp=True,
+                                   canon_backend="SCIPY", **opts)
+            st = prog.problem.status
+        except cp.error.SolverError as exc:  # a solver crash is an outcome, not a crash
+            e = str(exc)
+        wall = time.perf_counter() - ta
+        sa = prog.problem.solver_stats if st is not None else None
+        solve_s += float(sa.solve_time) if sa is not None and sa.solve_time is not None else wall
+        tried.append({"solver": name, "settings": label, "cvxpy_status": st, "seconds": round(wall, 3)})
+        cvx_status, err, stats, solver = st, e, sa, name
+        if st == "user_limit" and name != "HIGHS" and (
+                time_limit_s is None or time.perf_counter() - t1 < 0.99 * float(time_limit_s)):
+            continue  # an iteration limit, not the clock: try the next settings
+        if st in ("optimal", "user_limit", "infeasible", "infeasible_inaccurate", "unbounded",
+                  "unbounded_inaccurate", "infeasible_or_unbounded"):
+            kept = None
+            break  # an answer (or a time limit): no retry
+        if st == "optimal_inaccurate" and kept is None:
+            kept = (st, sa, name, {v.name(): v.value.copy() for v in prog.problem.variables()
+                                   if v.value is not None})
+    if kept is not None and cvx_status != "optimal":
+        cvx_status, stats, solver, values = kept
+        err = ""
+        for v in prog.problem.variables():
+            v.value = values.get(v.name())
     t2 = time.perf_counter()
-    stats = prog.problem.solver_stats if cvx_status is not None else None
-    solve_s = float(stats.solve_time) if stats is not None and stats.solve_time is not None else t2 - t1
     build_s = (t1 - t0) + max(0.0, (t2 - t1) - solve_s)
     status = map_status(cvx_status)
     info = {"cvxpy_status": cvx_status, "n_variables": int(sum(v.size for v in prog.problem.variables())),
             "n_constraints": int(sum(c.size for c in prog.problem.constraints)),
             "n_binaries": prog.n_binaries, "solver": solver}
+    if method == "conic":
+        info["attempts"] = tried  # which settings / solver produced the plan, and what failed
     extra = getattr(stats, "extra_stats", None) if stats is not None else None
     has_solution = status in ("optimal", "time_limit") and prog.variables["x"].value is not None
     if status == "time_limit" and solver == "HIGHS" and extra is not None:
         # HiGHS stops on time with or without an incumbent; 2 = kSolutionStatusFeasible
         has_solution = has_solution and int(getattr(extra, "primal_solution_status", 2)) == 2
+    if status == "time_limit" and solver != "HIGHS":
+        # an interior-point (or SCS) iterate stopped early is not a feasible plan: no incumbent
+        has_solution = False
     common = dict(fidelity=fidelity, build_seconds=build_s, solve_seconds=solve_s, info=info)
     if not has_solution:
         reason = err or f"solver status {cvx_status}"

@@ -2,9 +2,7 @@
 from __future__ import annotations
 
 import json
-import os
 import sys
-import tempfile
 from pathlib import Path
 from typing import Optional
 
@@ -12,27 +10,7 @@ import typer
 
 from swarmsched.cli import app
 from swarmsched.errors import InputError
-
-
-def _write_atomically(path: Path, write) -> None:
-    """Write through ``write(tmp_path)`` into a temp file next to ``path``, then rename."""
-    fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", suffix=".tmp", dir=str(path.parent))
-    os.close(fd)
-    try:
-        write(tmp)
-        umask = os.umask(0)
-        os.umask(umask)
-        os.chmod(tmp, 0o666 & ~umask)     # mkstemp makes 0600; give the usual permissions
-        os.replace(tmp, path)
-    except BaseException:
-        if os.path.exists(tmp):
-            os.unlink(tmp)
-        raise
-
-
-def _check_out_dir(option: str, path: Path) -> None:
-    if not path.parent.resolve().is_dir():
-        raise InputError.one(option, "", str(path), "a file in an existing directory")
+from swarmsched.files import check_output_path, write_atomic
 
 
 def _load_geometry(instance: str):
@@ -130,7 +108,7 @@ def access(
     if csv is not None:
         if csv.suffix.lower() != ".csv":
             raise InputError.one("--csv", "", str(csv), "a file name ending in .csv")
-        _check_out_dir("--csv", csv)
+        check_output_path("--csv", csv)
     _, geo = _load_geometry(instance)
     report = access_report(geo)
     if as_json:
@@ -141,7 +119,7 @@ def access(
 
         frame = pd.DataFrame(report["windows"], columns=["satellite", "station", "aos_utc",
                                                          "los_utc", "duration_s", "max_elevation_deg"])
-        _write_atomically(csv, lambda tmp: frame.to_csv(tmp, index=False))
+        write_atomic(csv, writer=lambda tmp: frame.to_csv(tmp, index=False))
     _print_tables(geo, report)
     if csv is not None:
         print(f"wrote {len(report['windows'])} windows to {csv}", file=sys.stderr)
@@ -160,13 +138,13 @@ def geometry(
     kind = out.suffix.lower()
     if kind not in (".csv", ".parquet"):
         raise InputError.one("--out", "", str(out), "a file name ending in .csv or .parquet")
-    _check_out_dir("--out", out)
+    check_output_path("--out", out)
     from swarmsched.geometry import geometry_frame
 
     _, geo = _load_geometry(instance)
     frame = geometry_frame(geo)
     if kind == ".csv":
-        _write_atomically(out, lambda tmp: frame.to_csv(tmp, index=False))
+        write_atomic(out, writer=lambda tmp: frame.to_csv(tmp, index=False))
     else:
-        _write_atomically(out, lambda tmp: frame.to_parquet(tmp, index=False))
+        write_atomic(out, writer=lambda tmp: frame.to_parquet(tmp, index=False))
     print(f"wrote {len(frame)} rows x {frame.shape[1]} columns to {out}", file=sys.stderr)

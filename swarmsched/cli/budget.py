@@ -10,8 +10,6 @@ import csv
 import io
 import json
 import math
-import os
-import tempfile
 from pathlib import Path
 from typing import List, Optional
 
@@ -19,6 +17,7 @@ import typer
 
 from swarmsched.cli import app
 from swarmsched.errors import InputError
+from swarmsched.files import check_output_path, save_figure, write_atomic
 
 # --------------------------------------------------------------------------- loading
 
@@ -72,25 +71,6 @@ def _pick(crafts: list[_Craft], name: Optional[str]) -> _Craft:
         if c.name == name:
             return c
     raise InputError.one("--spacecraft", "spacecraft", name, "one of " + ", ".join(c.name for c in crafts))
-
-
-def _write_atomic(path: str, text: str) -> None:
-    target = Path(path)
-    fd, tmp = tempfile.mkstemp(dir=target.parent if str(target.parent) else ".", prefix=f".{target.name}.")
-    try:
-        with os.fdopen(fd, "w", newline="") as fh:
-            fh.write(text)
-        os.replace(tmp, target)
-    except BaseException:
-        if os.path.exists(tmp):
-            os.unlink(tmp)
-        raise
-
-
-def _check_out_dir(path: str, option: str) -> None:
-    parent = Path(path).resolve().parent
-    if not parent.is_dir():
-        raise InputError.one(option, "output file", path, f"a path in an existing directory ({parent} does not exist)")
 
 
 # --------------------------------------------------------------------------- modes
@@ -208,7 +188,7 @@ def timelines(
     if markdown and csv_file:
         raise InputError.one("--markdown/--csv", "output", "both", "one of --markdown or --csv")
     if csv_file:
-        _check_out_dir(csv_file, "--csv")
+        check_output_path("--csv", csv_file)
     c = _pick(_load_instance(instance, None, None), spacecraft)
     tls = _timelines_of(c)
     if not tls:
@@ -247,7 +227,7 @@ def timelines(
                     line += [f"{pb['generation_w']:.4f}", pb["power_positive"], f"{pb['min_soc']:.4f}",
                              "" if pb["hours_to_depletion"] is None else f"{pb['hours_to_depletion']:.3f}"]
                 w.writerow(line)
-        _write_atomic(csv_file, buf.getvalue())
+        write_atomic(csv_file, buf.getvalue())
         print(f"wrote {csv_file}: {sum(len(r['tl'].segments) for r in rows)} rows, {len(rows)} timelines")
         return
 
@@ -310,18 +290,7 @@ def _plot(path: str, run, title: str) -> None:
     ax.set_title(title, fontsize=9, pad=16)
     ax.legend(loc="lower left", fontsize=8)
     fig.tight_layout(rect=(0, 0.05, 1, 1))
-    target = Path(path)
-    fd, tmp = tempfile.mkstemp(dir=target.parent, prefix=f".{target.name}.", suffix=target.suffix or ".png")
-    os.close(fd)
-    try:
-        fig.savefig(tmp)
-        os.replace(tmp, target)
-    except BaseException:
-        if os.path.exists(tmp):
-            os.unlink(tmp)
-        raise
-    finally:
-        plt.close(fig)
+    save_figure(fig, path)
 
 
 @app.command()
@@ -358,7 +327,7 @@ def budget(
 ) -> None:
     """SoC power budget over a sequence of orbital timelines (seed 000 Sec. VII, Fig. 18)."""
     if plot:
-        _check_out_dir(plot, "--plot")
+        check_output_path("--plot", plot)
     c = _pick(_load_instance(instance, None, None), spacecraft)
     s = _settings(c, beta, eol, year, contingency, capacity_wh, battery_degradation, initial_soc,
                   cell_temperature_c, cell_peak_power_w, cell_efficiency, solar_degradation, wing_panels,

@@ -4,8 +4,6 @@ from __future__ import annotations
 
 import json
 import math
-import os
-import tempfile
 from pathlib import Path
 from typing import Any, List, Optional
 
@@ -14,6 +12,7 @@ import typer
 
 from swarmsched.cli import app
 from swarmsched.errors import InputError
+from swarmsched.files import check_output_path, save_figure
 
 #: Step of the beta survey [s] (beta moves < 0.05 deg in 10 min).
 BETA_STEP_S = 600.0
@@ -57,25 +56,10 @@ def _orbit_a_i(entry: Any) -> tuple[float, float]:
     return float(sat.a * sat.radiusearthkm), math.degrees(sat.inclo)
 
 
-def _write_atomic(path: str, write) -> None:
-    target = Path(path)
-    fd, tmp = tempfile.mkstemp(dir=str(target.parent or Path(".")), prefix="." + target.name, suffix=target.suffix)
-    os.close(fd)
-    try:
-        write(tmp)
-        os.replace(tmp, target)
-    except BaseException:
-        if os.path.exists(tmp):
-            os.unlink(tmp)
-        raise
-
-
 def _check_plot_path(plot: Optional[str]) -> None:
     if plot is None:
         return
-    parent = Path(plot).parent
-    if str(parent) and not parent.exists():
-        raise InputError.one("--plot", "directory", str(parent), "an existing directory")
+    check_output_path("--plot", plot)
     if Path(plot).suffix.lower() not in (".png", ".pdf", ".svg", ".jpg", ".jpeg"):
         raise InputError.one("--plot", "suffix", Path(plot).suffix, ".png, .pdf, .svg or .jpg")
 
@@ -176,8 +160,7 @@ def _plot_power(path: str, orbit, curves: dict, title: str) -> None:
     ax.set_ylim(bottom=0)
     ax.legend(fontsize=7, loc="upper center", ncol=2, framealpha=0.9)
     fig.tight_layout()
-    _write_atomic(path, lambda tmp: fig.savefig(tmp, format=Path(path).suffix.lstrip(".").replace("jpg", "jpeg")))
-    plt.close(fig)
+    save_figure(fig, path)
 
 
 def beta_history(scenario, days: float, step_s: float = BETA_STEP_S):
@@ -248,8 +231,7 @@ def beta(
         ax.axhline(0, color="0.6", lw=0.8)
         ax.legend(fontsize=8)
         fig.tight_layout()
-        _write_atomic(plot, lambda tmp: fig.savefig(tmp, format=Path(plot).suffix.lstrip(".").replace("jpg", "jpeg")))
-        plt.close(fig)
+        save_figure(fig, plot)
     if as_json:
         print(json.dumps(out))
         return

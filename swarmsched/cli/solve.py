@@ -125,8 +125,8 @@ def _print_summary(summ: dict, schedule, trace, built, out_dir=None) -> None:
 
 
 def _write_outputs(out: Path, built, schedule, trace, summ, plot: bool) -> None:
-    from swarmsched.report.tables import (dumps, pass_rows, rows_to_csv, schedule_rows, timeline_rows,
-                                          write_atomic)
+    from swarmsched.files import write_atomic
+    from swarmsched.report.tables import dumps, pass_rows, rows_to_csv, schedule_rows, timeline_rows
     out.mkdir(parents=True, exist_ok=True)
     full = dict(summ)
     full.update({"reason": schedule.reason, "f_dr": built.f_dr, "notes": built.notes,

@@ -13,7 +13,7 @@ from pathlib import Path
 
 import numpy as np
 
-from swarmsched.report.tables import write_atomic
+from swarmsched.files import save_figure
 
 __all__ = ["write_figures"]
 
@@ -37,8 +37,7 @@ def write_figures(out_dir: str | Path, built, schedule, trace) -> list[str]:
 
     def save(fig, name):
         path = out / name
-        write_atomic(path, writer=lambda tmp: fig.savefig(tmp, format="png", dpi=110))
-        plt.close(fig)
+        save_figure(fig, path, dpi=110)
         paths.append(str(path))
 
     fig, ax = plt.subplots(figsize=(9, 4))

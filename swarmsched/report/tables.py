@@ -9,16 +9,13 @@ from __future__ import annotations
 import csv
 import io
 import json
-import os
-import tempfile
-from pathlib import Path
 
 import numpy as np
 
 from swarmsched.constants import J_PER_WH
 
 __all__ = ["summary", "schedule_rows", "pass_rows", "timeline_rows", "ascending_node_orbits",
-           "rows_to_csv", "write_atomic", "SUMMARY_KEYS"]
+           "rows_to_csv", "SUMMARY_KEYS"]
 
 #: Keys of ``--json`` (issue 5), in order.
 SUMMARY_KEYS = ("instance", "method", "fidelity", "status", "downlinked_bits", "bound_bits", "mip_gap",
@@ -80,7 +77,7 @@ def schedule_rows(built, schedule, trace) -> list[dict]:
     ``energy_j``, ``soc``, ``raw_bits`` and ``downlink_buffer_bits`` are at the end of the step.
     """
     p = _seen(built, schedule)
-    S, T = p.n_sat, p.n_steps
+    T = p.n_steps
     times = [_iso(t) for t in built.times_utc]
     per_station = trace.bits.sum(axis=3)                   # (S, T, G)
     solar = (schedule.duty * p.solar_w).sum(axis=2)
@@ -185,31 +182,6 @@ def rows_to_csv(rows: list[dict]) -> str:
     w.writeheader()
     w.writerows(rows)
     return buf.getvalue()
-
-
-def write_atomic(path: str | Path, data: str | bytes | None = None, writer=None) -> None:
-    """Write ``data`` (or call ``writer(tmp_path)``) to a temporary file beside ``path``, then rename."""
-    path = Path(path)
-    path.parent.mkdir(parents=True, exist_ok=True)
-    fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", suffix=".tmp", dir=str(path.parent))
-    try:
-        if writer is not None:
-            os.close(fd)
-            writer(tmp)
-        else:
-            mode = "wb" if isinstance(data, bytes) else "w"
-            with os.fdopen(fd, mode) as fh:
-                fh.write(data)
-        umask = os.umask(0)
-        os.umask(umask)
-        os.chmod(tmp, 0o666 & ~umask)   # mkstemp makes 0600; give the file the usual mode
-        os.replace(tmp, path)
-    except BaseException:
-        try:
-            os.unlink(tmp)
-        except OSError:
-            pass
-        raise
 
 
 def dumps(obj) -> str:

@@ -14,15 +14,32 @@ spacecraft:
     orbit:
       elements:
         # assumption: a representative RAX orbit.  seed 002 gives none (its simulation predates the
-        # 2010 launch); RAX-1 flew a ~72 deg,
-        # ~650 x 700 km orbit.  a = 6378.135 + (650 + 700)/2 km, e = 25 / 7053.135.
+        # 2010 launch); RAX-1 flew a ~72 deg, ~650 x 700 km orbit.
+        # a = 6378.135 + (650 + 700)/2 km, e = 25 / 7053.135.
+        # Plane (RAAN) and phase (mean anomaly) are chosen, not known, from seed 002's own numbers:
+        # * RAAN: the paper's Eq. 16 figures (303 / 670 Mbit/day with Table 1, Sec. V-A) imply a
+        #   day-mean array power eta_sol P_sol = 3.47 W + 303e6 (K_pr + P_dl / 9600) / 86400 s
+        #   = 5.43 W.  With the tumble attitude (6.98 W in sunlight: four 212.8 cm^2 faces, mean
+        #   projected area = one face) that needs 78 % of the day in sunlight, |beta| ~ 55 deg on
+        #   2009-05-28.  RAAN 121 deg gives 5.48 W (78.9 % sunlit) - within 1 % of 5.43 W - where
+        #   the earlier arbitrary RAAN 100 deg gave 4.71 W (67.8 %).  (RAAN ~193 deg also gives
+        #   5.4 W but only two S-band passes after the first zone crossing.)
+        # * mean anomaly 180 deg: of the 12 phases tried (0, 30, ..., 330 deg) at RAAN 121 deg, the
+        #   one whose day matches Sec. V-A's "four downlinks on the S-band antenna and two on the
+        #   UHF antenna": SRI passes at 00:55, 09:33, 11:12, 23:51 UTC; two full Ann Arbor passes
+        #   (07:54, 83 deg and 22:14, 77 deg max elevation) plus four grazing ones (< 12 deg,
+        #   32-220 s); six crossings of the Poker Flat zone from 02:43 to 11:11 ("several times a
+        #   day", Sec. IV-C).  The 00:55 SRI pass comes before the first zone crossing and carries
+        #   nothing (seed 002 Sec. III: D_0 = 0), so three S-band passes carry data.
+        # The phase was not chosen for the downlinked total: every phase gives 120-183 Mbit of
+        # link capacity after the first crossing at f_dr = 1, below the paper's ~300 Mbit.
         epoch_utc: "2009-05-28T00:00:00Z"
         semi_major_axis_km: 7053.135
         eccentricity: 0.003545
         inclination_deg: 72.0
-        raan_deg: 100.0             # assumption: arbitrary plane
+        raan_deg: 121.0             # assumption: see above (Eq. 16's 5.43 W day-mean power)
         arg_perigee_deg: 0.0        # assumption
-        mean_anomaly_deg: 0.0       # assumption
+        mean_anomaly_deg: 180.0     # assumption: see above (the paper's pass count)
         bstar: 0.0                  # assumption: no drag over one day
 ground_stations:
   - name: ann-arbor

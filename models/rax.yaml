@@ -15,6 +15,9 @@ components:
 # axis with the geomagnetic field; hysteresis rods damp it), so it does not point its
 # faces at the Sun.  assumption: "tumble" (orbit-average over random attitude) is the
 # closest of our profiles; seed 002 Eq. 5 sums cos(kappa) over faces without an attitude law.
+# Tumbling, the four 212.8 cm^2 faces give 6.98 W in sunlight (mean projected area of the cells
+# = one face).  The day-mean power Eq. 16 needs (5.43 W, implied by Sec. V-A's 303 Mbit/day) is
+# met by the orbit plane of instances/rax-1day.yaml (78.9 % sunlit), not by a brighter attitude.
 modes:
   - {name: nominal,        components: [Bus],            attitude: tumble, source: "seed 002 Sec. III: P_op always on"}
   - {name: collect,        components: [Bus],            attitude: tumble, collects: true,
@@ -51,7 +54,7 @@ battery:
   # car battery, and the text (Sec. IV-C) gives the floor as 94 kJ, 80 % of 117.22 kJ.
   capacity_wh: 32.561           # 117.22 kJ / 3600 J/Wh (seed 002 Table 1, E_bat, read as kJ)
   min_soc: 0.80191              # 94 kJ / 117.22 kJ (seed 002 Sec. IV-C: minimum allowable battery value 94 kJ)
-  initial_soc: 1.0              # assumption: E_0 = E_bat (full at t_o, as Fig. 3a starts)
+  initial_soc: 1.0              # seed 002 Sec. III: "E_0 = E_bat" (full at t_o; D_0 = 0 is the builder's empty buffers)
   charge_efficiency: 0.8        # seed 002 Table 1: eta_s, energy storage efficiency
   discharge_efficiency: 0.8     # seed 002 Table 1: eta_x, energy extraction efficiency
   degradation_per_year: 0.0     # seed 002 has no fade (one-day study)

@@ -94,8 +94,9 @@ def test_solve_json_and_files_agree_with_the_replay(capsys, tmp_path):
 
 
 def test_solve_perpetual_infeasible_is_a_result(capsys):
-    # rax-1day starts full and ends in eclipse: no plan can end with its starting energy
-    code, out, err = _run(capsys, "solve", RAX, "--method", "lp", "--json")
+    # rax-1day starts full; a 23 h horizon ends inside the 22:49-23:11 UTC eclipse, so no
+    # plan can end with its starting energy (seed 002 Eq. 12)
+    code, out, err = _run(capsys, "solve", RAX, "--method", "lp", "--horizon", "23h", "--json")
     assert code == 0
     summ = json.loads(out)
     assert summ["status"] == "infeasible" and summ["downlinked_bits"] == 0.0

@@ -72,7 +72,7 @@ def infeasibility_reason(problem: ScheduleProblem, end_energy_j=None, tol_j: flo
         if (low < -tol[s]).any():
             t = int(np.argmin(low))
             reasons.append(
-                f"battery floor impossible for {name}: even the lowest-load mode at every step leaves the battery "
+                f"battery floor impossible for {name}: even the mode with the most net power at every step leaves the battery "
                 f"{-low[t] / J_PER_WH:.1f} Wh below its floor of {p.battery_min_j[s] / J_PER_WH:.1f} Wh "
                 f"at step {t + 1} ({(t + 1) * p.step_s:.0f} s)")
     if end_energy_j is not None and not reasons:
@@ -84,10 +84,10 @@ def infeasibility_reason(problem: ScheduleProblem, end_energy_j=None, tol_j: flo
                 what = "perpetuity impossible" if perpetual else "required end energy impossible"
                 loses = p.battery_initial_j[s] - E[s, -1]
                 if perpetual:
-                    reasons.append(f"{what} for {name}: even the lowest-load mode loses {loses / J_PER_WH:.1f} Wh "
+                    reasons.append(f"{what} for {name}: even the mode with the most net power at every step loses {loses / J_PER_WH:.1f} Wh "
                                    f"over the horizon")
                 else:
-                    reasons.append(f"{what} for {name}: even the lowest-load mode ends with "
+                    reasons.append(f"{what} for {name}: even the mode with the most net power at every step ends with "
                                    f"{E[s, -1] / J_PER_WH:.1f} Wh, {short / J_PER_WH:.1f} Wh short of "
                                    f"{need[s] / J_PER_WH:.1f} Wh")
     return "; ".join(reasons) if reasons else None

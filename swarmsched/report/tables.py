@@ -57,7 +57,8 @@ def summary(instance: str, built, schedule, trace) -> dict:
         "instance": instance,
         "method": schedule.method,
         "fidelity": schedule.fidelity,
-        "status": schedule.status,
+        # a heuristic plan has no optimality claim: its status says what it is
+        "status": "heuristic" if schedule.info.get("heuristic") else schedule.status,
         "downlinked_bits": float(trace.downlinked_bits),
         "bound_bits": _num(schedule.bound_bits),
         "mip_gap": _num(schedule.mip_gap),

@@ -52,9 +52,24 @@ def sweep(
     evaluator: Optional[str] = typer.Option(None, "--evaluator", help="MODULE:FUNCTION(scenario_path) -> dict instead of the scheduler"),
     retry_errors: bool = typer.Option(False, "--retry-errors", help="evaluate again the cases whose earlier row is an error"),
     progress: bool = typer.Option(True, "--progress/--no-progress", help="progress bar on stderr"),
+    end_energy: str = typer.Option("perpetual", "--end-energy", help="optimisers: perpetual (end >= start) | greedy (end >= greedy's end, as compare) | free"),
+    fidelity: str = typer.Option("topological", "--fidelity", help="maximum | topological | actualized"),
 ) -> None:
-    """Sweep scenario/model parameters over a grid; one row per case (Dask or serial)."""
-    from swarmsched.uncertainty.sweep import STATUS, evaluate_case, parse_param, plot_sweep, run_sweep
+    """Sweep scenario/model parameters over a grid; one row per case (Dask or serial).
+
+    ``spacecraft.NAME.f_dr`` (or ``f_dr``) sets the data-rate factor of every radio of the
+    spacecraft (seed 002 Fig. 5).  With ``--plot`` (and the scheduler as evaluator) each row
+    also carries its energy / data series (``trace`` column) and the plot is the Fig. 5-style
+    energy and data over the horizon, one curve per case.
+    """
+    from swarmsched.plan import FIDELITIES
+    from swarmsched.uncertainty.sweep import (END_ENERGY, STATUS, evaluate_case, parse_param, plot_sweep,
+                                              run_sweep)
+
+    if end_energy not in END_ENERGY:
+        raise InputError.one("--end-energy", "", end_energy, "one of " + ", ".join(END_ENERGY))
+    if fidelity not in FIDELITIES:
+        raise InputError.one("--fidelity", "", fidelity, "one of " + ", ".join(FIDELITIES))
 
     params: dict[str, list] = {}
     for text in param:
@@ -71,20 +86,46 @@ def sweep(
     if evaluator is not None:
         evaluate, fixed = _evaluator(evaluator), {"evaluator": evaluator}
     else:
-        evaluate, fixed = partial(evaluate_case, method=method.value), {"method": method.value}
+        evaluate = partial(evaluate_case, method=method.value, fidelity=fidelity, end_energy=end_energy,
+                           traces=plot is not None)
+        fixed = {"method": method.value}
+        if method.value != "greedy" and end_energy != "perpetual":
+            fixed["end_energy"] = end_energy
+        if fidelity != "topological":
+            fixed["fidelity"] = fidelity
     out_path = Path(out) if out is not None else Path(f"{Path(instance).stem}-sweep.csv")
     frame = run_sweep(instance, params, evaluate, scheduler_address=scheduler, workers=workers,
                       out_path=out_path, progress=progress, fixed=fixed, retry_errors=retry_errors)
     ok = int((frame[STATUS] == "ok").sum())
     print(f"{len(frame)} cases: {ok} ok, {len(frame) - ok} error; table: {out_path}")
+    shown = frame.drop(columns=[c for c in ("trace",) if c in frame.columns])
     if len(frame) <= 40:
-        print(frame.to_string(index=False))
+        print(shown.to_string(index=False))
     if plot is not None and ok:
-        column = plot_sweep(frame, list(params), plot)
-        print(f"plot of {column}: {plot}")
+        if "trace" in frame.columns and frame["trace"].notna().any():
+            _plot_sweep_traces(frame, list(params), plot, instance, method.value)
+            print(f"plot of energy and data over the horizon per case: {plot}")
+        else:
+            column = plot_sweep(frame, list(params), plot)
+            print(f"plot of {column}: {plot}")
     if ok == 0:
         first = frame["error"].iloc[0] if len(frame) else ""
         raise _error(f"every case failed; first: {first}")
+
+
+def _plot_sweep_traces(frame, params, out, instance, method) -> None:
+    """Fig. 5-style figure of a sweep whose rows carry their series."""
+    from swarmsched.uncertainty.figures import series_from_json, trace_figure
+
+    cases = []
+    for _, row in frame.iterrows():
+        series = series_from_json(row.get("trace"))
+        if series is None or row.get("status") != "ok":
+            continue
+        label = ", ".join(f"{row[p]:g}" if isinstance(row[p], float) else str(row[p]) for p in params)
+        cases.append((f"{label}: {row['downlinked_bits'] / 1e6:.0f} Mbit, end {100 * row['final_soc']:.0f} %", series))
+    trace_figure({method: cases}, out, title=f"{Path(instance).stem}: sweep of {', '.join(params)}",
+                 legend_title=", ".join(p.split(".")[-1] for p in params))
 
 
 # --------------------------------------------------------------------------- montecarlo
@@ -95,11 +136,19 @@ def _floats(option: str, text: str) -> list[float]:
         raise InputError.one(option, "", text, "comma-separated numbers") from None
 
 
-def _replay_metrics(simulate):
-    """``replay(problem, schedule)`` from the scheduler's ``simulate``."""
+def _replay_metrics(simulate, traces: bool = False):
+    """``replay(problem, schedule)`` from the scheduler's ``simulate`` (with the series for figures)."""
     from swarmsched.uncertainty.montecarlo import trace_metrics
 
-    return lambda problem, schedule: trace_metrics(simulate(problem, schedule), schedule)
+    def replay(problem, schedule):
+        trace = simulate(problem, schedule)
+        out = trace_metrics(trace, schedule)
+        if traces:
+            from swarmsched.uncertainty.figures import trace_series
+            out["_trace"] = trace_series(trace, problem.step_s, floor_j=problem.battery_min_j)
+        return out
+
+    return replay
 
 
 def _plot_montecarlo(result, out: str) -> None:
@@ -111,17 +160,22 @@ def _plot_montecarlo(result, out: str) -> None:
     import matplotlib.pyplot as plt
     import numpy as np
 
-    bits = result.runs["downlinked_bits"].to_numpy(dtype=float) / 1e6
+    results = result if isinstance(result, (list, tuple)) else [result]
     fig, (a, b) = plt.subplots(1, 2, figsize=(10, 4))
-    a.hist(bits, bins=min(30, max(5, len(bits) // 5)))
+    for r in results:
+        bits = r.runs["downlinked_bits"].to_numpy(dtype=float) / 1e6
+        label = f"mean {r.summary['mean_efficiency']:g}" if "mean_efficiency" in r.summary else None
+        a.hist(bits, bins=min(30, max(5, len(bits) // 5)), alpha=0.6 if len(results) > 1 else 1.0, label=label)
+        s = np.sort(bits)
+        b.plot(s, np.arange(1, s.size + 1) / s.size, drawstyle="steps-post", label=label)
     a.set_xlabel("downlinked data [Mbit]")
     a.set_ylabel("runs")
-    s = np.sort(bits)
-    b.plot(s, np.arange(1, s.size + 1) / s.size, drawstyle="steps-post")
     b.set_xlabel("downlinked data [Mbit]")
     b.set_ylabel("fraction of runs at or below")
-    fig.suptitle(f"{result.summary['runs']} runs, seed {result.summary['seed']}"
-                 + (", replanned" if result.summary["replan"] else ", fixed plan"))
+    if len(results) > 1:
+        b.legend(fontsize=8)
+    first = results[0].summary
+    fig.suptitle(f"{first['runs']} runs, seed {first['seed']}" + (", replanned" if first["replan"] else ", fixed plan"))
     fig.tight_layout()
     path = Path(out)
     fd, tmp = tempfile.mkstemp(prefix=path.name + ".", suffix=path.suffix, dir=path.parent)
@@ -135,18 +189,26 @@ def _plot_montecarlo(result, out: str) -> None:
             os.unlink(tmp)
 
 
+def _hist_path(plot: str) -> Path:
+    p = Path(plot)
+    return p.with_name(p.stem + "-hist" + p.suffix)
+
+
 @app.command()
 def montecarlo(
     instance: str = typer.Argument(..., help="scenario YAML file"),
     runs: int = typer.Option(100, "--runs", help="number of sampled efficiency histories"),
     seed: int = typer.Option(0, "--seed", help="seed of SeedSequence(seed).spawn(runs)"),
     method: _Method = typer.Option(_Method.greedy, "--method", help="scheduler of the fixed plan (and of --replan)"),
-    replan: bool = typer.Option(False, "--replan", help="re-optimise on each sample instead of replaying one plan"),
-    mean_efficiency: float = typer.Option(0.7, "--mean-efficiency", help="mean link efficiency (seed 002 Eq. 18)"),
+    replan: bool = typer.Option(False, "--replan", help="re-plan on each sample instead of replaying one plan (greedy: the closed-loop simulation of seed 002 Fig. 8; optimisers: knowing the link in advance)"),
+    mean_efficiency: str = typer.Option("0.7", "--mean-efficiency", help="mean link efficiency (seed 002 Eq. 18); a comma list runs one Monte Carlo per mean (Fig. 8: 0.1,0.5,0.7,0.9)"),
     levels: str = typer.Option("0,1", "--levels", help="known efficiency levels"),
     probabilities: str = typer.Option("0.05,0.05", "--probabilities", help="their probabilities; the last level is solved from Eqs. 17-18"),
-    as_json: bool = typer.Option(False, "--json", help="print the summary as JSON"),
-    plot: Optional[str] = typer.Option(None, "--plot", help="histogram and CDF of downlinked data (.png, .pdf, .svg)"),
+    intervals: Optional[int] = typer.Option(None, "--intervals", help="draw one efficiency per equal time interval (seed 002: 39 a day) instead of one per pass"),
+    base_efficiency: str = typer.Option("elevation", "--base-efficiency", help="elevation: the sample multiplies the actualized pass efficiency (0.80-0.97 by elevation); one: the sample alone (seed 002 Fig. 8)"),
+    as_json: bool = typer.Option(False, "--json", help="print the summary as JSON ({\"cases\": [...]} for several means)"),
+    out: Optional[str] = typer.Option(None, "--out", help="CSV table, one row per mean efficiency"),
+    plot: Optional[str] = typer.Option(None, "--plot", help="Fig. 8-style energy and data over the horizon per mean (mean over runs, P5-P95 band) in FILE; histogram and CDF in FILE-hist"),
 ) -> None:
     """Replay a plan under random link efficiency; distribution of data, min SoC, perpetuity."""
     from swarmsched.scenario import load_scenario
@@ -157,31 +219,90 @@ def montecarlo(
     run_generators(seed, runs)  # checks --runs / --seed before any work
     if plot is not None and Path(plot).suffix.lower() not in (".png", ".pdf", ".svg"):
         raise InputError.one("--plot", "", plot, "a .png, .pdf or .svg file name")
-    distribution = solve_unknown_level(_floats("--levels", levels), _floats("--probabilities", probabilities),
-                                       mean_efficiency)
+    if out is not None and Path(out).suffix.lower() != ".csv":
+        raise InputError.one("--out", "", out, "a .csv file name")
+    if base_efficiency not in ("elevation", "one"):
+        raise InputError.one("--base-efficiency", "", base_efficiency, "elevation or one")
+    means = _floats("--mean-efficiency", mean_efficiency)
+    if not means:
+        raise InputError.one("--mean-efficiency", "", mean_efficiency, "one or more mean efficiencies")
+    known_levels, known_probs = _floats("--levels", levels), _floats("--probabilities", probabilities)
+    distributions = [solve_unknown_level(known_levels, known_probs, m) for m in means]
     scenario = load_scenario(instance)
     try:
         build, solve, simulate = scheduler_api()
     except RuntimeError as error:
         raise _error(str(error)) from None
     nominal = build(scenario)
-    # The fixed plan is made for the link as built (efficiency 1: full rate whenever in view);
-    # replayed at the actualized fidelity, a sampled efficiency cuts the data it delivers, not
-    # the energy it spends (seed 002 Sec. V-B-4).  --replan re-solves knowing the sample.
-    plan = solve(nominal, method.value, fidelity="actualized")
-    result = run_montecarlo(pass_efficiency_builder(nominal, distribution), plan, _replay_metrics(simulate),
-                            runs=runs, seed=seed, replan=replan,
-                            solve=lambda p: solve(p, method.value, fidelity="actualized"))
-    result.summary["method"] = method.value
-    result.summary["efficiency"] = {"levels": list(distribution.levels),
-                                    "probabilities": list(distribution.probabilities)}
+    if intervals is not None and not 0 < intervals <= nominal.n_steps:
+        raise InputError.one("--intervals", "", intervals, f"a number of intervals in [1, {nominal.n_steps}] (steps)")
+    base = None if base_efficiency == "elevation" else 1.0
+    planned = nominal if base is None else nominal.copy(eta=None)
+    # The fixed plan is made for the link as built (at the actualized fidelity: the base
+    # efficiency, no sampled failures); replayed, a sampled efficiency cuts the data it
+    # delivers, not the energy it spends (seed 002 Sec. V-B-4).  --replan re-plans knowing the sample.
+    plan = None if replan else solve(planned, method.value, fidelity="actualized")
+    results = []
+    for mean, distribution in zip(means, distributions):
+        result = run_montecarlo(pass_efficiency_builder(nominal, distribution, base_eta=base, intervals=intervals),
+                                plan, _replay_metrics(simulate, traces=plot is not None),
+                                runs=runs, seed=seed, replan=replan,
+                                solve=lambda p: solve(p, method.value, fidelity="actualized"))
+        result.summary["method"] = method.value
+        result.summary["mean_efficiency"] = mean
+        result.summary["efficiency"] = {"levels": list(distribution.levels),
+                                        "probabilities": list(distribution.probabilities)}
+        result.summary["intervals"] = intervals if intervals is not None else "pass"
+        result.summary["base_efficiency"] = base_efficiency
+        results.append(result)
+    first_mean = results[0].summary["downlinked_bits"]["mean"]
+    rows = []
+    for r in results:
+        d = r.summary["downlinked_bits"]
+        rows.append({"mean_efficiency": r.summary["mean_efficiency"],
+                     "levels": " ".join(f"{x:.4g}" for x in r.summary["efficiency"]["levels"]),
+                     "probabilities": " ".join(f"{x:.4g}" for x in r.summary["efficiency"]["probabilities"]),
+                     "method": r.summary["method"], "replan": r.summary["replan"], "runs": r.summary["runs"],
+                     "seed": r.summary["seed"], "downlinked_mbit_mean": d["mean"] / 1e6,
+                     "downlinked_mbit_p5": d["p5"] / 1e6, "downlinked_mbit_p50": d["p50"] / 1e6,
+                     "downlinked_mbit_p95": d["p95"] / 1e6,
+                     "ratio_to_first": d["mean"] / first_mean if first_mean > 0 else float("nan"),
+                     "min_soc_mean": r.summary["min_soc"]["mean"], "final_soc_mean": r.summary["final_soc"]["mean"],
+                     "fraction_perpetual": r.summary["fraction_perpetual"]})
+    if out is not None:
+        _write_csv(rows, out)
     if as_json:
-        print(result.to_json())
-    else:
-        for key, value in result.summary.items():
+        import json
+        print(results[0].to_json() if len(results) == 1
+              else json.dumps({"cases": [r.summary for r in results]}, indent=2, sort_keys=True))
+    elif len(results) == 1:
+        for key, value in results[0].summary.items():
             if isinstance(value, dict) and "mean" in value:
                 print(f"{key:>20}: mean {value['mean']:.6g}  P5 {value['p5']:.6g}  "
                       f"P50 {value['p50']:.6g}  P95 {value['p95']:.6g}")
-        print(f"{'fraction_perpetual':>20}: {result.summary['fraction_perpetual']:.3f}")
+        print(f"{'fraction_perpetual':>20}: {results[0].summary['fraction_perpetual']:.3f}")
+    else:
+        import pandas as pd
+        print(pd.DataFrame(rows).to_string(index=False, float_format=lambda x: f"{x:.4g}"))
     if plot is not None:
-        _plot_montecarlo(result, plot)
+        from swarmsched.uncertainty.figures import mean_series, trace_figure
+        label = f"{method.value}{' re-planned per sample' if replan else ' fixed plan'}"
+        cases = [(f"{r.summary['mean_efficiency']:g}: {r.summary['downlinked_bits']['mean'] / 1e6:.0f} Mbit",
+                  mean_series(r.traces)) for r in results]
+        trace_figure({label: cases}, plot, legend_title="mean efficiency",
+                     title=f"{Path(instance).stem}: stochastic link efficiency\n{runs} runs per mean, seed {seed}")
+        _plot_montecarlo(results[0] if len(results) == 1 else results, str(_hist_path(plot)))
+
+
+def _write_csv(rows, out) -> None:
+    import csv
+    import os
+    import tempfile
+
+    path = Path(out)
+    fd, tmp = tempfile.mkstemp(prefix=path.name + ".", suffix=".tmp", dir=path.parent if str(path.parent) else ".")
+    with os.fdopen(fd, "w", newline="", encoding="utf-8") as f:
+        writer = csv.DictWriter(f, fieldnames=list(rows[0]))
+        writer.writeheader()
+        writer.writerows(rows)
+    os.replace(tmp, path)

@@ -60,6 +60,9 @@ class MonteCarloResult:
     ----------
     runs : pandas.DataFrame
         One row per run: ``run`` and every scalar metric of the replay.
+    traces : list
+        Per run, the ``"_trace"`` mapping the replay returned (time series for
+        figures), if any; empty otherwise.
     summary : dict
         ``{metric: {mean, p5, p50, p95}}`` for each numeric metric, plus
         ``fraction_perpetual``, ``runs``, ``seed``, ``replan``.
@@ -67,6 +70,7 @@ class MonteCarloResult:
 
     runs: pd.DataFrame
     summary: dict = field(default_factory=dict)
+    traces: list = field(default_factory=list)
 
     def to_json(self) -> str:
         return json.dumps(self.summary, indent=2, sort_keys=True)
@@ -78,6 +82,8 @@ def _metrics(result: Mapping[str, Any], run: int) -> dict:
         raise ValueError(f"replay of run {run} returned no {', '.join(missing)} (needs {', '.join(REQUIRED_METRICS)})")
     out = {}
     for key, value in result.items():
+        if key.startswith("_"):
+            continue
         if isinstance(value, np.generic):
             value = value.item()
         if isinstance(value, (bool, int, float, str)):
@@ -113,11 +119,14 @@ def run_montecarlo(build_problem: Callable[[np.random.Generator], Any], plan: An
     """
     if replan and solve is None:
         raise ValueError("replan=True needs solve(problem) -> schedule")
-    rows = []
+    rows, traces = [], []
     for run, rng in enumerate(run_generators(seed, runs)):
         problem = build_problem(rng)
         schedule = solve(problem) if replan else plan
-        rows.append({"run": run, **_metrics(replay(problem, schedule), run)})
+        result = replay(problem, schedule)
+        if "_trace" in result:
+            traces.append(result["_trace"])
+        rows.append({"run": run, **_metrics(result, run)})
     frame = pd.DataFrame(rows)
     summary: dict[str, Any] = {}
     for column in frame.columns:
@@ -127,7 +136,7 @@ def run_montecarlo(build_problem: Callable[[np.random.Generator], Any], plan: An
             summary[column] = distribution_summary(frame[column])
     summary["fraction_perpetual"] = float(frame["perpetual"].mean())
     summary.update(runs=int(runs), seed=int(seed), replan=bool(replan))
-    return MonteCarloResult(frame, summary)
+    return MonteCarloResult(frame, summary, traces)
 
 
 def trace_metrics(trace: Any, schedule: Any = None) -> dict:
@@ -136,7 +145,8 @@ def trace_metrics(trace: Any, schedule: Any = None) -> dict:
     ``downlinked_bits`` [bit] (all satellites), ``min_soc`` and ``final_soc`` [-]
     (lowest over satellites), ``perpetual`` (every battery ends at or above its
     start, within the simulator's energy tolerance), ``violations`` (count); from the
-    schedule, when given: ``solver_status``, ``objective_bits``, ``bound_bits`` (no
+    schedule, when given: ``solver_status`` ("heuristic" for the greedy plan),
+    ``objective_bits``, ``bound_bits`` (no
     timings: results must not depend on the machine, so serial and Dask sweeps and
     repeated Monte Carlo runs agree exactly).  A trace offering ``summary()`` is taken as is.
     """
@@ -161,30 +171,50 @@ def trace_metrics(trace: Any, schedule: Any = None) -> dict:
             value = getattr(schedule, attr, None)
             if key not in out and isinstance(value, (bool, int, float, str, np.generic)):
                 out[key] = value.item() if isinstance(value, np.generic) else value
+        # the greedy heuristic returns status "optimal" (the status table has no heuristic
+        # entry) and marks itself in info: the tables say what it is
+        if (getattr(schedule, "info", None) or {}).get("heuristic") and out.get("solver_status") == "optimal":
+            out["solver_status"] = "heuristic"
     return out
 
 
-def pass_efficiency_builder(problem, distribution: EfficiencyDistribution) -> Callable[[np.random.Generator], Any]:
-    """``build_problem(rng)`` for a ScheduleProblem: one sampled efficiency per pass.
+def pass_efficiency_builder(problem, distribution: EfficiencyDistribution, *, base_eta=None,
+                            intervals: int | None = None) -> Callable[[np.random.Generator], Any]:
+    """``build_problem(rng)`` for a ScheduleProblem: one sampled efficiency per interval.
 
-    Each maximal run of in-view steps of a (satellite, station) pair is one
-    interval of seed 002 Sec. V-B-4 (the paper draws 39 per day for RAX); its
-    efficiency multiplies the link rate over the whole pass (``problem.eta``, times the
-    efficiency the problem was built with).
+    By default each maximal run of in-view steps of a (satellite, station) pair is one
+    interval of seed 002 Sec. V-B-4; with ``intervals = N`` the horizon is cut into N
+    equal time intervals instead (the paper draws 39 per day for RAX, Fig. 6), each with
+    one efficiency for every link.  The efficiency multiplies the link rate
+    (``problem.eta``), times ``base_eta``: the efficiency the problem was built with
+    (default; the actualized model's elevation-based pass efficiency) or a given array
+    or scalar (``1.0``: the sampled efficiency alone, as in seed 002 Fig. 8).
     Passes are numbered satellite, station, time, so the draw order is fixed.
     """
     from swarmsched.plan.problem import find_passes
 
-    passes = find_passes(problem.visible)
-    index = passes.index
+    base = np.broadcast_to(np.asarray(problem.eta if base_eta is None else base_eta, dtype=float),
+                           problem.eta.shape).copy()
+    T = problem.n_steps
+    if intervals is not None:
+        if not isinstance(intervals, (int, np.integer)) or isinstance(intervals, bool) or not 0 < intervals <= T:
+            raise InputError.one("--intervals", "", intervals, f"a number of intervals in [1, {T}] (steps)")
+        of_step = np.minimum((np.arange(T) * int(intervals)) // T, int(intervals) - 1)   # (T,)
+        n = int(intervals)
 
-    base_eta = np.asarray(problem.eta, dtype=float)
+        def build(rng: np.random.Generator):
+            levels = distribution.sample(n, rng)
+            return problem.copy(eta=base * levels[of_step][None, :, None])
+    else:
+        passes = find_passes(problem.visible)
+        index = passes.index
+        n = len(passes)
 
-    def build(rng: np.random.Generator):
-        levels = distribution.sample(len(passes), rng)
-        factor = np.where(index >= 0, levels[np.maximum(index, 0)] if len(passes) else 1.0, 1.0)
-        # The sample multiplies whatever efficiency the problem was built with.
-        return problem.copy(eta=base_eta * factor)
+        def build(rng: np.random.Generator):
+            levels = distribution.sample(n, rng)
+            factor = np.where(index >= 0, levels[np.maximum(index, 0)] if n else 1.0, 1.0)
+            # The sample multiplies the base efficiency.
+            return problem.copy(eta=base * factor)
 
-    build.n_intervals = len(passes)  # type: ignore[attr-defined]
+    build.n_intervals = n  # type: ignore[attr-defined]
     return build

@@ -42,7 +42,7 @@ from swarmsched.errors import InputError
 from swarmsched.uncertainty.overrides import (ScenarioDocs, apply_overrides, format_overrides,
                                               load_overridden, parse_value, read_docs, validate_docs)
 
-__all__ = ["SweepCase", "grid", "build_cases", "run_case", "run_sweep", "journal_path",
+__all__ = ["SweepCase", "grid", "build_cases", "expand_aliases", "END_ENERGY", "run_case", "run_sweep", "journal_path",
            "evaluate_case", "evaluate_battery_reserve", "evaluate_access", "parse_param", "plot_sweep", "scheduler_api", "STATUS", "ERROR"]
 
 STATUS = "status"
@@ -104,11 +104,44 @@ def build_cases(instance_path: str | Path, params: Mapping[str, Sequence[Any]],
     cases = []
     for index, values in enumerate(grid(params)):
         overrides = dict(zip(params, values))
-        docs = apply_overrides(base, overrides)
+        docs = apply_overrides(base, expand_aliases(base, overrides))
         validate_docs(docs, format_overrides(overrides))
         row = {**fixed, **overrides}
         cases.append(SweepCase(index, tuple(row.values()), row, overrides, docs))
     return cases
+
+
+# --------------------------------------------------------------------------- aliases
+def expand_aliases(docs: ScenarioDocs, overrides: Mapping[str, Any]) -> dict:
+    """Override paths with the data-rate factor aliases expanded.
+
+    ``spacecraft.NAME.f_dr`` sets ``spacecraft.NAME.radios.R.f_dr`` for every radio R of that
+    spacecraft's model, and ``f_dr`` does so for every spacecraft: seed 002 Sec. V-B-2 scales
+    the data rate of the spacecraft (both RAX radios together, Fig. 5), which one radio path
+    per value cannot express in a grid.  Other paths pass through unchanged.
+    """
+    out: dict = {}
+    entries = docs.scenario.get("spacecraft") or []
+    for path, value in overrides.items():
+        parts = path.split(".")
+        if parts == ["f_dr"]:
+            which = list(range(len(entries)))
+        elif len(parts) == 3 and parts[0] == "spacecraft" and parts[2] == "f_dr":
+            which = [i for i, e in enumerate(entries) if str(e.get("name")) == parts[1]]
+            if not which:
+                out[path] = value   # let apply_overrides name the unknown spacecraft
+                continue
+        else:
+            out[path] = value
+            continue
+        for i in which:
+            radios = [r.get("name") for r in (docs.models[i].get("radios") or []) if isinstance(r, dict)]
+            if not radios:
+                raise InputError.one(docs.source, f"override {path}", entries[i].get("name"),
+                                     "a spacecraft whose model has radios (f_dr scales their rates)")
+            for r in radios:
+                out[f"spacecraft.{entries[i].get('name')}.radios.{r}.f_dr"] = value
+    return out
 
 
 # --------------------------------------------------------------------------- one case
@@ -486,21 +519,44 @@ def scheduler_api():
     return build, solve, simulate
 
 
-def evaluate_case(scenario_path: str, method: str = "greedy", fidelity: str = "topological") -> dict:
+#: ``end_energy`` rules of :func:`evaluate_case` for the optimisers.
+END_ENERGY = ("perpetual", "greedy", "free")
+
+
+def evaluate_case(scenario_path: str, method: str = "greedy", fidelity: str = "topological",
+                  end_energy: str = "perpetual", traces: bool = False) -> dict:
     """The default sweep evaluator: build the schedule problem, solve with ``method``, replay.
 
     Returns :func:`~swarmsched.uncertainty.montecarlo.trace_metrics` of the replay
-    (downlinked bits, min and final SoC, perpetuity, violations, solver status).
+    (downlinked bits, min and final SoC, perpetuity, violations, solver status - "heuristic"
+    for greedy).  ``end_energy`` (optimisers only): ``perpetual`` (end >= start, seed 002
+    Eq. 12), ``greedy`` (end >= the greedy plan's replayed end energy: ``compare``'s rule,
+    under which greedy's plan is feasible and the optimum >= greedy) or ``free``.
+    ``traces`` adds a ``trace`` column: the energy / SoC / cumulative data series as JSON
+    (:func:`swarmsched.uncertainty.figures.trace_series`) for Fig. 5-style plots.
     Imports the scheduler lazily and raises RuntimeError (one line; it becomes the
     case's error row) while no scenario -> problem builder exists.
     """
     from swarmsched.scenario import load_scenario
     from swarmsched.uncertainty.montecarlo import trace_metrics
 
+    if end_energy not in END_ENERGY:
+        raise InputError.one("--end-energy", "", end_energy, "one of " + ", ".join(END_ENERGY))
     build, solve, simulate = scheduler_api()
     problem = build(load_scenario(scenario_path))
-    schedule = solve(problem, method, fidelity=fidelity)
-    return trace_metrics(simulate(problem, schedule), schedule)
+    if method == "greedy" or end_energy == "perpetual":
+        schedule = solve(problem, method, fidelity=fidelity)
+    elif end_energy == "free":
+        schedule = solve(problem, method, fidelity=fidelity, perpetual=False)
+    else:
+        g = simulate(problem, solve(problem, "greedy", fidelity=fidelity))
+        schedule = solve(problem, method, fidelity=fidelity, end_energy_j=g.final_energy_j)
+    trace = simulate(problem, schedule)
+    row = trace_metrics(trace, schedule)
+    if traces:
+        from swarmsched.uncertainty.figures import trace_json, trace_series
+        row["trace"] = trace_json(trace_series(trace, problem.step_s, floor_j=problem.battery_min_j))
+    return row
 
 
 def _default_out(instance_path: str | Path) -> Path:

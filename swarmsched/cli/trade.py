@@ -12,6 +12,7 @@ import typer
 
 from swarmsched.cli import app
 from swarmsched.errors import InputError
+from swarmsched.files import save_figure
 
 
 class _Method(str, Enum):
@@ -152,9 +153,6 @@ def _replay_metrics(simulate, traces: bool = False):
 
 
 def _plot_montecarlo(result, out: str) -> None:
-    import os
-    import tempfile
-
     import matplotlib
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
@@ -177,16 +175,7 @@ def _plot_montecarlo(result, out: str) -> None:
     first = results[0].summary
     fig.suptitle(f"{first['runs']} runs, seed {first['seed']}" + (", replanned" if first["replan"] else ", fixed plan"))
     fig.tight_layout()
-    path = Path(out)
-    fd, tmp = tempfile.mkstemp(prefix=path.name + ".", suffix=path.suffix, dir=path.parent)
-    os.close(fd)
-    try:
-        fig.savefig(tmp)
-        os.replace(tmp, path)
-    finally:
-        plt.close(fig)
-        if os.path.exists(tmp):
-            os.unlink(tmp)
+    save_figure(fig, Path(out))
 
 
 def _hist_path(plot: str) -> Path:
@@ -296,13 +285,12 @@ def montecarlo(
 
 def _write_csv(rows, out) -> None:
     import csv
-    import os
-    import tempfile
+    import io
 
-    path = Path(out)
-    fd, tmp = tempfile.mkstemp(prefix=path.name + ".", suffix=".tmp", dir=path.parent if str(path.parent) else ".")
-    with os.fdopen(fd, "w", newline="", encoding="utf-8") as f:
-        writer = csv.DictWriter(f, fieldnames=list(rows[0]))
-        writer.writeheader()
-        writer.writerows(rows)
-    os.replace(tmp, path)
+    from swarmsched.files import write_atomic
+
+    buf = io.StringIO(newline="")
+    writer = csv.DictWriter(buf, fieldnames=list(rows[0]))
+    writer.writeheader()
+    writer.writerows(rows)
+    write_atomic(Path(out), buf.getvalue())

@@ -11,12 +11,12 @@ and a rename.
 from __future__ import annotations
 
 import json
-import os
-import tempfile
 from pathlib import Path
 from typing import Mapping, Sequence
 
 import numpy as np
+
+from swarmsched.files import save_figure
 
 __all__ = ["trace_series", "trace_json", "series_from_json", "mean_series", "trace_figure",
            "SAMPLE_EVERY_S"]
@@ -116,13 +116,5 @@ def trace_figure(groups: Mapping[str, Sequence[tuple[str, Mapping]]], out: str |
         fig.suptitle(title)
     fig.tight_layout()
     out = Path(out)
-    fd, tmp = tempfile.mkstemp(prefix=out.name + ".", suffix=out.suffix or ".png", dir=out.parent if str(out.parent) else ".")
-    os.close(fd)
-    try:
-        fig.savefig(tmp)
-        os.replace(tmp, out)
-    finally:
-        plt.close(fig)
-        if os.path.exists(tmp):
-            os.unlink(tmp)
+    save_figure(fig, out)
     return out

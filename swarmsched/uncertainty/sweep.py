@@ -39,6 +39,7 @@ import numpy as np
 import pandas as pd
 
 from swarmsched.errors import InputError
+from swarmsched.files import save_figure, write_atomic
 from swarmsched.uncertainty.overrides import (ScenarioDocs, apply_overrides, format_overrides,
                                               load_overridden, parse_value, read_docs, validate_docs)
 
@@ -243,13 +244,11 @@ class _Journal:
         self._rewrite()  # normalise the header order (and drop a torn last line)
 
     def _rewrite(self) -> None:
-        self.path.parent.mkdir(parents=True, exist_ok=True)
-        fd, tmp = tempfile.mkstemp(prefix=self.path.name + ".", suffix=".tmp", dir=self.path.parent)
-        with os.fdopen(fd, "w", newline="", encoding="utf-8") as f:
-            writer = csv.DictWriter(f, fieldnames=self.columns)
-            writer.writeheader()
-            writer.writerows(self.rows)
-        os.replace(tmp, self.path)
+        buf = io.StringIO(newline="")
+        writer = csv.DictWriter(buf, fieldnames=self.columns)
+        writer.writeheader()
+        writer.writerows(self.rows)
+        write_atomic(self.path, buf.getvalue(), make_parents=True)
 
     def add(self, record: dict, persist: bool) -> None:
         new = [c for c in record if c not in self.key_columns and c not in (STATUS, ERROR)
@@ -301,14 +300,7 @@ _ROUND_TRIP = {"float_precision": "round_trip"} if int(pd.__version__.split(".")
 
 
 def _write_parquet(frame: pd.DataFrame, out: Path) -> None:
-    fd, tmp = tempfile.mkstemp(prefix=out.name + ".", suffix=".tmp", dir=out.parent)
-    os.close(fd)
-    try:
-        frame.to_parquet(tmp, index=False)
-        os.replace(tmp, out)
-    finally:
-        if os.path.exists(tmp):
-            os.unlink(tmp)
+    write_atomic(out, writer=lambda tmp: frame.to_parquet(tmp, index=False))
 
 
 # --------------------------------------------------------------------------- runners
@@ -592,14 +584,5 @@ def plot_sweep(frame: pd.DataFrame, params: Sequence[str], out: str | Path) -> s
         fig.colorbar(image, ax=ax, label=column + (" (mean over other parameters)" if len(params) > 2 else ""))
     ax.set_title(f"{column} over the sweep")
     fig.tight_layout()
-    out = Path(out)
-    fd, tmp = tempfile.mkstemp(prefix=out.name + ".", suffix=out.suffix or ".png", dir=out.parent or ".")
-    os.close(fd)
-    try:
-        fig.savefig(tmp)
-        os.replace(tmp, out)
-    finally:
-        plt.close(fig)
-        if os.path.exists(tmp):
-            os.unlink(tmp)
+    save_figure(fig, Path(out))
     return column

@@ -137,7 +137,7 @@ def main(argv=None) -> int:
             if len(info.get("attempts", ())) > 1:
                 solver += f" (attempt {len(info['attempts'])})"
             case = f"{n_sat} sat x {days} d"
-            print(f"{case:<14}{m:<8}{fid:<12}{s.status:<11}{info.get('n_variables', 0):>9}"
+            print(f"{case:<14}{m:<8}{fid:<12}{('heuristic' if info.get('heuristic') else s.status):<11}{info.get('n_variables', 0):>9}"
                   f"{info.get('n_constraints', 0):>9}{info.get('n_binaries', 0):>7}{build:>9.2f}{solve_s:>9.2f}"
                   f"{wall:>9.2f}{(100 * build / wall if wall > 0 else 0):>8.1f}{tr.downlinked_bits / 1e6:>10.2f}"
                   f"{gap:>8}{len(tr.violations):>6}{dev:>9}  {solver}")

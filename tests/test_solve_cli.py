@@ -147,3 +147,24 @@ def test_out_is_a_file(capsys, tmp_path):
     f.write_text("x")
     code, _, err = _run(capsys, "solve", RAX, "--out", str(f))
     assert code == 2 and f.read_text() == "x"
+
+
+def test_one_mode_per_step_binary_duty(tmp_path, capsys):
+    # a MILP with binary duty cycles: every step spends its whole length in exactly one mode
+    out_dir = tmp_path / "one"
+    code, out, _ = _run(capsys, "solve", RAX, "--method", "milp", "--one-mode-per-step", "--no-perpetual",
+                        "--horizon", "3h", "--out", str(out_dir), "--json")
+    assert code == 0
+    assert json.loads(out)["violations"] == 0
+    import csv
+    rows = list(csv.DictReader((out_dir / "schedule.csv").open()))
+    duty_cols = [c for c in rows[0] if c.startswith("duty")]
+    assert duty_cols
+    for r in rows:
+        duties = sorted(float(r[c]) for c in duty_cols)
+        assert abs(duties[-1] - 1.0) < 1e-6 and abs(sum(duties[:-1])) < 1e-6
+
+
+def test_one_mode_per_step_needs_milp(capsys):
+    code, out, err = _run(capsys, "solve", RAX, "--method", "lp", "--one-mode-per-step")
+    assert code == 2 and out == "" and err.count("\n") == 1 and "--one-mode-per-step" in err

@@ -75,14 +75,15 @@ def _load(instance: str, horizon_s, step, f_dr, fidelity="topological"):
     return build(sc, fidelity=fidelity, horizon_s=horizon_s, step_s=step, f_dr=f_dr)
 
 
-def run_plan(built, method, fidelity, *, end_energy_j=None, perpetual=True, time_limit_s=None, mip_gap=None):
+def run_plan(built, method, fidelity, *, end_energy_j=None, perpetual=True, time_limit_s=None, mip_gap=None,
+             one_mode_per_step=False):
     """Solve and replay: ``(schedule, trace)``."""
     from swarmsched.plan import simulate, solve
     kw = {}
     if mip_gap is not None:
         kw["mip_gap"] = mip_gap
     sched = solve(built.problem, method, fidelity=fidelity, perpetual=perpetual, end_energy_j=end_energy_j,
-                  time_limit_s=time_limit_s, **kw)
+                  time_limit_s=time_limit_s, one_mode_per_step=one_mode_per_step, **kw)
     return sched, simulate(built.problem, sched)
 
 
@@ -94,7 +95,6 @@ def _console():
 
 
 def _print_summary(summ: dict, schedule, trace, built, out_dir=None) -> None:
-    from rich.console import Console
     from rich.table import Table
     con = _console()
     t = Table(title=f"{summ['instance']}: {summ['method']} / {summ['fidelity']} -> {summ['status']}")
@@ -154,6 +154,7 @@ def solve(
     time_limit: Optional[float] = typer.Option(None, "--time-limit", help="solver time limit [s]"),
     mip_gap: Optional[float] = typer.Option(None, "--mip-gap", help="relative MIP gap in [0, 1) (default 1e-4)"),
     perpetual: bool = typer.Option(True, "--perpetual/--no-perpetual", help="end with at least the starting energy (seed 002 Eq. 12)"),
+    one_mode_per_step: bool = typer.Option(False, "--one-mode-per-step", help="milp: one mode per step (binary duty cycles; for short horizons)"),
     out: Optional[str] = typer.Option(None, "--out", help="directory for schedule.csv, passes.csv, timeline.csv, summary.json"),
     plot: bool = typer.Option(False, "--plot", help="also energy/data/rates/modes PNGs in --out"),
     as_json: bool = typer.Option(False, "--json", help="print the summary as JSON"),
@@ -164,9 +165,14 @@ def solve(
         raise InputError.one("--plot", "output directory", None, "--out DIR (the figures go there)")
     if out is not None and Path(out).exists() and not Path(out).is_dir():
         raise InputError.one("--out", "directory", out, "a directory (or a path to create)")
+    if one_mode_per_step and method != "milp":
+        raise InputError.one("--one-mode-per-step", "method", method, "--method milp (binary duty cycles are a MILP)")
     built = _load(instance, horizon_s, step, f_dr, fidelity)
-    schedule, trace = run_plan(built, method, fidelity, perpetual=perpetual, time_limit_s=time_limit, mip_gap=mip_gap)
-    summ = __import__("swarmsched.report.tables", fromlist=["summary"]).summary(instance, built, schedule, trace)
+    schedule, trace = run_plan(built, method, fidelity, perpetual=perpetual, time_limit_s=time_limit, mip_gap=mip_gap,
+                               one_mode_per_step=one_mode_per_step)
+    from swarmsched.report.tables import summary
+
+    summ = summary(instance, built, schedule, trace)
     if out is not None:
         _write_outputs(Path(out), built, schedule, trace, summ, plot)
     if as_json:
@@ -217,7 +223,6 @@ def compare(
     if as_json:
         print(json.dumps(summaries, allow_nan=False))
         return
-    from rich.console import Console
     from rich.table import Table
     t = Table(title=f"{instance}: {fidelity} (lp, milp end with >= greedy's end energy; milp_perpetual >= start)")
     for c in ("plan", "status", "downlinked [Mbit]", "gain over greedy", "min SoC", "final SoC",
@@ -291,7 +296,6 @@ def bound(
     if as_json:
         print(json.dumps({"radios": terms["radios"], "horizon_s": terms["horizon_s"]}, allow_nan=False))
         return
-    from rich.console import Console
     from rich.table import Table
     con = _console()
     for row in terms["per_satellite"]:

@@ -76,6 +76,11 @@ CONIC_ATTEMPTS = (
     ("SCS", "eps 1e-8", dict(eps_abs=1e-8, eps_rel=1e-8, max_iters=200_000)),
 )
 _TIME_OPTION = {"CLARABEL": "time_limit", "HIGHS": "time_limit", "SCS": "time_limit_secs"}
+#: Clock budget [s] of the SCS last resort when the caller gives no time limit.  SCS is
+#: first order: on badly scaled programs (RAX at f_dr 4 collects 32 Mbit/s against
+#: 11.1 kbit/s of processing) it would otherwise run its 200 000 iterations for many
+#: minutes.  Stopped by the clock it yields no plan (an early iterate is not feasible).
+SCS_DEFAULT_TIME_S = 60.0
 
 
 def _csr(rows, cols, vals, shape):
@@ -480,6 +485,8 @@ def solve(problem: ScheduleProblem, method: str = "lp", *, fidelity: str = "topo
             if i and left <= 0:
                 break
             opts[_TIME_OPTION[name]] = max(left, 1e-3) if i else float(time_limit_s)
+        elif name == "SCS":
+            opts[_TIME_OPTION[name]] = SCS_DEFAULT_TIME_S
         ta = time.perf_counter()
         st, e = None, ""
         try:
@@ -515,6 +522,13 @@ def solve(problem: ScheduleProblem, method: str = "lp", *, fidelity: str = "topo
     t2 = time.perf_counter()
     build_s = (t1 - t0) + max(0.0, (t2 - t1) - solve_s)
     status = map_status(cvx_status)
+    if solver == "SCS" and cvx_status == "optimal_inaccurate":
+        # a first-order solver's inaccurate point is not a plan to stand behind (on
+        # rax-1day-fdr4 such a point replays with hundreds of violated bounds)
+        status = "error"
+        err = ("every Clarabel setting failed ("
+               + ", ".join(f"{a['settings']}: {a['cvxpy_status'] or 'solver error'}" for a in tried[:-1])
+               + ") and SCS reached only an inaccurate point: no plan")
     info = {"cvxpy_status": cvx_status, "n_variables": int(sum(v.size for v in prog.problem.variables())),
             "n_constraints": int(sum(c.size for c in prog.problem.constraints)),
             "n_binaries": prog.n_binaries, "solver": solver}

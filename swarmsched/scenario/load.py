@@ -117,12 +117,16 @@ def file_kind(data: dict) -> str:
     return "scenario" if ("spacecraft" in data or "start_utc" in data) else "model"
 
 
+def _raw(path: str | Path, raw: dict | None) -> tuple[dict | None, list[Problem]]:
+    """The file's YAML mapping (read unless given) and the problems reading it."""
+    return (raw, []) if raw is not None else read_yaml(path)
+
+
 def problems_of_model(path: str | Path, raw: dict | None = None) -> tuple[S.SpacecraftModel | None, list[Problem]]:
     file = str(path)
-    if raw is None:
-        raw, problems = read_yaml(path)
-        if problems:
-            return None, problems
+    raw, problems = _raw(path, raw)
+    if problems:
+        return None, problems
     try:
         model = S.SpacecraftModel.model_validate(raw)
     except ValidationError as error:
@@ -136,10 +140,9 @@ def problems_of_model(path: str | Path, raw: dict | None = None) -> tuple[S.Spac
 
 def problems_of_scenario(path: str | Path, raw: dict | None = None) -> tuple[S.Scenario | None, list[Problem]]:
     file = str(path)
-    if raw is None:
-        raw, problems = read_yaml(path)
-        if problems:
-            return None, problems
+    raw, problems = _raw(path, raw)
+    if problems:
+        return None, problems
     try:
         scenario = S.Scenario.model_validate(raw)
     except ValidationError as error:

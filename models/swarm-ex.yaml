@@ -47,16 +47,16 @@ modes:
   - name: FPX1
     components: &fpx1 [EPS Board, CDH Board, GNC Processor, GPS, PROP Electronics + Sensors, ADCS,
                        UHF Radio (RX), FIPEX, Langmuir Probe, FIPEX Sensor, PROP Misc. Electronics]
-    attitude: psi-cone
-    attitude_options: {psi_deg: 30}   # seed 000 Sec. V-N: FPX1 psi = 30 deg cone off ram, maximise Sun pointing
+    attitude: sci
+    attitude_options: {psi_deg: 30, downlink: false}   # seed 000 Sec. V-N: FPX1 psi = 30 deg cone off ram, maximise Sun pointing; flown as the improved SCI profile of Sec. V-G (Alg. 1-2: no roll-over for beta < 20 deg, Eq. 18; -Z on ram and the array on zenith in eclipse), the profile of the SCI timelines (Table 7 P_SCI); X-band branch off (no transmitter in this mode)
     collects: true                    # FIPEX + LP measuring
     science: {rate_bps: 2000, value_per_bit: 1.0, when: dayside}   # assumption: FIPEX + LP at a few kbit/s (data.collection_rate_bps); seed 000 footnote 3: FIPEX measures valuable data only on the dayside; value 1 = the reference unit
     source: "seed 000 Fig. 3 (25.51 W)"
   - name: FPX2
     components: [EPS Board, CDH Board, GNC Processor, GPS, PROP Electronics + Sensors, ADCS,
                  UHF Radio (RX), UHF Radio (TX), FIPEX, Langmuir Probe, FIPEX Sensor, PROP Misc. Electronics]
-    attitude: psi-cone
-    attitude_options: {psi_deg: 30}   # assumption: FIPEX on => the FIPEX cone; UHF is omnidirectional so no GS pointing
+    attitude: sci
+    attitude_options: {psi_deg: 30, downlink: false}   # assumption: FIPEX on => the FIPEX cone in the improved SCI profile (Sec. V-G, Alg. 1-2) as FPX1; UHF is omnidirectional so no GS pointing
     collects: true
     science: {rate_bps: 2000, value_per_bit: 1.0, when: dayside}   # assumption: FIPEX + LP at a few kbit/s (data.collection_rate_bps); seed 000 footnote 3: FIPEX measures valuable data only on the dayside; value 1 = the reference unit
     source: "seed 000 Fig. 3 (40.49 W)"
@@ -72,34 +72,36 @@ modes:
   - name: SP1
     components: [EPS Board, CDH Board, GNC Processor, GPS, PROP Electronics + Sensors, ADCS,
                  UHF Radio (RX), Langmuir Probe, PROP Misc. Electronics]
-    attitude: psi-cone
-    attitude_options: {psi_deg: 45}   # seed 000 Sec. V-N: SP1/2 lambda = 45 deg cone off ram (LP only)
+    attitude: sci
+    attitude_options: {psi_deg: 45, downlink: false}   # seed 000 Sec. V-N: SP1/2 lambda = 45 deg cone off ram (LP only), in the improved SCI profile (Sec. V-G, Alg. 1-2) as FPX1
     collects: true
     science: {rate_bps: 500, value_per_bit: 0.25, when: always}    # assumption: LP-only sweeps, a quarter of the FIPEX rate, worth a quarter per bit (the atomic-oxygen density from FIPEX is the SCI objective, seed 000 Sec. III)
     source: "assumption: Bus + Langmuir Probe (LP-only science: its 45 deg lambda cone, Sec. V-N, means the FIPEX is off)"
   - name: SP2
     components: [EPS Board, CDH Board, GNC Processor, GPS, PROP Electronics + Sensors, ADCS,
                  UHF Radio (RX), Langmuir Probe, GlobalStar, PROP Misc. Electronics]
-    attitude: psi-cone
-    attitude_options: {psi_deg: 45}   # seed 000 Sec. V-N
+    attitude: sci
+    attitude_options: {psi_deg: 45, downlink: false}   # seed 000 Sec. V-N (as SP1)
     collects: true
     science: {rate_bps: 500, value_per_bit: 0.25, when: always}    # assumption: LP-only sweeps, a quarter of the FIPEX rate, worth a quarter per bit (the atomic-oxygen density from FIPEX is the SCI objective, seed 000 Sec. III)
     source: "assumption: SP1 + GlobalStar (the 5 % slot of every SCI/OGNC timeline)"
   - name: SP3
     components: [EPS Board, CDH Board, GNC Processor, GPS, PROP Electronics + Sensors, ADCS,
                  UHF Radio (RX), UHF Radio (TX), Langmuir Probe, PROP Misc. Electronics]
-    attitude: psi-cone
-    attitude_options: {psi_deg: 45}   # assumption: as SP1 (UHF needs no pointing)
+    attitude: sci
+    attitude_options: {psi_deg: 45, downlink: false}   # assumption: as SP1 (UHF needs no pointing)
     collects: true
     science: {rate_bps: 500, value_per_bit: 0.25, when: always}    # assumption: LP-only sweeps, a quarter of the FIPEX rate, worth a quarter per bit (the atomic-oxygen density from FIPEX is the SCI objective, seed 000 Sec. III)
     source: "assumption: SP1 + UHF TX (takes the 6 % GS OPS slot in the timelines w/o X-band, as FPX2 takes FPX3's)"
   - name: SP4
     components: [EPS Board, CDH Board, ADCS, UHF Radio (RX), GlobalStar]
     attitude: sun
+    attitude_options: {secondary_target: nadir}   # as SAFE (the Safe timeline flies one attitude)
     source: "assumption: SAFE + GlobalStar (the 5 % slot of the Safe and propulsion-commissioning timelines)"
   - name: SP5
     components: [EPS Board, CDH Board, ADCS, UHF Radio (RX), UHF Radio (TX)]
     attitude: sun
+    attitude_options: {secondary_target: nadir}   # as SAFE (the Safe timeline flies one attitude)
     source: "assumption: SAFE + UHF TX (the 6 % ground-pass slot of the Safe timeline, UHF only)"
   - name: GS OPS
     components: [EPS Board, CDH Board, GNC Processor, GPS, PROP Electronics + Sensors, ADCS,
@@ -117,7 +119,7 @@ modes:
   - name: SAFE
     components: [EPS Board, CDH Board, ADCS, UHF Radio (RX)]
     attitude: sun   # seed 000 Sec. V-D and VI: Safe Mode orbit is 100 % Sun-pointing
-    attitude_options: {secondary_axis: [1, 0, 0]}   # assumption: the Safe orbit is the high-drag attitude (Sec. VI), so the roll about the Sun line puts the long +X side on ram (-Y stays on the Sun: power unchanged)
+    attitude_options: {secondary_target: nadir}   # assumption: the paper names only "100 % Sun-Pointing" (Sec. V-D); the roll about the Sun line is STK's "Sun alignment with nadir constraint" with the 3U long axis (-Z) toward nadir.  It is the roll that reproduces Table 8 at beta_min (354.1 vs 354.3 %, docs/modelling.md); power is unchanged (-Y stays on the Sun)
     source: "assumption: EPS + CDH + ADCS (to hold Sun pointing) + UHF RX (to listen); GNC, GPS, propulsion off"
   - name: PHX
     components: [EPS Board, CDH Board, UHF Radio (RX)]
@@ -264,7 +266,7 @@ mission_rules:
     - {group: COMMISSIONING, max_consecutive: 1}   # assumption: commissioning timelines are one-off orbits, not a steady state
   swarm_pairs:
     # seed 000 Sec. VI: during a drag expansion one spacecraft stays low-drag (SCI, psi-cone) and one
-    # high-drag (Safe, Sun-pointing).  assumption: one 3-orbit manoeuvre from the 5th orbit.
+    # high-drag (Safe, Sun-pointing, Table 8).  assumption: one 3-orbit manoeuvre from the 5th orbit.
     - {low: SCI, high: SAFE, from_orbit: 4, orbits: 3}
   source: "assumption (see comments); seed 000 Sec. IV and VI"
 

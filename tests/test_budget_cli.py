@@ -28,7 +28,7 @@ def test_modes_json(capsys):
     assert set(fpx1) >= {"load_w", "profile", "components"}
     # Fig. 3: 25.51 W; the printed components sum to 25.50 (each rounded to 0.01 W).
     assert fpx1["load_w"] == pytest.approx(25.51, abs=0.06)
-    assert fpx1["profile"] == "psi-cone" and "FIPEX" in fpx1["components"]
+    assert fpx1["profile"] == "sci" and "FIPEX" in fpx1["components"]   # seed 000 Sec. V-G, Table 7 P_SCI
 
 
 def test_budget_json_three_timelines(capsys):

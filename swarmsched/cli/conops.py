@@ -36,7 +36,7 @@ def drag(
         print(dumps({"spacecraft": craft.name,
                           "rows": [dict(r.as_dict(), table8_pct=TABLE8_PCT.get(r.beta_deg)) for r in rows]}, indent=2))
         return
-    print(f"{craft.name}: low drag {low!r}, high drag {high!r}")
+    print(f"{craft.name}: low drag {rows[0].low!r}, high drag {rows[0].high!r}")
     print("| beta [deg] | A_LD [m^2] | A_HD [m^2] | B_LD [m^2/kg] | B_HD [m^2/kg] | dB_avg [%] | dB of avg B [%] | Table 8 [%] | >= 200 % |")
     print("|---:|---:|---:|---:|---:|---:|---:|---:|:---:|")
     for r in rows:

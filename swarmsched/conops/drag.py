@@ -23,7 +23,7 @@ import numpy as np
 
 from swarmsched.errors import InputError
 
-__all__ = ["projected_area_m2", "timeline_area_m2", "ballistic_coefficient_m2_kg", "differential_drag",
+__all__ = ["resolve_timeline", "projected_area_m2", "timeline_area_m2", "ballistic_coefficient_m2_kg", "differential_drag",
            "DragResult", "drag_spec", "mode_area_m2", "orbit_b_m2_kg", "TABLE8_DELTA_B_PCT",
            "DELTA_B_REQUIREMENT_PCT"]
 
@@ -35,6 +35,21 @@ def drag_spec(model, *, file: str = "model"):
         raise InputError.one(file, "drag", None,
                              "a drag section (drag_coefficient, mass_kg, faces) for the differential-drag analysis")
     return spec
+
+
+def resolve_timeline(model, timelines: dict, name: str, option: str) -> str:
+    """A timeline name, or a group of the model's ``mission_rules.groups`` standing for the
+    group's first timeline (``SCI`` -> "SCI Orbit w/ X-Band (GS dayside)", the timeline of seed
+    000 Fig. 17); an InputError naming ``option`` otherwise."""
+    if name in timelines:
+        return name
+    rules = getattr(model, "mission_rules", None)
+    groups = {g.lower(): members for g, members in (rules.groups.items() if rules is not None else ())}
+    members = [m for m in groups.get(name.lower(), []) if m in timelines]
+    if members:
+        return members[0]
+    raise InputError.one(option, "timeline", name, "one of the model's timelines: " + ", ".join(timelines)
+                         + (" (or a group: " + ", ".join(rules.groups) + ")" if groups else ""))
 
 
 def projected_area_m2(faces, v_body: np.ndarray) -> np.ndarray:
@@ -140,15 +155,15 @@ def differential_drag(model, timelines: dict, low: str, high: str, beta_deg: flo
     ----------
     model : SpacecraftModel with a ``drag`` section
     timelines : name -> :class:`~swarmsched.power.timelines.Timeline`
-    low, high : timeline names of the low-drag and high-drag spacecraft
+    low, high : timeline names (or mission-rules groups, :func:`resolve_timeline`) of the
+        low-drag and high-drag spacecraft
     beta_deg : beta angle of the orbit [deg]
     """
     from swarmsched.power.budget import BudgetSettings, synthetic_orbit
 
     spec = drag_spec(model, file=str(getattr(model, "path", None) or model.name))
-    for opt, name in (("--low", low), ("--high", high)):
-        if name not in timelines:
-            raise InputError.one(opt, "timeline", name, "one of the model's timelines: " + ", ".join(timelines))
+    low = resolve_timeline(model, timelines, low, "--low")
+    high = resolve_timeline(model, timelines, high, "--high")
     settings = BudgetSettings(beta_deg=float(beta_deg), steps_per_orbit=steps_per_orbit)
     orbit = synthetic_orbit(settings)
     a_lo = timeline_area_m2(model, timelines[low], orbit, steps_per_orbit)

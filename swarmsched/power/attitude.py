@@ -5,7 +5,9 @@ primary direction, and a secondary body axis as close as the primary allows to a
 direction (:func:`aligned_constrained`).  The profiles of seed 000 Sec. V (SWARM-EX body
 frame: instruments on -Z, array normal and GNSS patch on -Y, X-band patch on +Y):
 
-``sun``       array normal -> Sun; instrument -> velocity.
+``sun``       array normal -> Sun; instrument (or ``secondary_axis``) toward ``secondary_target``:
+              ``velocity`` (default), ``nadir`` or ``zenith`` (STK's "Sun alignment with nadir
+              constraint").
 ``ram``       instrument -> velocity; array normal toward the Sun.
 ``nadir``     ``axis`` (default instrument) -> -r; array normal toward the Sun.
 ``zenith``    ``axis`` (default GNSS, else array normal) -> r; instrument toward velocity.
@@ -78,6 +80,8 @@ DOWNLINK_MIN_ELEVATION_DEG = 5.0
 #: No-roll limit: below this |beta| and above this Sun-zenith angle [deg] (seed 000 Eq. 18).
 NO_ROLL_BETA_DEG = 20.0
 NO_ROLL_SZA_DEG = 60.0
+#: Directions the secondary axis of ``sun`` can be constrained toward.
+SUN_SECONDARY_TARGETS = ("velocity", "nadir", "zenith")
 
 _EPS = 1e-9
 
@@ -331,7 +335,7 @@ def _opt_bool(options: Mapping, key: str, default: bool) -> bool:
 
 
 _KNOWN_OPTIONS = {
-    "sun": {"secondary_axis"}, "ram": {"no_roll", "no_roll_beta_deg", "no_roll_sza_deg"},
+    "sun": {"secondary_axis", "secondary_target"}, "ram": {"no_roll", "no_roll_beta_deg", "no_roll_sza_deg"},
     "nadir": {"axis"}, "zenith": {"axis"},
     "gs-track": {"axis", "radio", "min_elevation_deg"},
     "psi-cone": {"psi_deg", "lambda_deg", "no_roll", "target", "min_elevation_deg", "radio",
@@ -368,6 +372,9 @@ def check_profile(profile: str, options: Mapping | None = None, where: str = "at
     for key in ("no_roll", "lp_on", "downlink", "downlink_zero"):
         if key in opts:
             _opt_bool(opts, key, False)
+    if "secondary_target" in opts and opts["secondary_target"] not in SUN_SECONDARY_TARGETS:
+        raise InputError.one(where, "attitude_options.secondary_target", opts["secondary_target"],
+                             " or ".join(SUN_SECONDARY_TARGETS))
     if "target" in opts and opts["target"] not in ("sun", "station"):
         raise InputError.one(where, "attitude_options.target", opts["target"], "sun or station")
     if "downlink_fraction" in opts:
@@ -470,7 +477,9 @@ def attitude_object(profile: str, r_eci_km: np.ndarray, v_eci_km_s: np.ndarray, 
         return Identity(n)
     if profile == "sun":
         sec = _unit_body(opts["secondary_axis"], "attitude_options.secondary_axis") if "secondary_axis" in opts else inst
-        return triad(arr, f.s, sec, f.v, fallback_dir=f.z)
+        target = opts.get("secondary_target", "velocity")
+        sec_dir = {"velocity": f.v, "nadir": -f.z, "zenith": f.z}[target]
+        return triad(arr, f.s, sec, sec_dir, fallback_dir=f.z if target == "velocity" else f.v)
     if profile == "ram":
         sun_t = no_roll_sun(f, opts) if _opt_bool(opts, "no_roll", False) else f.s
         return triad(inst, f.v, arr, sun_t, fallback_dir=f.z)

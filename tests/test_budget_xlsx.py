@@ -56,3 +56,39 @@ def test_mode_totals_are_seed000_fig3(book_and_json):
     total = {r[0]: r for r in ws.iter_rows(values_only=True)}["total with contingency [W]"]
     for mode, watts in (("FPX1", 25.51), ("FPX2", 40.49), ("FPX3", 56.24)):
         assert total[head.index(mode)] == pytest.approx(watts, abs=0.011)
+
+
+INSTANCE = "instances/swarmex-sci.yaml"
+
+
+@pytest.fixture(scope="module")
+def real_book_and_json(tmp_path_factory):
+    import io
+    from contextlib import redirect_stdout
+    path = tmp_path_factory.mktemp("xlsx") / "real.xlsx"
+    buf = io.StringIO()
+    with redirect_stdout(buf):
+        assert main(["budget", INSTANCE, "--orbit", "real", "--timelines", SEQ, "--xlsx", str(path)]) == 0
+    assert f"wrote {path}" in buf.getvalue()
+    buf = io.StringIO()
+    with redirect_stdout(buf):
+        assert main(["budget", INSTANCE, "--orbit", "real", "--timelines", SEQ, "--json"]) == 0
+    return openpyxl.load_workbook(path), json.loads(buf.getvalue())
+
+
+def test_real_orbit_workbook_is_the_replay(real_book_and_json):
+    # every number of the real-orbit workbook is the simulator's replay, as the JSON reports it
+    wb, data = real_book_and_json
+    assert wb.sheetnames == ["Verdict", "Loads", "Timelines", "SoC"]
+    assert wb["SoC"]._charts
+    kv = {r[0]: r[1] for r in wb["Verdict"].iter_rows(values_only=True) if r and r[0]}
+    assert kv["min SoC [%]"] == pytest.approx(100 * data["figures"]["min_soc"][0], abs=1e-9)
+    assert kv["power-positive"] == ("yes" if data["power_positive"] else "no")
+    assert kv["start (UTC)"] == data["orbits"][0]["node_utc"]
+    soc = [r for r in wb["SoC"].iter_rows(min_row=2, values_only=True)]
+    assert soc[-1][8] == pytest.approx(100 * data["figures"]["end_soc"][0], abs=1e-9)
+    assert min(r[8] for r in soc) >= 100 * data["figures"]["min_soc"][0] - 1e-9   # step ends >= the in-step low
+    for o, row in enumerate(data["orbits"]):
+        gen_wh = sum(r[5] for r in soc[1:] if r[3] == o)
+        assert gen_wh == pytest.approx(row["generated_wh"], rel=1e-12)
+        assert {r[4] for r in soc[1:] if r[3] == o} == {row["timeline"]}

@@ -436,8 +436,6 @@ def _real_budget(instance, timelines_opt, spacecraft, days, json_out, xlsx) -> N
     from swarmsched.conops.planner import real_budget
     from swarmsched.scenario import load_scenario
 
-    if xlsx:
-        raise InputError.one("--xlsx", "xlsx", xlsx, "--orbit beta (the workbook is the synthetic-orbit budget)")
     if timelines_opt is None:
         raise InputError.one("--timelines", "timelines", None, "one or more timeline names, comma-separated")
     seq = [n.strip() for n in timelines_opt.split(",") if n.strip()]
@@ -450,6 +448,9 @@ def _real_budget(instance, timelines_opt, spacecraft, days, json_out, xlsx) -> N
     totals = summary_rows(rows)
     f = result.figures
     positive = f["power_positive"]
+    if xlsx:
+        from swarmsched.power.workbook import real_budget_workbook
+        real_budget_workbook(xlsx, cp, result)
     if json_out:
         print(dumps({"orbit": "real", "status": result.status, "figures": f,
                      "power_positive": positive, "orbits": rows, "totals": totals}, indent=2, default=str))
@@ -458,6 +459,8 @@ def _real_budget(instance, timelines_opt, spacecraft, days, json_out, xlsx) -> N
     print(f"verdict: {'POWER-POSITIVE' if positive else 'NOT power-positive'} on the real orbit "
           f"(replay: min SoC {100 * min(f['min_soc']):.1f} %, end SoC {100 * f['end_soc'][0]:.1f} %, "
           f"{f['violations']} violations)")
+    if xlsx:
+        print(f"wrote {xlsx}")
 
 
 def _worst_case(c, s, tls, timelines_opt, json_out, orbit_min, eclipse_min, pass_min, pass_offset_min,

@@ -14,10 +14,14 @@ Sheets:
 
 The numbers are those of the budget run (:func:`swarmsched.power.budget.budget`); the
 workbook holds values, not formulas, so it shows what the program computed.
+:func:`real_budget_workbook` writes the same sheets for a sequence flown on the real orbit
+(``budget --orbit real``, :func:`swarmsched.conops.planner.real_budget`): the ``SoC`` and
+``Verdict`` sheets then come from the simulator's replay, step by step and orbit by orbit
+(UTC of each step and ascending node, eclipse and pass minutes).
 """
 from __future__ import annotations
 
-__all__ = ["budget_workbook"]
+__all__ = ["budget_workbook", "real_budget_workbook"]
 
 
 def _loads_sheet(ws, model, loads, contingency: float) -> None:
@@ -145,4 +149,106 @@ def budget_workbook(path, model, run, timelines: dict, settings, *, title: str =
     _loads_sheet(wb.create_sheet("Loads"), model, loads, contingency)
     _timelines_sheet(wb.create_sheet("Timelines"), run.timelines, timelines, loads)
     _soc_sheet(wb.create_sheet("SoC"), run)
+    write_atomic(path, writer=lambda tmp: wb.save(tmp))
+
+
+def _real_soc_sheet(ws, cp, result) -> None:
+    """Per step of the replay: UTC, orbit, timeline, generation, demand, stored energy, SoC."""
+    from datetime import timedelta
+
+    import numpy as np
+    from openpyxl.chart import LineChart, Reference
+    from openpyxl.styles import Font
+
+    from swarmsched.constants import J_PER_WH
+
+    p = result.problem or cp.problem
+    tr, duty, dt = result.trace, result.schedule.duty, p.step_s
+    gen_wh = (duty[0] * p.solar_w[0]).sum(axis=1) * dt / J_PER_WH
+    demand_wh = (duty[0] * p.load_stm_w[0]).sum(axis=1) * dt / J_PER_WH
+    orb = cp.orbits[0]
+    orbit_of = np.full(gen_wh.size, -1)
+    for o in range(len(orb)):
+        orbit_of[int(orb.start[o]):int(orb.stop[o])] = o
+    ws.append(["step", "time [min]", "UTC at end", "orbit", "timeline", "generation [Wh]", "demand [Wh]",
+               "stored at end [Wh]", "SoC at end [%]"])
+    for cell in ws[1]:
+        cell.font = Font(bold=True)
+    ws.append([0, 0.0, cp.start_utc.strftime("%Y-%m-%dT%H:%M:%SZ"), None, None, None, None,
+               float(tr.energy_j[0, 0] / J_PER_WH), float(100 * tr.soc[0, 0])])
+    for k in range(gen_wh.size):
+        o = int(orbit_of[k])
+        ws.append([k + 1, (k + 1) * dt / 60.0, (cp.start_utc + timedelta(seconds=(k + 1) * dt)).strftime("%Y-%m-%dT%H:%M:%SZ"),
+                   o if o >= 0 else None, result.plan[0][o] if o >= 0 else None,
+                   float(gen_wh[k]), float(demand_wh[k]), float(tr.energy_j[0, k + 1] / J_PER_WH),
+                   float(100 * tr.soc[0, k + 1])])
+    chart = LineChart()
+    chart.title = "Battery state of charge (replay on the real orbit)"
+    chart.y_axis.title = "SoC [%]"
+    chart.x_axis.title = "time [min]"
+    chart.y_axis.scaling.min, chart.y_axis.scaling.max = 0, 100
+    chart.add_data(Reference(ws, min_col=9, min_row=1, max_row=ws.max_row), titles_from_data=True)
+    chart.set_categories(Reference(ws, min_col=2, min_row=2, max_row=ws.max_row))
+    chart.width, chart.height = 24, 10
+    ws.add_chart(chart, "K2")
+
+
+def _real_verdict_sheet(ws, cp, result, title: str) -> None:
+    """The run's settings and verdict, then one row per orbit (the orbital timeline table)."""
+    from openpyxl.styles import Font
+
+    from swarmsched.conops.table import orbit_rows
+    from swarmsched.constants import J_PER_WH
+
+    p = result.problem or cp.problem
+    f = result.figures
+    rows = [
+        ("spacecraft", title), ("orbit", "real (the scenario's orbit, dates and passes)"),
+        ("start (UTC)", cp.start_utc.strftime("%Y-%m-%dT%H:%M:%SZ")),
+        ("battery capacity [Wh]", float(p.battery_capacity_j[0] / J_PER_WH)),
+        ("battery floor [Wh]", float(p.battery_min_j[0] / J_PER_WH)), ("step [s]", float(p.step_s)),
+        ("sequence", ", ".join(result.plan[0])),
+        ("min SoC [%]", 100 * f["min_soc"][0]), ("final SoC [%]", 100 * f["end_soc"][0]),
+        ("violations in the replay", f["violations"]),
+        ("power-positive", "yes" if f.get("power_positive") else "no"),
+    ]
+    for key, value in rows:
+        ws.append([key, value])
+        ws[ws.max_row][0].font = Font(bold=True)
+    ws.append([])
+    ws.append(["orbit", "timeline", "node (UTC)", "eclipse [min]", "passes [station min]", "generated [Wh]",
+               "used [Wh]", "min SoC [%]", "end SoC [%]", "science [Mbit]", "downlinked [Mbit]"])
+    for cell in ws[ws.max_row]:
+        cell.font = Font(bold=True)
+    for r in orbit_rows(cp, result):
+        passes = ", ".join(f"{x['station']} {x['minutes']:.1f}" for x in r["passes"]) or "-"
+        ws.append([r["orbit"], r["timeline"], r["node_utc"], r["eclipse_min"], passes, r["generated_wh"],
+                   r["used_wh"], r["min_soc_pct"], r["end_soc_pct"], r["science_mbit"], r["downlinked_mbit"]])
+    ws.column_dimensions["A"].width = 26
+    ws.column_dimensions["B"].width = 42
+
+
+def real_budget_workbook(path, cp, result, *, title: str = "") -> None:
+    """Write the budget workbook of a sequence replayed on the real orbit to ``path`` (atomically).
+
+    Parameters
+    ----------
+    cp : ConopsProblem of :func:`swarmsched.conops.planner.real_budget` (one satellite)
+    result : its replayed PlanResult (``trace``, ``schedule`` and ``figures`` set)
+    """
+    from openpyxl import Workbook
+
+    from swarmsched.files import write_atomic
+    from swarmsched.power.loads import mode_loads
+    from swarmsched.power.timelines import timelines_from_model
+
+    model = cp.built.scenario.spacecraft[0].model
+    loads = mode_loads(model, None)
+    wb = Workbook()
+    ws = wb.active
+    ws.title = "Verdict"
+    _real_verdict_sheet(ws, cp, result, title or cp.problem.satellite_names[0])
+    _loads_sheet(wb.create_sheet("Loads"), model, loads, float(model.contingency))
+    _timelines_sheet(wb.create_sheet("Timelines"), result.plan[0], timelines_from_model(model), loads)
+    _real_soc_sheet(wb.create_sheet("SoC"), cp, result)
     write_atomic(path, writer=lambda tmp: wb.save(tmp))

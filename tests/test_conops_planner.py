@@ -112,3 +112,33 @@ def test_swarm_rule_uses_the_drag_numbers(two_days):
     # seed 000's 200 % is not reached with the model's stated geometry (see swarmsched drag)
     with pytest.raises(InputError, match="dB >= 200"):
         swarm_window(cp, tc, SwarmPair(low="SCI", high="SAFE", from_orbit=4, orbits=3, min_delta_b_pct=200), groups)
+
+
+@pytest.fixture(scope="module")
+def one_sat_day():
+    sc = load_scenario(INSTANCE)
+    one = sc.model_copy(update={"spacecraft": sc.spacecraft[:1]})
+    cp = conops_problem(one, days=1)
+    return one.spacecraft[0].model, cp, timeline_constants(cp)
+
+
+def _rules(model, names, **update):
+    from swarmsched.scenario.schema import MissionRules
+    mr = MissionRules(groups=model.mission_rules.groups, **update)
+    return check_rules(model.model_copy(update={"mission_rules": mr}), names)
+
+
+def test_greedy_honours_min_share(one_sat_day):
+    # Safe orbits measure nothing, so the greedy never takes one unless a rule owes it; with
+    # "3 Safe orbits a day" it must fly exactly 3, on the last orbits of the day that allow one
+    # (it waits until the orbits left equal the share owed)
+    model, cp, tc = one_sat_day
+    safe = set(model.mission_rules.groups["SAFE"])
+    free = evaluate(cp, plan_greedy(cp, tc, _rules(model, tc.names)))
+    assert not any(n in safe for n in free.plan[0])
+    owed = evaluate(cp, plan_greedy(cp, tc, _rules(model, tc.names, min_share=[{"group": "SAFE", "min_per_day": 3}])))
+    flown = [o for o, n in enumerate(owed.plan[0]) if n in safe]
+    allow = [o for o in range(len(cp.orbits[0])) if any(tc.ok[0][o, tc.names.index(n)] for n in safe if n in tc.names)]
+    assert flown == allow[-3:]
+    assert owed.figures["violations"] == 0
+    assert owed.figures["utility"] <= free.figures["utility"]

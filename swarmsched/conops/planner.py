@@ -43,7 +43,9 @@ of plans bringing down the same, the one measuring more; what is measured after 
 goes down in the next cycle).  ``greedy`` takes, orbit by orbit in time order,
 the highest-utility power-positive (``G(n) >= 0``) timeline that keeps the battery above its
 floor and its station free, scoring the science of the orbit plus the stored value it brings
-down; ``fixed`` repeats a sequence.
+down, under ``max_run``, ``swarm_pairs`` and ``min_share`` (an orbit flies the group when the
+orbits left in its day that could fly it are no more than the share still owed); ``fixed``
+repeats a sequence.
 """
 from __future__ import annotations
 
@@ -436,13 +438,18 @@ def _orbit_end(e: float, tc, s, o, l, cap: float) -> tuple[float, float]:
 
 
 class _GreedyRules:
-    """The mission rules a greedy choice can honour as it goes: ``max_run`` and ``swarm_pairs``."""
+    """The mission rules a greedy choice honours as it goes: ``max_run``, ``swarm_pairs`` and
+    ``min_share`` (an orbit must fly the group once the orbits of its day that could still fly
+    it are no more than the orbits the day still owes)."""
 
     def __init__(self, cp, tc, rules):
-        self.runs, self.pairs = [], []
+        self.runs, self.pairs, self.shares = [], [], []
+        self.days = [_orbit_days(cp, s) for s in range(cp.problem.n_sat)]
+        self.tc = tc
         if rules is not None:
             rules, groups = rules
             self.runs = [(set(groups[r.group]), r.max_consecutive) for r in rules.max_run]
+            self.shares = [(set(groups[r.group]), float(r.min_per_day)) for r in rules.min_share]
             for r in rules.swarm_pairs:
                 window = swarm_window(cp, tc, r, groups)
                 self.pairs.append((set(groups[r.low]), {o: set(h) for o, h in window.items()}))
@@ -453,6 +460,21 @@ class _GreedyRules:
             if l in members and o >= most and all(names.index(x) in members for x in plan_s[o - most:o]):
                 return False
         return True
+
+    def owed(self, plan_s, s, o, names) -> list:
+        """The ``min_share`` groups orbit ``o`` of satellite ``s`` must fly (the MILP's share
+        per day: ``floor(min_per_day * min(1, horizon - day))``)."""
+        days, horizon_d = self.days[s]
+        d = days[o]
+        same_day = np.flatnonzero(days == d)
+        out = []
+        for members, per_day in self.shares:
+            need = np.floor(per_day * min(1.0, horizon_d - d) + 1e-9)
+            done = sum(1 for x in same_day if x < o and names.index(plan_s[x]) in members)
+            could = [x for x in same_day if x >= o and any(self.tc.ok[s][x, l] for l in members)]
+            if need - done > 0 and len(could) <= need - done and o in could:
+                out.append(members)
+        return out
 
     def needed(self, plan, s, o, names):
         """The groups the last satellite to choose in orbit ``o`` must fly (swarm pairs)."""
@@ -467,9 +489,32 @@ class _GreedyRules:
         return need
 
 
+def _greedy_pick(tc, gr, plan, s, o, need, state):
+    """The greedy's choice for orbit ``o`` of satellite ``s`` among the timelines in every group
+    of ``need``: ``(key, l, end energy, share downlinked)`` or None (module docstring)."""
+    energy, cap, floor, backlog_bits, backlog_value, taken = state
+    best = None
+    for l in np.flatnonzero(tc.ok[s][o]):
+        if any(gt in taken for gt in tc.tx_steps[s].get((o, l), [])):
+            continue
+        if not gr.allowed(plan[s], o, int(l), tc.names) or any(int(l) not in grp for grp in need):
+            continue
+        end, low = _orbit_end(energy, tc, s, o, l, cap)
+        if low < floor:
+            continue
+        bits_on_board = backlog_bits + tc.science_bits[s][o, l]
+        down = min(1.0, tc.downlink_cap_bits[s][o, l] / bits_on_board) if bits_on_board > 0 else 0.0
+        score = tc.value[s][o, l] + down * backlog_value
+        key = (tc.g_end_j[s][o, l] >= 0.0, score, end)
+        if best is None or key > best[0]:
+            best = (key, int(l), end, down)
+    return best
+
+
 def plan_greedy(cp: ConopsProblem, tc: TimelineConstants, rules=None) -> PlanResult:
     """Orbit by orbit in time order, the best power-positive timeline (module docstring);
-    ``max_run`` and ``swarm_pairs`` are honoured as it goes, ``min_share`` is not."""
+    ``max_run``, ``swarm_pairs`` and ``min_share`` are honoured as it goes (``min_share``
+    yields where no timeline of its group keeps the floor or the other rules)."""
     t0 = time.perf_counter()
     p = cp.problem
     S = p.n_sat
@@ -482,21 +527,11 @@ def plan_greedy(cp: ConopsProblem, tc: TimelineConstants, rules=None) -> PlanRes
     for _, s, o in order:
         cap, floor = float(p.battery_capacity_j[s]), float(p.battery_min_j[s])
         need = gr.needed(plan, s, o, tc.names)
-        best = None
-        for l in np.flatnonzero(tc.ok[s][o]):
-            if any(gt in taken for gt in tc.tx_steps[s].get((o, l), [])):
-                continue
-            if not gr.allowed(plan[s], o, int(l), tc.names) or any(int(l) not in grp for grp in need):
-                continue
-            end, low = _orbit_end(energy[s], tc, s, o, l, cap)
-            if low < floor:
-                continue
-            bits_on_board = backlog_bits[s] + tc.science_bits[s][o, l]
-            down = min(1.0, tc.downlink_cap_bits[s][o, l] / bits_on_board) if bits_on_board > 0 else 0.0
-            score = tc.value[s][o, l] + down * backlog_value[s]
-            key = (tc.g_end_j[s][o, l] >= 0.0, score, end)
-            if best is None or key > best[0]:
-                best = (key, int(l), end, down)
+        owed = gr.owed(plan[s], s, o, tc.names)
+        state = (energy[s], cap, floor, backlog_bits[s], backlog_value[s], taken)
+        best = _greedy_pick(tc, gr, plan, s, o, need + owed, state)
+        if best is None and owed:
+            best = _greedy_pick(tc, gr, plan, s, o, need, state)
         if best is None:   # nothing keeps the floor: the most energy-positive allowed timeline
             ls = np.flatnonzero(tc.ok[s][o])
             if not ls.size:

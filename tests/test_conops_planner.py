@@ -142,3 +142,29 @@ def test_greedy_honours_min_share(one_sat_day):
     assert flown == allow[-3:]
     assert owed.figures["violations"] == 0
     assert owed.figures["utility"] <= free.figures["utility"]
+
+
+def test_a_dayside_timeline_is_refused_where_every_pass_is_in_eclipse(one_sat_day):
+    # seed 000 Fig. 4: "GS dayside" timelines fly their pass in sunlight (footnote 3: the FIPEX
+    # measures only there); an orbit whose X-band passes are all in the Earth's shadow refuses
+    # them, with the reason, and still allows the "GS nightside" sister
+    model, cp, tc = one_sat_day
+    p = cp.problem
+    k = p.radio_names.index("xband")
+    day, night = "SCI Orbit w/ X-Band (GS dayside)", "SCI Orbit w/ X-Band (GS nightside)"
+    shadow_only = lit_pass = 0
+    for o in range(len(cp.orbits[0])):
+        a, b = int(cp.orbits[0].start[o]), int(cp.orbits[0].stop[o])
+        view = p.visible[0, a:b, :].sum(axis=1) * (p.max_rate_bps[0, a:b, :, k].max(axis=1) > 0)
+        if view.sum() == 0:
+            continue
+        lit = float(view @ cp.sunlit[0, a:b]) / float(view.sum())   # sunlit share of the time in view
+        pl = place(cp, 0, o, day)
+        if lit == 0.0:
+            shadow_only += 1
+            assert not pl.ok and "eclipse" in pl.reason and "dayside" in pl.reason
+            assert place(cp, 0, o, night).ok
+        elif lit == 1.0:
+            lit_pass += 1
+            assert pl.ok
+    assert shadow_only and lit_pass

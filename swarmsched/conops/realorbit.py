@@ -14,7 +14,12 @@ that the one :class:`~swarmsched.plan.problem.ScheduleProblem` carries every att
 timeline flies.  A timeline *needs a pass* when one of its segments keys a radio: it is
 rotated in its orbit (its order kept, wrapping at the node) so that the centre of its first
 radio segment falls on the centre of the longest pass of a station that receives that radio
-in the orbit; an orbit without such a pass refuses it, with the reason.
+in the orbit; an orbit without such a pass refuses it, with the reason.  A timeline *needs a
+dayside pass* when it is named for one ("GS dayside", seed 000 Fig. 4: the distinction exists
+because the FIPEX measures only in sunlight, footnote 3) or its radio segment measures
+``when: dayside`` science: only passes at least half in sunlight (the visibility-weighted
+sunlit share, :func:`dayside_pass`) count, and an orbit whose passes are all in eclipse refuses
+it, with the reason.
 
 Science per mode (model key ``modes[].science``: ``rate_bps``, ``value_per_bit``,
 ``when`` = ``always`` | ``dayside`` | ``target``): a mode measures ``rate_bps`` times its
@@ -41,7 +46,10 @@ from swarmsched.power.timelines import Segment, Timeline, occupancy, timelines_f
 
 __all__ = ["expand_model", "RealOrbits", "real_orbits", "find_nodes", "Placement", "place",
            "mode_science", "ConopsProblem", "conops_problem", "assemble", "fixed_schedule", "first_flyable",
-           "FIDELITY"]
+           "FIDELITY", "needs_dayside_pass", "DAYSIDE_PASS_SUNLIT"]
+
+#: A pass is on the dayside when at least this share of its time in view is in sunlight.
+DAYSIDE_PASS_SUNLIT = 0.5
 
 #: Fidelity of every ConOps replay: link efficiency and station exclusivity (seed 002 Sec. III-C).
 FIDELITY = "actualized"
@@ -315,8 +323,19 @@ def _keyed_radio(cp: ConopsProblem, s: int, tl: Timeline):
     return None
 
 
-def _best_pass(cp: ConopsProblem, s: int, k: int, a: int, b: int):
-    """(station, centre step) of the longest pass of radio k within steps [a, b), or None."""
+def needs_dayside_pass(cp: ConopsProblem, s: int, tl: Timeline, j: int) -> bool:
+    """Whether timeline ``tl`` (radio segment ``j``) must fly its pass on the dayside (module
+    docstring): named "GS dayside" (seed 000 Fig. 4), or segment ``j`` measures dayside-only
+    science (seed 000 footnote 3)."""
+    if "gs dayside" in tl.name.lower():
+        return True
+    sci = getattr(cp.built.scenario.spacecraft[s].model.mode_by_name(tl.segments[j].mode), "science", None)
+    return sci is not None and sci.when == "dayside"
+
+
+def _best_pass(cp: ConopsProblem, s: int, k: int, a: int, b: int, *, dayside: bool = False):
+    """(station, centre step) of the longest pass of radio k within steps [a, b), or None;
+    with ``dayside`` only passes at least :data:`DAYSIDE_PASS_SUNLIT` in sunlight."""
     p = cp.problem
     if cp.rate_cap_bps is None:
         cp.rate_cap_bps = p.rate_cap_bps(with_eta=False)
@@ -331,6 +350,9 @@ def _best_pass(cp: ConopsProblem, s: int, k: int, a: int, b: int):
         starts, stops = np.flatnonzero(edges == 1), np.flatnonzero(edges == -1)
         for u, w in zip(starts, stops):
             weight = float(p.visible[s, a + u:a + w, g].sum())
+            lit = float(p.visible[s, a + u:a + w, g] @ cp.sunlit[s, a + u:a + w]) / max(weight, 1e-12)
+            if dayside and lit < DAYSIDE_PASS_SUNLIT:
+                continue
             if best is None or weight > best[0]:
                 centre = (np.arange(u, w) + 0.5) @ p.visible[s, a + u:a + w, g] / max(weight, 1e-12)
                 best = (weight, g, float(centre))
@@ -356,8 +378,12 @@ def _place(cp: ConopsProblem, s: int, o: int, name: str) -> Placement:
     keyed = _keyed_radio(cp, s, tl)
     if keyed is not None:
         j, k = keyed
-        found = _best_pass(cp, s, k, a, b)
+        dayside = needs_dayside_pass(cp, s, tl, j)
+        found = _best_pass(cp, s, k, a, b, dayside=dayside)
         if found is None:
+            if dayside and _best_pass(cp, s, k, a, b) is not None:
+                return Placement(None, reason=f"every pass of radio {p.radio_names[k]} in this orbit is in "
+                                              f"eclipse ({name!r} needs a dayside pass for {tl.segments[j].mode})")
             return Placement(None, reason=f"no pass of radio {p.radio_names[k]} in this orbit "
                                           f"({name!r} keys it in {tl.segments[j].mode})")
         g, centre = found

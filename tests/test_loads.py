@@ -66,7 +66,7 @@ def test_model_fpx_loads_match_fig3():
     assert loads["FPX3"].load_w - loads["FPX2"].load_w == pytest.approx(15.75, abs=1e-9)
     # FPX1's 24 V line is FIPEX + FIPEX Sensor (Fig. 3): 7.36 + 5.89 W.
     assert loads["FPX1"].by_voltage_w["24 V"] == pytest.approx(13.25, abs=1e-9)
-    assert loads["FPX1"].profile == "psi-cone"
+    assert loads["FPX1"].profile == "sci"   # the improved SCI profile the SCI timelines fly (seed 000 Sec. V-G)
 
 
 def test_contingency_scales_every_line_and_rejects_negative():

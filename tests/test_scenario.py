@@ -96,8 +96,9 @@ def test_swarmex_modes_and_timelines(swarmex):
     assert set(m.mode_by_name("PHX").components) == {"EPS Board", "CDH Board", "UHF Radio (RX)"}  # footnote 2
     assert m.mode_by_name("PHX").attitude == "tumble" and m.mode_by_name("SAFE").attitude == "sun"
     assert m.mode_by_name("PROP OPS").attitude == "ram"
-    assert m.mode_by_name("FPX1").attitude_options == {"psi_deg": 30}
-    assert m.mode_by_name("SP1").attitude_options == {"psi_deg": 45}
+    # Sec. V-N: FPX1 psi = 30 deg, SP1 lambda = 45 deg, in the improved SCI profile (Sec. V-G)
+    assert m.mode_by_name("FPX1").attitude == "sci" and m.mode_by_name("FPX1").attitude_options["psi_deg"] == 30
+    assert m.mode_by_name("SP1").attitude == "sci" and m.mode_by_name("SP1").attitude_options["psi_deg"] == 45
     assert m.mode_radios("FPX3") == ["uhf", "xband"]
     assert sum("Fig. 4" in (t.source or "") for t in m.timelines) == 13   # plus pass-free variants
     for t in m.timelines:

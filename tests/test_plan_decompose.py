@@ -92,3 +92,38 @@ def test_cli_decompose_unreachable_scheduler_is_one_line_exit_2(capsys):
                           "--scheduler", "tcp://127.0.0.1:9")
     assert code == 2 and out == ""
     assert len(err.strip().splitlines()) == 1 and "--scheduler" in err
+
+
+def test_master_by_hand_picks_the_better_satellite_for_a_shared_cell():
+    """One contested cell, two satellites, one plan each using all of it: worth 1 Mbit to
+    satellite 0 and 3 Mbit to satellite 1, and a second plan of satellite 0 worth 0.5 Mbit
+    that leaves the cell alone.  By hand the fleet LP takes satellite 1's plan and
+    satellite 0's cell-free plan: 3.5 Mbit; the cell's price is between 1 - 0.5 (what
+    satellite 0 would pay to switch) and 3."""
+    from swarmsched.plan.decompose import Master
+    m = Master(n_sat=2, n_cells=1)
+    m.add(0, 1.0, np.array([0]), np.array([1.0]))
+    m.add(1, 3.0, np.array([0]), np.array([1.0]))
+    m.add(0, 0.5, np.array([], np.int64), np.array([]))
+    value, price, share = m.solve()
+    assert value == pytest.approx(3.5, abs=1e-9)
+    assert 0.5 - 1e-9 <= price[0] <= 3.0 + 1e-9
+    assert share[1, 0] == pytest.approx(1.0) and share[0, 0] == pytest.approx(0.0, abs=1e-9)
+    # a box of half width 0.1 around price 0.2 caps the dual at 0.3: the cell may then be
+    # over-used at 0.3 per unit share, and satellite 0 keeps its 1 Mbit plan as well
+    value_box, price_box, _ = m.solve(center=np.array([0.2]), delta=0.1)
+    assert price_box[0] == pytest.approx(0.3, abs=1e-9)
+    assert value_box == pytest.approx(1.0 + 3.0 - 0.3, abs=1e-9)
+
+
+def test_aggregate_prices_by_hand():
+    """Two cells, two satellites: satellite 0 carries 2 Mbit in either cell, satellite 1
+    carries 1 Mbit in cell 0 only; satellite 0 has 2 Mbit to send through them, satellite
+    1 has 5.  By hand: satellite 0 takes cell 1 (its only use of it), satellite 1 cell 0,
+    3 Mbit in all."""
+    from swarmsched.plan.decompose import aggregate_prices
+    cell_bits = [(np.array([0, 1]), np.array([2.0, 2.0])), (np.array([0]), np.array([1.0]))]
+    price, share = aggregate_prices(cell_bits, np.array([2.0, 5.0]), 2)
+    assert share[0, 1] == pytest.approx(1.0) and share[0, 0] == pytest.approx(0.0, abs=1e-9)
+    assert share[1, 0] == pytest.approx(1.0)
+    assert price.shape == (2,) and (price >= 0).all()

@@ -14,22 +14,25 @@ satellite's priced program is the LP relaxation of its MILP, built once
 worker that owns the satellite, so that a new ``lambda`` only changes the objective and
 HiGHS restarts from its last basis.
 
-Multipliers: projected subgradient with Polyak's step (Polyak 1969; Held, Wolfe &
-Crowder 1974): ``lambda <- max(0, lambda + theta (L - P) / |g|^2 g)`` with
-``g = sum_s w[s] - 1`` the constraint's residual (components that the projection
-would clip removed from ``|g|``), ``P`` the best repaired plan's value (a lower
-bound on the optimum, so the step never overshoots the dual optimum by more than
-``theta``) and ``theta`` halved after ``PATIENCE`` iterations without a better bound.
-The step needs no tuning to the instance's scale (it is in Mbit, like ``L``), and the
-bound is the best ``L`` seen.
+Multipliers.  Every ``lambda >= 0`` gives a bound, so the method only decides where to
+look.  First ``lambda = 0`` (the satellites alone), then the cell duals of a transport
+relaxation of the fleet (:func:`aggregate_prices`: each satellite may send what it sends
+alone, each cell serves one satellite, timing left out): it prices the cells that are
+scarce for the fleet as a whole, and on the shipped fleets it is where the bound falls
+most.  Then Dantzig-Wolfe column generation (Dantzig & Wolfe 1960): every priced plan
+(and every repaired plan) is a column of a restricted master LP (:class:`Master`), whose
+cell duals are the next multipliers, kept inside a box around the best multipliers so
+far (box stabilisation, du Merle et al. 1999; the box halves after ``PATIENCE`` rounds
+without a better bound), since unstabilised master duals jump between extreme points
+and price the satellites far off.  The bound is the best ``L`` seen.
 
-Repair: each contested (t, g) goes to one satellite (the one that uses most of it in
-the latest priced plans, or the one that sends most bits over it), every satellite
-is re-solved as a MILP with the others' contested steps closed (their transmit
-shares held at 0), and the union is feasible by construction (one satellite per
-shared step).  A second repair keeps each satellite's used cells and hands the cells
-no repaired plan uses to the satellites that wanted them next.  The fleet plan is the best repair; its gap is
-``(bound - plan value) / bound``.
+Repair: each contested (t, g) goes to one satellite (the largest share in the master's
+solution, or in the transport relaxation's for the first repair), every satellite is
+re-solved as a MILP with the others' cells closed (their transmit shares held at 0), and
+the union is feasible by construction (one satellite per shared step).  Cells an owner
+leaves unused then go to the satellite with the next largest share, which is re-solved
+keeping what it used (:func:`_second_chance`, ``SECOND_CHANCES`` rounds).  The fleet
+plan is the best repair; its gap is ``(bound - plan value) / bound``.
 """
 from __future__ import annotations
 
@@ -45,14 +48,18 @@ from swarmsched.plan.problem import ScheduleProblem, link_support
 from swarmsched.plan.program import MBIT, build_program
 from swarmsched.plan.schedule import Schedule
 
-__all__ = ["decompose", "contested_cells", "DualState", "PATIENCE"]
+__all__ = ["decompose", "contested_cells", "DualState", "Master", "aggregate_prices"]
 
-#: Iterations without a better dual bound before the Polyak factor theta is halved.
+#: Half width of the first dual box, as a share of the largest starting price (or, where
+#: no cell is scarce at the start, of the most Mbit a unit share of a cell carries).
+BOX_START = 0.1
+#: Factor on the box's half width after ``PATIENCE`` rounds without a better bound.
+BOX_SHRINK = 0.5
 PATIENCE = 3
-#: Polyak factor theta at the start and the smallest before the iterations stop.
-THETA_START, THETA_MIN = 0.25, 1e-3
-#: Priced iterations between two repairs.
-REPAIR_EVERY = 5
+#: Rounds of a repair that hand the cells their owners left unused to the next satellite.
+SECOND_CHANCES = 2
+#: Priced rounds between two repairs (a repair only where the master has moved).
+REPAIR_EVERY = 4
 
 
 def contested_cells(problem: ScheduleProblem) -> np.ndarray:
@@ -96,8 +103,8 @@ class SatelliteProgram:
         with _quiet_stdout(True):
             self.h = highspy.Highs()
         self.h.setOptionValue("output_flag", False)
-        # a new price only changes costs: the last basis stays primal feasible
-        self.h.setOptionValue("simplex_strategy", 4)
+        # the first solve from scratch: dual simplex
+        self.h.setOptionValue("simplex_strategy", 1)
         with _quiet_stdout(True):
             self.h.passModel(lp)
 
@@ -121,6 +128,8 @@ class SatelliteProgram:
             self.h.changeColsCost(self.priced_cols.size, self.priced_cols, cost)
         with _quiet_stdout(True):
             self.h.run()
+        # a new price only changes costs: the last basis stays primal feasible
+        self.h.setOptionValue("simplex_strategy", 4)
         status = self.h.modelStatusToString(self.h.getModelStatus())
         if status != "Optimal":     # the warm primal simplex gave up: from scratch, dual simplex
             self.h.clearSolver()
@@ -161,6 +170,7 @@ class SatelliteProgram:
             self.h.changeColsCost(self.priced_cols.size, self.priced_cols, self.base_cost)
         y = m.blocks.get("y")
         cols = np.concatenate([closed, y.cols if y is not None else []]).astype(np.int32)
+        priced_basis = self.h.getBasis()                  # the next priced round starts from it
         self.h.setOptionValue("simplex_strategy", 1)     # bound changes: dual simplex
         try:
             x = self._run_with_ub(closed, np.zeros(closed.size))
@@ -172,6 +182,8 @@ class SatelliteProgram:
         finally:
             self.h.changeColsBounds(cols.size, cols, lb0[cols], ub0[cols])
             self.h.setOptionValue("simplex_strategy", 4)
+            if priced_basis.valid:
+                self.h.setBasis(priced_basis)
         if x is None:
             return None
         obj = float(m.objective() @ x)
@@ -259,8 +271,10 @@ class _Serial:
     def __init__(self, payloads):
         self.payloads = payloads
 
-    def map(self, fn, key, *args_per_sat):
-        return [fn(key, s, self.payloads[s], *(a[s] for a in args_per_sat)) for s in range(len(self.payloads))]
+    def map(self, fn, key, *args, sats=None):
+        """``fn`` for every satellite (or those in ``sats``; ``args`` are per listed satellite)."""
+        sats = range(len(self.payloads)) if sats is None else sats
+        return [fn(key, s, self.payloads[s], *(a[i] for a in args)) for i, s in enumerate(sats)]
 
     def broadcast(self, fn, *args):
         return [fn(*args)]
@@ -278,10 +292,11 @@ class _Dask:
         self.home = [workers[s % len(workers)] for s in range(len(payloads))]
         self.payloads = [client.scatter(p, workers=[w]) for p, w in zip(payloads, self.home)]
 
-    def map(self, fn, key, *args_per_sat):
-        futures = [self.client.submit(fn, key, s, self.payloads[s], *(a[s] for a in args_per_sat),
+    def map(self, fn, key, *args, sats=None):
+        sats = range(len(self.payloads)) if sats is None else sats
+        futures = [self.client.submit(fn, key, s, self.payloads[s], *(a[i] for a in args),
                                       workers=[self.home[s]], allow_other_workers=False, pure=False)
-                   for s in range(len(self.payloads))]
+                   for i, s in enumerate(sats)]
         return self.client.gather(futures)
 
     def broadcast(self, fn, *args):
@@ -299,83 +314,203 @@ def _runner(payloads, scheduler_address, workers):
 
 
 # ---------------------------------------------------------------------- the dual
+class Master:
+    """The restricted master of Dantzig-Wolfe decomposition (Dantzig & Wolfe 1960): the
+    fleet LP over convex combinations of the satellite plans seen so far.
+
+        max  sum_k value_k mu_k
+        s.t. sum_k use_k[c] mu_k <= 1      every contested cell c     (dual: price[c] >= 0)
+             sum_{k of s} mu_k   <= 1      every satellite s          (the idle plan is the rest)
+             mu >= 0
+
+    Every column is a plan of one satellite's relaxation (a priced plan or a repaired
+    one), so the master's value is a fleet value the relaxation reaches (a lower bound on
+    the relaxation's optimum), and its cell prices are the multipliers at which the plans
+    seen so far are in balance.
+    """
+
+    def __init__(self, n_sat: int, n_cells: int):
+        self.n_sat, self.n_cells = n_sat, n_cells
+        self.sat: list[int] = []
+        self.value: list[float] = []
+        self.cells: list[np.ndarray] = []
+        self.use: list[np.ndarray] = []
+
+    def add(self, s: int, value_mbit: float, cells: np.ndarray, use: np.ndarray) -> None:
+        """A plan of satellite ``s``: its value [Mbit] and its share of each cell it uses."""
+        self.sat.append(int(s))
+        self.value.append(float(value_mbit))
+        self.cells.append(np.asarray(cells, np.int64))
+        self.use.append(np.asarray(use, float))
+
+    def solve(self, center: np.ndarray | None = None, delta: float = np.inf) -> tuple[float, np.ndarray, np.ndarray]:
+        """``(value [Mbit], price (n_cells,), share (n_sat, n_cells))``: the master's optimum,
+        its cell duals and each satellite's share of each cell in it.
+
+        With a stability ``center``, the duals are kept within ``center +- delta`` (box
+        stabilisation, du Merle, Villeneuve, Desrosiers & Hansen 1999): a cell may then be
+        over-used at a cost of ``center + delta`` per unit share, and under-used at a gain
+        of ``center - delta``, so the value is that of the penalised master.
+        """
+        import scipy.sparse as sp
+        from scipy.optimize import linprog
+        K, C = len(self.sat), self.n_cells
+        col = np.concatenate([np.full(c.size, k) for k, c in enumerate(self.cells)])
+        A = sp.csr_matrix((np.concatenate(self.use), (np.concatenate(self.cells), col)), shape=(C, K))
+        conv = sp.csr_matrix((np.ones(K), (self.sat, np.arange(K))), shape=(self.n_sat, K))
+        cost, blocks = [-np.asarray(self.value)], [sp.vstack([A, conv])]
+        if center is not None and np.isfinite(delta):
+            eye = sp.vstack([sp.identity(C), sp.csr_matrix((self.n_sat, C))])
+            lower = np.maximum(center - delta, 0.0)
+            cost += [center + delta, -lower]
+            blocks += [-eye, eye]
+        res = linprog(np.concatenate(cost), A_ub=sp.hstack(blocks).tocsr(), b_ub=np.ones(C + self.n_sat),
+                      bounds=(0, None), method="highs")
+        if res.status != 0:
+            raise RuntimeError(f"restricted master: {res.message}")
+        price = np.maximum(-np.asarray(res.ineqlin.marginals[:C]), 0.0)
+        share = (sp.csr_matrix((res.x[:K], (self.sat, np.arange(K))), shape=(self.n_sat, K)) @ A.T).toarray()
+        return float(-res.fun), price, share
+
+
+def aggregate_prices(cell_bits, alone_mbit: np.ndarray, n_cells: int) -> tuple[np.ndarray, np.ndarray]:
+    """Starting multipliers and shares from the fleet's transport relaxation.
+
+    Each satellite may send through the contested cells at most what it sends through them
+    when it has the stations to itself (``alone_mbit`` [Mbit], its priced plan at price 0),
+    at its best rate in each cell, and each cell serves one satellite:
+
+        max sum_sc bits[s, c] x[s, c]   s.t.  sum_s x[s, c] <= 1,  sum_c bits[s, c] x[s, c] <= alone[s],  0 <= x <= 1
+
+    Timing, energy and buffers are left out, so it is not a bound; its cell duals price the
+    cells that are scarce for the fleet as a whole, which the priced plans then correct.
+    Returns ``(price (n_cells,), share (n_sat, n_cells))``.
+    """
+    import scipy.sparse as sp
+    from scipy.optimize import linprog
+    S = len(cell_bits)
+    sat = np.concatenate([np.full(c.size, s) for s, (c, _) in enumerate(cell_bits)])
+    cell = np.concatenate([c for c, _ in cell_bits]).astype(np.int64)
+    bits = np.concatenate([b for _, b in cell_bits])
+    K = sat.size
+    if not K:
+        return np.zeros(n_cells), np.zeros((S, n_cells))
+    A = sp.vstack([sp.csr_matrix((np.ones(K), (cell, np.arange(K))), shape=(n_cells, K)),
+                   sp.csr_matrix((bits, (sat, np.arange(K))), shape=(S, K))]).tocsr()
+    res = linprog(-bits, A_ub=A, b_ub=np.r_[np.ones(n_cells), np.maximum(alone_mbit, 0.0)], bounds=(0, 1),
+                  method="highs")
+    if res.status != 0:
+        return np.zeros(n_cells), np.zeros((S, n_cells))
+    share = np.zeros((S, n_cells))
+    share[sat, cell] = res.x
+    return np.maximum(-np.asarray(res.ineqlin.marginals[:n_cells]), 0.0), share
+
+
 @dataclass
 class DualState:
-    """Multipliers and the bounds of a subgradient run (all in Mbit)."""
+    """The best Lagrangian bound and its multipliers (the stability centre of the master's
+    box) and the box's half width ``delta`` [Mbit per unit share]."""
 
-    price: np.ndarray
-    theta: float = THETA_START
     best_bound: float = np.inf
     best_price: np.ndarray | None = None
-    stall: int = 0
+    delta: float = np.inf
     history: list | None = None
+    improved: bool = False
+    stall: int = 0
 
-    def update(self, bound: float, residual: np.ndarray, target: float) -> None:
-        """Record ``bound`` = L(price) and take a Polyak step toward ``target``."""
+    def record(self, bound: float, price: np.ndarray) -> bool:
+        """Record ``bound`` = L(price); True where it is the best so far."""
         if self.history is None:
             self.history = []
-        self.history.append(bound)
-        if bound < self.best_bound - 1e-9 * max(1.0, abs(bound)):
-            self.best_bound, self.best_price, self.stall = bound, self.price.copy(), 0
-        else:
-            self.stall += 1
-            if self.stall >= PATIENCE:
-                self.theta, self.stall = self.theta / 2.0, 0
-        g = np.where((self.price <= 0) & (residual < 0), 0.0, residual)
-        norm2 = float(g @ g)
-        if norm2 <= 0:
-            return
-        step = self.theta * max(bound - target, 0.0) / norm2
-        self.price = np.maximum(self.price + step * g, 0.0)
+        self.history.append(float(bound))
+        if bound < self.best_bound:
+            self.best_bound, self.best_price, self.stall = float(bound), np.array(price, float), 0
+            return True
+        return False
+
+    def shrink(self) -> None:
+        """No better bound at the master's prices: after ``PATIENCE`` such rounds, a
+        smaller box around the best ones."""
+        self.stall += 1
+        if self.stall >= PATIENCE:
+            self.delta, self.stall = self.delta * BOX_SHRINK, 0
 
 
-def _residual(results, n_cells) -> np.ndarray:
-    use = np.zeros(n_cells)
-    for r in results:
-        np.add.at(use, r["cells"], r["use"])
-    return use - 1.0
-
-
-def _owners(results, cell_bits, n_cells) -> np.ndarray:
-    """The satellite each contested cell goes to: most share used, then most Mbit."""
+def _owners(share: np.ndarray, cell_bits, n_cells) -> np.ndarray:
+    """The satellite each contested cell goes to: the largest share in ``share`` (S, n_cells),
+    then the most Mbit per share."""
     score = np.full(n_cells, -np.inf)
     owner = np.full(n_cells, -1)
     for s, (cells, bits) in enumerate(cell_bits):
-        used = np.zeros(cells.size)
-        r = results[s] if results is not None else None
-        if r is not None and r["cells"].size:
-            pos = np.searchsorted(cells, r["cells"])
-            used[pos] = r["use"]
-        val = used + 1e-6 * bits / max(float(bits.max()) if bits.size else 1.0, 1e-12)
+        val = share[s, cells] + 1e-6 * bits / max(float(bits.max()) if bits.size else 1.0, 1e-12)
         better = val > score[cells]
         score[cells[better]] = val[better]
         owner[cells[better]] = s
     return owner
 
 
-def _second_chance(plans, results, cell_bits, cell_id, n_cells) -> np.ndarray:
-    """Owners for a second repair: each cell a repaired plan transmits in stays with that
-    satellite; a cell no repaired plan uses goes to the satellite that wanted it most
-    among the others (:func:`_owners` on the priced plans).  Every satellite keeps the
-    cells its first repair used, so the second repair loses nothing."""
-    owner = _owners(results, cell_bits, n_cells)
+def _plan_cells(plan: Schedule, cell_id: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """``(cells, share)``: the contested cells a one-satellite plan transmits in and its
+    share of each (``tx_time``, a fraction of the step)."""
+    share = np.asarray(plan.tx_time[0]).sum(axis=-1).ravel()
+    on = np.flatnonzero((share > 1e-9) & (cell_id >= 0))
+    cells = cell_id[on]
+    order = np.argsort(cells)
+    return cells[order], share[on][order]
+
+
+def _repair(run, key, owner, cell_bits, time_limit_s, mip_gap, only=None):
+    """Every satellite's MILP (or those in ``only``) with the cells ``owner`` gives to others shut."""
+    sats = range(len(cell_bits)) if only is None else only
+    closed = [cell_bits[s][0][owner[cell_bits[s][0]] != s] for s in sats]
+    return run.map(task_repaired, key, closed, [time_limit_s] * len(closed), [mip_gap] * len(closed),
+                   sats=list(sats))
+
+
+def _second_chance(plans, owner, share, cell_bits, cell_id) -> tuple[np.ndarray, list[int]]:
+    """Owners for a second repair and the satellites it re-solves.
+
+    Each satellite keeps the cells its repaired plan transmits in; a cell its owner left
+    unused goes to the satellite with the next largest share among those that can use it
+    (never back to the one that left it).  Only the satellites given new cells are
+    re-solved, each keeping what it used, so none loses value."""
+    S, n_cells = share.shape
     used = np.full(n_cells, -1)
     for s, pl in enumerate(plans):
-        on = np.asarray(pl.tx_time[0]).sum(axis=-1).ravel() > 1e-9      # (T*G,)
-        cells = cell_id[on]
-        used[cells[cells >= 0]] = s
-    return np.where(used >= 0, used, owner)
-
-
-def _repair(run, key, owner, cell_bits, time_limit_s, mip_gap):
-    closed = [cells[owner[cells] != s] for s, (cells, _) in enumerate(cell_bits)]
-    limits = [time_limit_s] * len(closed)
-    gaps = [mip_gap] * len(closed)
-    return run.map(task_repaired, key, closed, limits, gaps)
+        cells, _ = _plan_cells(pl, cell_id)
+        used[cells] = s
+    free = np.flatnonzero(used < 0)
+    if not free.size:
+        return owner, []
+    score = np.full((S, free.size), -np.inf)
+    for s, (cells, _) in enumerate(cell_bits):
+        if not cells.size:
+            continue
+        pos = np.searchsorted(cells, free)
+        ok = (pos < cells.size) & (cells[np.minimum(pos, cells.size - 1)] == free)
+        score[s, ok] = share[s, free[ok]] + 1e-6
+    had = owner[free] >= 0
+    score[owner[free][had], np.flatnonzero(had)] = -np.inf
+    new_owner = np.where(np.isfinite(score.max(axis=0)), score.argmax(axis=0), -1)
+    give = new_owner >= 0
+    out = np.where(used >= 0, used, owner)
+    out[free[give]] = new_owner[give]
+    return out, sorted(set(int(x) for x in new_owner[give]))
 
 
 def _value_mbit(plans) -> float:
     return float(sum(p.info.get("objective_utility_mbit") or 0.0 for p in plans))
+
+
+def _priced_round(run, key, price, S, master: Master, state: DualState) -> tuple[float, list]:
+    """Every satellite's priced plan at ``price``: L(price) recorded, the plans added to
+    the master at their own value."""
+    results = run.map(task_priced, key, [price] * S)
+    bound = sum(r["objective_mbit"] for r in results) + float(price.sum())
+    state.improved = state.record(bound, price)
+    for s, r in enumerate(results):
+        master.add(s, r["objective_mbit"] + float(price[r["cells"]] @ r["use"]), r["cells"], r["use"])
+    return bound, results
 
 
 # ---------------------------------------------------------------------- entry point
@@ -392,13 +527,13 @@ def decompose(problem: ScheduleProblem, *, fidelity: str = "actualized", perpetu
     time_limit_s : wall-clock budget [s] of the whole run (iterations stop early, the
         last repair gets what is left)
     mip_gap : relative gap at which the iterations stop (bound against the best plan)
-    iterations : most priced iterations
+    iterations : most priced rounds
     scheduler_address : ``tcp://host:port`` of an existing Dask scheduler; default an
         embedded LocalCluster of ``workers`` processes (2); ``workers=0``: serial, here
 
     Returns a :class:`Schedule` of the whole fleet: ``bound_bits`` the best dual bound,
     ``mip_gap`` = (bound - plan value) / bound, ``info["dual_history_mbit"]`` the bound
-    per iteration.
+    per priced round.
     """
     t0 = time.perf_counter()
     p = at_fidelity(problem, fidelity)
@@ -412,51 +547,83 @@ def decompose(problem: ScheduleProblem, *, fidelity: str = "actualized", perpetu
                 for s in range(S)]
     key = f"decompose-{id(problem)}-{time.time_ns()}"
     left = lambda: np.inf if time_limit_s is None else float(time_limit_s) - (time.perf_counter() - t0)
+    state, master = DualState(), Master(S, n_cells)
+    best: list = [None, -np.inf]
+    clock = {"priced": 0.0, "repair": 0.0}
+    n_iter = 0
     with _runner(payloads, scheduler_address, workers) as run:
         try:
             cell_bits = run.map(task_cells, key)
             build_s = time.perf_counter() - t0
-            state = DualState(price=np.zeros(n_cells))
-            best = [None, -np.inf]
-            results, n_iter, priced_s, repair_s = None, 0, 0.0, 0.0
 
-            def try_repair(res):
-                tr = time.perf_counter()
-                owner = _owners(res, cell_bits, n_cells)
-                for second in (False, True):
-                    if second:
-                        if left() < 2 * (time.perf_counter() - tr):
-                            break
-                        owner = _second_chance(plans, res, cell_bits, cell_id, n_cells)
-                    plans = _repair(run, key, owner, cell_bits, _sub_limit(left(), run.n_workers, S), 1e-4)
-                    value = _value_mbit(plans)
-                    if value > best[1] and all(pl.has_plan for pl in plans):
-                        best[:] = [plans, value]
-                return time.perf_counter() - tr
+            def gap() -> float:
+                return (state.best_bound - best[1]) / max(abs(state.best_bound), 1e-12)
 
-            for n_iter in range(1, iterations + 1):
+            def priced(price):
                 ta = time.perf_counter()
-                results = run.map(task_priced, key, [state.price] * S)
-                priced_s = time.perf_counter() - ta
-                bound = sum(r["objective_mbit"] for r in results) + float(state.price.sum())
-                if n_iter == 1 or (n_iter % REPAIR_EVERY == 0 and left() > 2 * repair_s + priced_s):
-                    repair_s = try_repair(results)
-                state.update(bound, _residual(results, n_cells), best[1])
+                bound, results = _priced_round(run, key, price, S, master, state)
+                clock["priced"] = time.perf_counter() - ta
                 if verbose:
-                    print(f"iteration {n_iter}: L {bound:.3f} best bound {state.best_bound:.3f} "
-                          f"plan {best[1]:.3f} Mbit theta {state.theta:.3g} ({priced_s:.1f} s priced, "
-                          f"{repair_s:.1f} s repair)")
-                gap = (state.best_bound - best[1]) / max(state.best_bound, 1e-12)
-                if gap <= mip_gap or state.theta < THETA_MIN or left() < 2 * priced_s + 1.2 * repair_s:
+                    print(f"priced round {len(state.history)}: L {bound:.3f} best bound {state.best_bound:.3f} "
+                          f"({clock['priced']:.1f} s)", flush=True)
+                return bound, results
+
+            def repair(share):
+                tr = time.perf_counter()
+                owner = _owners(share, cell_bits, n_cells)
+                plans = _repair(run, key, owner, cell_bits, _sub_limit(left(), run.n_workers, S), 1e-4)
+                for _ in range(SECOND_CHANCES):
+                    if not all(pl.has_plan for pl in plans) or left() < 2 * (time.perf_counter() - tr):
+                        break
+                    owner, again = _second_chance(plans, owner, share, cell_bits, cell_id)
+                    if not again:
+                        break
+                    for s, pl in zip(again, _repair(run, key, owner, cell_bits, _sub_limit(left(), run.n_workers, S),
+                                                    1e-4, only=again)):
+                        if pl.has_plan and (pl.info.get("objective_utility_mbit") or 0.0) >= \
+                                (plans[s].info.get("objective_utility_mbit") or 0.0):
+                            plans[s] = pl
+                if all(pl.has_plan for pl in plans):
+                    for s, pl in enumerate(plans):
+                        master.add(s, pl.info.get("objective_utility_mbit") or 0.0, *_plan_cells(pl, cell_id))
+                    value = _value_mbit(plans)
+                    if value > best[1]:
+                        best[:] = [plans, value]
+                clock["repair"] = time.perf_counter() - tr
+                if verbose:
+                    print(f"repair: plan {best[1]:.3f} Mbit ({clock['repair']:.1f} s)", flush=True)
+
+            _, alone = priced(np.zeros(n_cells))
+            n_iter = 1
+            alone_mbit = np.array([float(r["use"] @ cell_bits[s][1][np.searchsorted(cell_bits[s][0], r["cells"])])
+                                   if r["cells"].size else 0.0 for s, r in enumerate(alone)])
+            start_price, start_share = aggregate_prices(cell_bits, alone_mbit, n_cells)
+            repair(start_share)
+            if n_cells and start_price.any() and left() > clock["priced"] + clock["repair"]:
+                priced(start_price)
+                n_iter += 1
+            scale = float(start_price.max(initial=0.0)) or max([float(b.max()) for _, b in cell_bits if b.size],
+                                                               default=1.0)
+            state.delta = BOX_START * scale
+            last_repair_value = -np.inf
+            while n_iter < iterations and gap() > mip_gap and n_cells:
+                value_m, price_m, share_m = master.solve(state.best_price, state.delta)
+                if left() < clock["priced"] + 1.2 * clock["repair"]:
                     break
-            if results is not None and left() > priced_s + repair_s and state.best_price is not None \
-                    and (state.best_bound - best[1]) / max(state.best_bound, 1e-12) > mip_gap:
-                try_repair(run.map(task_priced, key, [state.best_price] * S))
-            best_plans, best_value = best
+                if value_m > last_repair_value + 0.5 * mip_gap * abs(state.best_bound) \
+                        and n_iter % REPAIR_EVERY == 0 and left() > clock["priced"] + 2.4 * clock["repair"]:
+                    repair(share_m)
+                    last_repair_value = value_m
+                priced(price_m)
+                if not state.improved:
+                    state.shrink()
+                n_iter += 1
+            if n_cells and gap() > mip_gap and left() > 1.2 * clock["repair"]:
+                repair(master.solve(state.best_price, state.delta)[2])
         finally:
             with contextlib.suppress(Exception):
                 run.broadcast(task_release, key)
-    return _fleet_schedule(p, best_plans, state, best_value, n_iter, n_cells, build_s,
+    return _fleet_schedule(p, best[0], state, best[1], n_iter, n_cells, build_s,
                            time.perf_counter() - t0, fidelity, perpetual, run.n_workers, mip_gap)
 
 
@@ -469,7 +636,7 @@ def _sub_limit(left_s: float, n_workers: int, n_sat: int) -> float | None:
 def _fleet_schedule(p, plans, state: DualState, value_mbit, n_iter, n_cells, build_s, total_s,
                     fidelity, perpetual, n_workers, mip_gap) -> Schedule:
     bound_bits = float(state.best_bound) * MBIT
-    info = {"solver": "HIGHS", "method_detail": "Lagrangian decomposition (subgradient, Polyak step)",
+    info = {"solver": "HIGHS", "method_detail": "Lagrangian decomposition (Dantzig-Wolfe master, Wentges smoothing)",
             "iterations": n_iter, "contested_cells": n_cells, "workers": n_workers,
             "dual_history_mbit": [float(b) for b in (state.history or [])],
             "objective_utility_mbit": float(value_mbit) if plans else None}

@@ -171,13 +171,19 @@ def _row(case, name, problem, method, seconds_budget, **kw) -> dict:
                 iterations=sched.info.get("iterations"), final_energy_j=tr.final_energy_j)
 
 
-def _print_rows(rows, best_bound_mbit=None) -> None:
+def _print_rows(rows) -> None:
+    """The table; "vs best bound" is each row's distance to the lowest bound of its case."""
+    best = {}
+    for r in rows:
+        if r["bound_mbit"] is not None:
+            best[r["case"]] = min(best.get(r["case"], np.inf), r["bound_mbit"])
     head = (f"{'case':<24}{'plan':<26}{'status':<11}{'seconds':>9}{'Mbit (replay)':>15}{'bound Mbit':>12}"
             f"{'gap %':>8}{'vs best bound %':>17}{'viol':>6}{'iter':>6}")
     print(head)
     print("-" * len(head))
     for r in rows:
-        vs = "-" if not best_bound_mbit else f"{100 * (best_bound_mbit - r['mbit']) / best_bound_mbit:.2f}"
+        b = best.get(r["case"])
+        vs = "-" if not b else f"{100 * (b - r['mbit']) / b:.2f}"
         print(f"{r['case']:<24}{r['plan']:<26}{r['status']:<11}{r['seconds']:>9.1f}{r['mbit']:>15.2f}"
               f"{'-' if r['bound_mbit'] is None else format(r['bound_mbit'], '.2f'):>12}"
               f"{'-' if r['gap'] is None else format(100 * r['gap'], '.3f'):>8}{vs:>17}{r['violations']:>6}"
@@ -277,9 +283,8 @@ def bench(which: list[str], time_limit_s: float, scaling_s: float = 300.0) -> in
         if name not in runs:
             raise SystemExit(f"--rows: got {name!r}; expected names among {', '.join(runs)}")
         out = runs[name]()
-        bounds = [r["bound_mbit"] for r in out if r["bound_mbit"] is not None]
         print()
-        _print_rows(out, min(bounds) if bounds else None)
+        _print_rows(out)
         rows += out
     return 0
 

@@ -415,25 +415,20 @@ class DualState:
     best_price: np.ndarray | None = None
     delta: float = np.inf
     history: list | None = None
-    improved: bool = False
     stall: int = 0
 
-    def record(self, bound: float, price: np.ndarray) -> bool:
-        """Record ``bound`` = L(price); True where it is the best so far."""
+    def record(self, bound: float, price: np.ndarray) -> None:
+        """Record ``bound`` = L(price).  Once the box is set (``delta`` finite), ``PATIENCE``
+        rounds without a better bound shrink it around the best multipliers."""
         if self.history is None:
             self.history = []
         self.history.append(float(bound))
         if bound < self.best_bound:
             self.best_bound, self.best_price, self.stall = float(bound), np.array(price, float), 0
-            return True
-        return False
-
-    def shrink(self) -> None:
-        """No better bound at the master's prices: after ``PATIENCE`` such rounds, a
-        smaller box around the best ones."""
-        self.stall += 1
-        if self.stall >= PATIENCE:
-            self.delta, self.stall = self.delta * BOX_SHRINK, 0
+        elif np.isfinite(self.delta):
+            self.stall += 1
+            if self.stall >= PATIENCE:
+                self.delta, self.stall = self.delta * BOX_SHRINK, 0
 
 
 def _owners(share: np.ndarray, cell_bits, n_cells) -> np.ndarray:
@@ -498,8 +493,32 @@ def _second_chance(plans, owner, share, cell_bits, cell_id) -> tuple[np.ndarray,
     return out, sorted(set(int(x) for x in new_owner[give]))
 
 
+def _plan_mbit(plan: Schedule) -> float:
+    """A repaired plan's objective [Mbit] (0 without a plan)."""
+    return float(plan.info.get("objective_utility_mbit") or 0.0)
+
+
 def _value_mbit(plans) -> float:
-    return float(sum(p.info.get("objective_utility_mbit") or 0.0 for p in plans))
+    return float(sum(_plan_mbit(p) for p in plans))
+
+
+def _repaired_fleet(run, key, owner, share, cell_bits, cell_id, left, n_sat) -> list:
+    """Every satellite repaired under ``owner``, then up to ``SECOND_CHANCES`` rounds of
+    :func:`_second_chance` while the clock ``left()`` allows (a re-solved satellite's plan
+    is kept where it is worth at least its last)."""
+    t0 = time.perf_counter()
+    plans = _repair(run, key, owner, cell_bits, _sub_limit(left(), run.n_workers, n_sat), 1e-4)
+    for _ in range(SECOND_CHANCES):
+        if not all(pl.has_plan for pl in plans) or left() < 2 * (time.perf_counter() - t0):
+            break
+        owner, again = _second_chance(plans, owner, share, cell_bits, cell_id)
+        if not again:
+            break
+        limit = _sub_limit(left(), run.n_workers, n_sat)
+        for s, pl in zip(again, _repair(run, key, owner, cell_bits, limit, 1e-4, only=again)):
+            if pl.has_plan and _plan_mbit(pl) >= _plan_mbit(plans[s]):
+                plans[s] = pl
+    return plans
 
 
 def _priced_round(run, key, price, S, master: Master, state: DualState) -> tuple[float, list]:
@@ -507,7 +526,7 @@ def _priced_round(run, key, price, S, master: Master, state: DualState) -> tuple
     the master at their own value."""
     results = run.map(task_priced, key, [price] * S)
     bound = sum(r["objective_mbit"] for r in results) + float(price.sum())
-    state.improved = state.record(bound, price)
+    state.record(bound, price)
     for s, r in enumerate(results):
         master.add(s, r["objective_mbit"] + float(price[r["cells"]] @ r["use"]), r["cells"], r["use"])
     return bound, results
@@ -570,22 +589,11 @@ def decompose(problem: ScheduleProblem, *, fidelity: str = "actualized", perpetu
 
             def repair(share):
                 tr = time.perf_counter()
-                owner = _owners(share, cell_bits, n_cells)
-                plans = _repair(run, key, owner, cell_bits, _sub_limit(left(), run.n_workers, S), 1e-4)
-                for _ in range(SECOND_CHANCES):
-                    if not all(pl.has_plan for pl in plans) or left() < 2 * (time.perf_counter() - tr):
-                        break
-                    owner, again = _second_chance(plans, owner, share, cell_bits, cell_id)
-                    if not again:
-                        break
-                    for s, pl in zip(again, _repair(run, key, owner, cell_bits, _sub_limit(left(), run.n_workers, S),
-                                                    1e-4, only=again)):
-                        if pl.has_plan and (pl.info.get("objective_utility_mbit") or 0.0) >= \
-                                (plans[s].info.get("objective_utility_mbit") or 0.0):
-                            plans[s] = pl
+                plans = _repaired_fleet(run, key, _owners(share, cell_bits, n_cells), share, cell_bits, cell_id,
+                                        left, S)
                 if all(pl.has_plan for pl in plans):
                     for s, pl in enumerate(plans):
-                        master.add(s, pl.info.get("objective_utility_mbit") or 0.0, *_plan_cells(pl, cell_id))
+                        master.add(s, _plan_mbit(pl), *_plan_cells(pl, cell_id))
                     value = _value_mbit(plans)
                     if value > best[1]:
                         best[:] = [plans, value]
@@ -615,8 +623,6 @@ def decompose(problem: ScheduleProblem, *, fidelity: str = "actualized", perpetu
                     repair(share_m)
                     last_repair_value = value_m
                 priced(price_m)
-                if not state.improved:
-                    state.shrink()
                 n_iter += 1
             if n_cells and gap() > mip_gap and left() > 1.2 * clock["repair"]:
                 repair(master.solve(state.best_price, state.delta)[2])

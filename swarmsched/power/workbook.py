@@ -24,13 +24,38 @@ from __future__ import annotations
 __all__ = ["budget_workbook", "real_budget_workbook"]
 
 
-def _loads_sheet(ws, model, loads, contingency: float) -> None:
+def _bold_last_row(ws) -> None:
     from openpyxl.styles import Font
+    for cell in ws[ws.max_row]:
+        cell.font = Font(bold=True)
 
+
+def _key_values(ws, rows) -> None:
+    """``(key, value)`` rows, keys in bold."""
+    from openpyxl.styles import Font
+    for key, value in rows:
+        ws.append([key, value])
+        ws[ws.max_row][0].font = Font(bold=True)
+
+
+def _soc_chart(ws, title: str) -> None:
+    """A line chart of the SoC column (9) against the time column (2), beside the table."""
+    from openpyxl.chart import LineChart, Reference
+    chart = LineChart()
+    chart.title = title
+    chart.y_axis.title = "SoC [%]"
+    chart.x_axis.title = "time [min]"
+    chart.y_axis.scaling.min, chart.y_axis.scaling.max = 0, 100
+    chart.add_data(Reference(ws, min_col=9, min_row=1, max_row=ws.max_row), titles_from_data=True)
+    chart.set_categories(Reference(ws, min_col=2, min_row=2, max_row=ws.max_row))
+    chart.width, chart.height = 24, 10
+    ws.add_chart(chart, "K2")
+
+
+def _loads_sheet(ws, model, loads, contingency: float) -> None:
     modes = list(loads)
     ws.append(["component", "voltage line", "power [W]"] + modes)
-    for cell in ws[1]:
-        cell.font = Font(bold=True)
+    _bold_last_row(ws)
     for comp in model.components:
         row = [comp.name, "unspecified" if comp.voltage_v is None else f"{comp.voltage_v:g} V", comp.power_w]
         row += [comp.power_w if comp.name in loads[m].components else None for m in modes]
@@ -43,8 +68,7 @@ def _loads_sheet(ws, model, loads, contingency: float) -> None:
     ws.append(["subtotal [W]", None, None] + [loads[m].load_w / (1.0 + contingency) for m in modes])
     ws.append(["contingency [fraction]", None, None] + [contingency] * len(modes))
     ws.append(["total with contingency [W]", None, None] + [loads[m].load_w for m in modes])
-    for cell in ws[ws.max_row]:
-        cell.font = Font(bold=True)
+    _bold_last_row(ws)
     ws.column_dimensions["A"].width = 30
 
 
@@ -54,8 +78,7 @@ def _timelines_sheet(ws, sequence, timelines, loads) -> None:
     from swarmsched.power.loads import orbit_average_load_w
 
     ws.append(["timeline", "segment", "mode", "duty [%]", "load [W]", "attitude"])
-    for cell in ws[1]:
-        cell.font = Font(bold=True)
+    _bold_last_row(ws)
     for name in dict.fromkeys(sequence):
         tl = timelines[name]
         for j, seg in enumerate(tl.segments):
@@ -70,36 +93,21 @@ def _timelines_sheet(ws, sequence, timelines, loads) -> None:
 
 
 def _soc_sheet(ws, run) -> None:
-    from openpyxl.chart import LineChart, Reference
-    from openpyxl.styles import Font
-
     tr = run.trace
     n = run.steps_per_orbit
     ws.append(["step", "time [min]", "orbit", "timeline", "generation [Wh]", "demand [Wh]", "used [Wh]",
                "stored at end [Wh]", "SoC at end [%]"])
-    for cell in ws[1]:
-        cell.font = Font(bold=True)
+    _bold_last_row(ws)
     ws.append([0, 0.0, None, None, None, None, None, float(tr.stored_wh[0]), float(100 * tr.soc[0])])
     for k in range(tr.generated_wh.size):
         orbit = k // n
         ws.append([k + 1, (k + 1) * run.step_s / 60.0, orbit + 1, run.orbits[orbit].timeline,
                    float(tr.generated_wh[k]), float(tr.demand_wh[k]), float(tr.used_wh[k]),
                    float(tr.stored_wh[k + 1]), float(100 * tr.soc[k + 1])])
-    chart = LineChart()
-    chart.title = "Battery state of charge"
-    chart.y_axis.title = "SoC [%]"
-    chart.x_axis.title = "time [min]"
-    chart.y_axis.scaling.min, chart.y_axis.scaling.max = 0, 100
-    data = Reference(ws, min_col=9, min_row=1, max_row=ws.max_row)
-    chart.add_data(data, titles_from_data=True)
-    chart.set_categories(Reference(ws, min_col=2, min_row=2, max_row=ws.max_row))
-    chart.width, chart.height = 24, 10
-    ws.add_chart(chart, "K2")
+    _soc_chart(ws, "Battery state of charge")
 
 
 def _verdict_sheet(ws, run, title: str, settings) -> None:
-    from openpyxl.styles import Font
-
     v = run.verdict
     rows = [
         ("spacecraft", title), ("beta [deg]", settings.beta_deg), ("mission year", settings.year),
@@ -112,13 +120,10 @@ def _verdict_sheet(ws, run, title: str, settings) -> None:
         ("hours to depletion", v.hours_to_depletion), ("depletion basis", v.depletion_basis),
         ("steady-state min SoC [%]", 100 * v.steady_min_soc),
     ]
-    for key, value in rows:
-        ws.append([key, value])
-        ws[ws.max_row][0].font = Font(bold=True)
+    _key_values(ws, rows)
     ws.append([])
     ws.append(["orbit", "timeline", "generated [Wh]", "used [Wh]", "margin [Wh]", "min SoC [%]", "end SoC [%]"])
-    for cell in ws[ws.max_row]:
-        cell.font = Font(bold=True)
+    _bold_last_row(ws)
     for o in run.orbits:
         ws.append([o.orbit, o.timeline, o.generated_wh, o.used_wh, o.margin_wh, 100 * o.min_soc, 100 * o.end_soc])
     ws.column_dimensions["A"].width = 26
@@ -157,8 +162,6 @@ def _real_soc_sheet(ws, cp, result) -> None:
     from datetime import timedelta
 
     import numpy as np
-    from openpyxl.chart import LineChart, Reference
-    from openpyxl.styles import Font
 
     from swarmsched.constants import J_PER_WH
 
@@ -172,8 +175,7 @@ def _real_soc_sheet(ws, cp, result) -> None:
         orbit_of[int(orb.start[o]):int(orb.stop[o])] = o
     ws.append(["step", "time [min]", "UTC at end", "orbit", "timeline", "generation [Wh]", "demand [Wh]",
                "stored at end [Wh]", "SoC at end [%]"])
-    for cell in ws[1]:
-        cell.font = Font(bold=True)
+    _bold_last_row(ws)
     ws.append([0, 0.0, cp.start_utc.strftime("%Y-%m-%dT%H:%M:%SZ"), None, None, None, None,
                float(tr.energy_j[0, 0] / J_PER_WH), float(100 * tr.soc[0, 0])])
     for k in range(gen_wh.size):
@@ -182,21 +184,11 @@ def _real_soc_sheet(ws, cp, result) -> None:
                    o if o >= 0 else None, result.plan[0][o] if o >= 0 else None,
                    float(gen_wh[k]), float(demand_wh[k]), float(tr.energy_j[0, k + 1] / J_PER_WH),
                    float(100 * tr.soc[0, k + 1])])
-    chart = LineChart()
-    chart.title = "Battery state of charge (replay on the real orbit)"
-    chart.y_axis.title = "SoC [%]"
-    chart.x_axis.title = "time [min]"
-    chart.y_axis.scaling.min, chart.y_axis.scaling.max = 0, 100
-    chart.add_data(Reference(ws, min_col=9, min_row=1, max_row=ws.max_row), titles_from_data=True)
-    chart.set_categories(Reference(ws, min_col=2, min_row=2, max_row=ws.max_row))
-    chart.width, chart.height = 24, 10
-    ws.add_chart(chart, "K2")
+    _soc_chart(ws, "Battery state of charge (replay on the real orbit)")
 
 
 def _real_verdict_sheet(ws, cp, result, title: str) -> None:
     """The run's settings and verdict, then one row per orbit (the orbital timeline table)."""
-    from openpyxl.styles import Font
-
     from swarmsched.conops.table import orbit_rows
     from swarmsched.constants import J_PER_WH
 
@@ -212,14 +204,11 @@ def _real_verdict_sheet(ws, cp, result, title: str) -> None:
         ("violations in the replay", f["violations"]),
         ("power-positive", "yes" if f.get("power_positive") else "no"),
     ]
-    for key, value in rows:
-        ws.append([key, value])
-        ws[ws.max_row][0].font = Font(bold=True)
+    _key_values(ws, rows)
     ws.append([])
     ws.append(["orbit", "timeline", "node (UTC)", "eclipse [min]", "passes [station min]", "generated [Wh]",
                "used [Wh]", "min SoC [%]", "end SoC [%]", "science [Mbit]", "downlinked [Mbit]"])
-    for cell in ws[ws.max_row]:
-        cell.font = Font(bold=True)
+    _bold_last_row(ws)
     for r in orbit_rows(cp, result):
         passes = ", ".join(f"{x['station']} {x['minutes']:.1f}" for x in r["passes"]) or "-"
         ws.append([r["orbit"], r["timeline"], r["node_utc"], r["eclipse_min"], passes, r["generated_wh"],

@@ -200,6 +200,106 @@ def _with_horizon(scenario, horizon_s, step_s):
     return scenario.model_copy(update=upd)
 
 
+def _visibility(geometry, sats, stations) -> tuple[np.ndarray, np.ndarray]:
+    """``(visible, eta)`` (S, T, G): the share of each step in view from the refined
+    windows, and the link efficiency of each pass (:func:`pass_efficiency`)."""
+    grid = geometry.grid
+    S, T, G, dt = len(sats), grid.n_steps, len(stations), float(grid.step_s)
+    sat_index = {sc.name: s for s, sc in enumerate(sats)}
+    st_index = {st.name: g for g, st in enumerate(stations)}
+    start = grid.start_utc
+    visible = np.zeros((S, T, G))
+    eta = np.ones((S, T, G))
+    for w in geometry.windows:
+        s, g = sat_index[w.satellite], st_index[w.station]
+        fr = step_fractions(grid.t_s, dt, [(_secs(w.aos_utc, start), _secs(w.los_utc, start))])
+        visible[s, :, g] = np.clip(visible[s, :, g] + fr, 0.0, 1.0)
+        eta[s, fr > 0, g] = pass_efficiency(w.max_elevation_deg)
+    return visible, eta
+
+
+def _links(sats, stations, geometry, radio_names, f_used, tx_power_w, rf_w, file):
+    """``(alpha, max_rate, snr_c, bandwidth, rate_sets)``: bits per joule of transmitter DC
+    draw and the rate cap (S, T, G, K) of every radio-station pair (a fixed rate, or the
+    link budget), the Shannon ``c`` [Hz/W] (S, T, G, K) and bandwidth (S, K) of the conic
+    method, and each radio's set of rates [bit/s]."""
+    from swarmsched.comms.link import bits_per_joule, shannon_snr_per_w
+
+    S, T, G, K = len(sats), geometry.grid.n_steps, len(stations), len(radio_names)
+    alpha = np.zeros((S, T, G, K))
+    max_rate = np.zeros((S, T, G, K))
+    snr_c = np.zeros((S, T, G, K))      # Shannon c [Hz/W of DC draw] for the conic method
+    bandwidth = np.zeros((S, K))
+    rate_sets: list[set] = [set() for _ in range(K)]
+    for s, sc in enumerate(sats):
+        model = sc.model
+        for r in model.radios:
+            k = radio_names.index(r.name)
+            f = f_used[r.name]
+            rate_sets[k].update(x * f for x in r.rates_bps)
+            # assumption (conic method): occupied bandwidth = the radio's highest rate,
+            # 1 bit/s/Hz, scaled with f_dr like the rate
+            bandwidth[s, k] = r.max_rate_bps * f
+            for g, st in enumerate(stations):
+                listed = r.name in st.radios
+                if st.radios and not listed:
+                    continue
+                if r.name in st.fixed_rate_bps:
+                    rate = st.fixed_rate_bps[r.name] * f
+                    if tx_power_w[s, k] > 0:
+                        alpha[s, :, g, k] = rate / tx_power_w[s, k]
+                    max_rate[s, :, g, k] = rate
+                    rate_sets[k].add(rate)
+                    # Shannon curve B log2(1 + c P / B) through the fixed operating point
+                    # (P_tx, rate) with B = rate: c = rate / P_tx = alpha
+                    snr_c[s, :, g, k] = alpha[s, :, g, k] * bandwidth[s, k] / rate if rate > 0 else 0.0
+                    continue
+                terms = dict(rf_power_w=r.rf_power_w, antenna_gain_dbi=r.antenna_gain_dbi,
+                             required_ebn0_db=r.required_ebn0_db)
+                gr, tn = st.rx_gain_for(r.name), st.noise_temperature_for(r.name)
+                missing = [k_ for k_, v in terms.items() if v is None]
+                missing += [k_ for k_, v in (("rx_gain_dbi", gr), ("system_noise_temperature_k", tn)) if v is None]
+                if missing:
+                    if listed:
+                        raise InputError.one(file, f"ground_stations[{st.name}].fixed_rate_bps.{r.name}", None,
+                                             f"a fixed rate, or the link-budget terms ({', '.join(missing)}) "
+                                             f"of radio {r.name} and station {st.name}")
+                    continue
+                a_rf = bits_per_joule(geometry.range_km[s, :, g], r.frequency_hz,
+                                      tx_gain_dbi=r.antenna_gain_dbi, rx_gain_dbi=gr,
+                                      line_loss_db=r.line_loss_db or 0.0,
+                                      system_noise_temperature_k=tn, required_ebn0_db=r.required_ebn0_db)
+                if tx_power_w[s, k] > 0:
+                    # per joule of the transmitter's DC draw: alpha * P_tx = alpha_rf * P_rf
+                    alpha[s, :, g, k] = a_rf * rf_w[s, k] / tx_power_w[s, k]
+                    c_rf = shannon_snr_per_w(geometry.range_km[s, :, g], r.frequency_hz,
+                                             tx_gain_dbi=r.antenna_gain_dbi, rx_gain_dbi=gr,
+                                             line_loss_db=r.line_loss_db or 0.0, system_noise_temperature_k=tn)
+                    snr_c[s, :, g, k] = c_rf * rf_w[s, k] / tx_power_w[s, k]
+                max_rate[s, :, g, k] = r.max_rate_bps * f
+    return alpha, max_rate, snr_c, bandwidth, rate_sets
+
+
+def _zone_fractions(scenario, geometry, sats) -> np.ndarray:
+    """(S, T) share of each step inside a target zone (refined entries and exits); all
+    steps where the scenario has no targets."""
+    grid = geometry.grid
+    S, T, dt, start = len(sats), grid.n_steps, float(grid.step_s), grid.start_utc
+    sat_index = {sc.name: s for s, sc in enumerate(sats)}
+    if scenario.targets:
+        zone = np.zeros((S, T))
+        spans: dict[int, list] = {}
+        for tp in geometry.target_passes:
+            spans.setdefault(sat_index[tp.satellite], []).append(
+                (_secs(tp.entry_utc, start), _secs(tp.exit_utc, start)))
+        for s, iv in spans.items():
+            iv = _union(iv)
+            zone[s] = step_fractions(grid.t_s, dt, iv)
+    else:
+        zone = np.ones((S, T))
+    return zone
+
+
 def build(scenario, geometry=None, *, fidelity: str = "topological", horizon_s: float | None = None,
           step_s: float | None = None, f_dr: float | None = None, eol: bool = False,
           progress: bool = False) -> BuiltProblem:
@@ -214,7 +314,6 @@ def build(scenario, geometry=None, *, fidelity: str = "topological", horizon_s: 
     f_dr : replaces every radio's data-rate factor (> 0)
     eol : end-of-life array and battery at the entries' ``mission_year``
     """
-    from swarmsched.comms.link import bits_per_joule, shannon_snr_per_w
     from swarmsched.geometry import compute_geometry
     from swarmsched.power.generation import mode_power_w
     from swarmsched.power.loads import mode_loads
@@ -314,85 +413,11 @@ def build(scenario, geometry=None, *, fidelity: str = "topological", horizon_s: 
     if np.any(load_w < -1e-9):
         raise InputError.one(file, "modes", "negative load", "mode loads >= 0 after the data-rate factor")
 
-    # ---- visibility from the refined windows, link efficiency per pass
-    sat_index = {sc.name: s for s, sc in enumerate(sats)}
-    st_index = {st.name: g for g, st in enumerate(stations)}
     start = grid.start_utc
-    visible = np.zeros((S, T, G))
-    eta = np.ones((S, T, G))
-    for w in geometry.windows:
-        s, g = sat_index[w.satellite], st_index[w.station]
-        fr = step_fractions(grid.t_s, dt, [(_secs(w.aos_utc, start), _secs(w.los_utc, start))])
-        visible[s, :, g] = np.clip(visible[s, :, g] + fr, 0.0, 1.0)
-        eta[s, fr > 0, g] = pass_efficiency(w.max_elevation_deg)
-
-    # ---- links
-    alpha = np.zeros((S, T, G, K))
-    max_rate = np.zeros((S, T, G, K))
-    snr_c = np.zeros((S, T, G, K))      # Shannon c [Hz/W of DC draw] for the conic method
-    bandwidth = np.zeros((S, K))
-    rate_sets: list[set] = [set() for _ in range(K)]
-    for s, sc in enumerate(sats):
-        model = sc.model
-        for r in model.radios:
-            k = radio_names.index(r.name)
-            f = f_used[r.name]
-            rate_sets[k].update(x * f for x in r.rates_bps)
-            # assumption (conic method): occupied bandwidth = the radio's highest rate,
-            # 1 bit/s/Hz, scaled with f_dr like the rate
-            bandwidth[s, k] = r.max_rate_bps * f
-            for g, st in enumerate(stations):
-                listed = r.name in st.radios
-                if st.radios and not listed:
-                    continue
-                if r.name in st.fixed_rate_bps:
-                    rate = st.fixed_rate_bps[r.name] * f
-                    if tx_power_w[s, k] > 0:
-                        alpha[s, :, g, k] = rate / tx_power_w[s, k]
-                    max_rate[s, :, g, k] = rate
-                    rate_sets[k].add(rate)
-                    # Shannon curve B log2(1 + c P / B) through the fixed operating point
-                    # (P_tx, rate) with B = rate: c = rate / P_tx = alpha
-                    snr_c[s, :, g, k] = alpha[s, :, g, k] * bandwidth[s, k] / rate if rate > 0 else 0.0
-                    continue
-                terms = dict(rf_power_w=r.rf_power_w, antenna_gain_dbi=r.antenna_gain_dbi,
-                             required_ebn0_db=r.required_ebn0_db)
-                gr, tn = st.rx_gain_for(r.name), st.noise_temperature_for(r.name)
-                missing = [k_ for k_, v in terms.items() if v is None]
-                missing += [k_ for k_, v in (("rx_gain_dbi", gr), ("system_noise_temperature_k", tn)) if v is None]
-                if missing:
-                    if listed:
-                        raise InputError.one(file, f"ground_stations[{st.name}].fixed_rate_bps.{r.name}", None,
-                                             f"a fixed rate, or the link-budget terms ({', '.join(missing)}) "
-                                             f"of radio {r.name} and station {st.name}")
-                    continue
-                a_rf = bits_per_joule(geometry.range_km[s, :, g], r.frequency_hz,
-                                      tx_gain_dbi=r.antenna_gain_dbi, rx_gain_dbi=gr,
-                                      line_loss_db=r.line_loss_db or 0.0,
-                                      system_noise_temperature_k=tn, required_ebn0_db=r.required_ebn0_db)
-                if tx_power_w[s, k] > 0:
-                    # per joule of the transmitter's DC draw: alpha * P_tx = alpha_rf * P_rf
-                    alpha[s, :, g, k] = a_rf * rf_w[s, k] / tx_power_w[s, k]
-                    c_rf = shannon_snr_per_w(geometry.range_km[s, :, g], r.frequency_hz,
-                                             tx_gain_dbi=r.antenna_gain_dbi, rx_gain_dbi=gr,
-                                             line_loss_db=r.line_loss_db or 0.0, system_noise_temperature_k=tn)
-                    snr_c[s, :, g, k] = c_rf * rf_w[s, k] / tx_power_w[s, k]
-                max_rate[s, :, g, k] = r.max_rate_bps * f
-
-    # ---- collection over target zones (refined entries/exits)
-    tg_index = {t.name: j for j, t in enumerate(scenario.targets)}
-    if scenario.targets:
-        zone = np.zeros((S, T))
-        spans: dict[int, list] = {}
-        for tp in geometry.target_passes:
-            spans.setdefault(sat_index[tp.satellite], []).append(
-                (_secs(tp.entry_utc, start), _secs(tp.exit_utc, start)))
-        for s, iv in spans.items():
-            iv = _union(iv)
-            zone[s] = step_fractions(grid.t_s, dt, iv)
-        del tg_index
-    else:
-        zone = np.ones((S, T))
+    visible, eta = _visibility(geometry, sats, stations)
+    alpha, max_rate, snr_c, bandwidth, rate_sets = _links(sats, stations, geometry, radio_names, f_used,
+                                                          tx_power_w, rf_w, file)
+    zone = _zone_fractions(scenario, geometry, sats)
     collect_bps = _science_bps(sats, mode_collects, collect_rate, zone, geometry.sunlit_fraction, T)
     collect_value = np.array([[m.science.value_per_bit if getattr(m, "science", None) is not None else 0.0
                                for m in sc.model.modes] for sc in sats])

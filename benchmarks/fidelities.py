@@ -3,7 +3,7 @@
     python benchmarks/fidelities.py                 # rax-1day, rax-1day-fdr4, cirbe, swarmex-sci (12 h)
     python benchmarks/fidelities.py --time-limits   # swarmex-sci actualized MILP at 1, 3, 10, 30 s
 
-Every row is the step replay of the plan (``swarmsched.plan.compare.plan``): bits and the
+Every row is the step replay of the plan (``swarmsched.solvers.compare.plan``): bits and the
 number of violations; lp and milp start where greedy does and end with at least its
 energy, so lp >= milp >= greedy must hold at every fidelity.  ``--time-limits`` prints the
 MILP's replayed bits, bound, gap and wall time (program build + solve + replay; the
@@ -16,9 +16,8 @@ import sys
 import time
 from pathlib import Path
 
-from swarmsched.plan import simulate
-from swarmsched.plan.build import build
-from swarmsched.plan.compare import plan
+from swarmsched.problem.build import build
+from swarmsched.solvers.compare import plan
 from swarmsched.scenario import load_scenario
 
 ROOT = Path(__file__).resolve().parents[1] / "instances"

@@ -16,9 +16,9 @@ import resource
 import time
 from pathlib import Path
 
-from swarmsched.plan import solve
-from swarmsched.plan.build import build
-from swarmsched.plan.fine import MAX_FINE_SAMPLES, fine_replay
+from swarmsched.solvers import solve
+from swarmsched.problem.build import build
+from swarmsched.judge.fine import MAX_FINE_SAMPLES, fine_replay
 from swarmsched.scenario import load_scenario
 
 ROOT = Path(__file__).resolve().parents[1]

@@ -29,7 +29,7 @@ from __future__ import annotations
 import argparse
 import math
 import sys
-from datetime import datetime, timedelta, timezone
+from datetime import datetime, timezone
 from pathlib import Path
 
 import numpy as np
@@ -151,7 +151,7 @@ SCALING_SATS = (5, 10, 25, 50)
 
 def fleet_problem(path: Path, horizon_s: float | None = None):
     """The actualized ScheduleProblem of a fleet scenario (geometry and power built)."""
-    from swarmsched.plan.build import build
+    from swarmsched.problem.build import build
     from swarmsched.scenario import load_scenario
     return build(load_scenario(path), fidelity="actualized", horizon_s=horizon_s).problem
 
@@ -159,7 +159,7 @@ def fleet_problem(path: Path, horizon_s: float | None = None):
 def _row(case, name, problem, method, seconds_budget, **kw) -> dict:
     """Plan, replay, and one table row (every figure from the replay)."""
     import time as _time
-    from swarmsched.plan import simulate, solve
+    from swarmsched import simulate, solve
     t0 = _time.perf_counter()
     sched = solve(problem, method, fidelity="actualized", time_limit_s=seconds_budget, **kw)
     wall = _time.perf_counter() - t0

@@ -18,7 +18,7 @@ Goals (issue 5): 1 sat x 7 days lp < 2 s total; 3 sats x 7 days milp within 0.5 
 gap < 60 s; build under a fifth of the total (LP/MILP go to HiGHS directly, cvxpy only
 for the conic method).
 
-``--baselines`` runs ``swarmsched.plan.compare_plans`` on the shipped instances: each
+``--baselines`` runs ``swarmsched.solvers.compare_plans`` on the shipped instances: each
 heuristic's replayed Mbit and seconds, the LP bound and the MILP from the heuristics'
 start (ending with at least their lowest end energy), and the MILP's gain over the best
 heuristic.
@@ -31,7 +31,7 @@ import time
 
 import numpy as np
 
-from swarmsched.plan import ScheduleProblem, simulate, solve
+from swarmsched import ScheduleProblem, simulate, solve
 
 DAY_S = 86400.0
 
@@ -104,8 +104,8 @@ BASELINE_INSTANCES = ("rax-1day.yaml", "rax-1day-fdr4.yaml", "rax-1day-overheads
 def baselines(time_limit_s: float) -> None:
     """The table of issue 11: per instance, each heuristic, lp and milp (replayed)."""
     from pathlib import Path
-    from swarmsched.plan.build import build
-    from swarmsched.plan.compare import compare_plans
+    from swarmsched.problem.build import build
+    from swarmsched.solvers.compare import compare_plans
     from swarmsched.scenario import load_scenario
     root = Path(__file__).resolve().parents[1] / "instances"
     names = ("greedy", "energy-aware", "rolling", "lp", "milp")

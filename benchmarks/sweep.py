@@ -3,10 +3,10 @@
     python benchmarks/sweep.py [--instance instances/rax-1day.yaml] [--evaluator access|scheduler]
 
 The grid is ``ground_stations.ann-arbor.min_elevation_deg`` in {0, 5, 10, 15} times
-``spacecraft.RAX.radios.uhf.f_dr`` in {0.5, 1, 2, 4}.  The evaluator is the real
-scheduler (``swarmsched.uncertainty.sweep.evaluate_case``, greedy) when
-``swarmsched.plan`` offers it, else the geometry precompute
-(``evaluate_access``: propagation, access windows, eclipses); the output says which.
+``spacecraft.RAX.radios.uhf.f_dr`` in {0.5, 1, 2, 4}.  The evaluator is the
+scheduler (``swarmsched.uncertainty.sweep.evaluate_case``, greedy) or, with ``--evaluator
+access``, the geometry precompute (``evaluate_access``: propagation, access windows,
+eclipses); the output says which.
 "Embedded" includes starting and stopping the LocalCluster; "existing" runs on a
 2-worker cluster started beforehand (``--scheduler tcp://...``): "cold" is its first
 sweep (each worker imports the scheduler, cvxpy and the ephemeris), "warm" the same
@@ -25,7 +25,7 @@ from pathlib import Path
 
 sys.path.insert(0, str(Path(__file__).resolve().parent.parent))
 
-from swarmsched.uncertainty.sweep import evaluate_access, evaluate_case, run_sweep, scheduler_api  # noqa: E402
+from swarmsched.uncertainty.sweep import evaluate_access, evaluate_case, run_sweep  # noqa: E402
 
 PARAMS = {"ground_stations.ann-arbor.min_elevation_deg": [0, 5, 10, 15],
           "spacecraft.RAX.radios.uhf.f_dr": [0.5, 1, 2, 4]}
@@ -33,14 +33,7 @@ PARAMS = {"ground_stations.ann-arbor.min_elevation_deg": [0, 5, 10, 15],
 
 def _choose(kind: str):
     if kind in ("auto", "scheduler"):
-        try:
-            scheduler_api()
-            return partial(evaluate_case, method="greedy"), "scheduler (evaluate_case, greedy)"
-        except RuntimeError as error:
-            if kind == "scheduler":
-                raise SystemExit(f"error: {error}")
-            note = f"; scheduler unavailable: {error}"
-            return evaluate_access, "geometry precompute (evaluate_access)" + note
+        return partial(evaluate_case, method="greedy"), "scheduler (evaluate_case, greedy)"
     return evaluate_access, "geometry precompute (evaluate_access)"
 
 

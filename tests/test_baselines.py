@@ -11,9 +11,9 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from swarmsched.plan import simulate, solve
-from swarmsched.plan.build import build
-from swarmsched.plan.compare import compare_plans
+from swarmsched import simulate, solve
+from swarmsched.problem.build import build
+from swarmsched.solvers.compare import compare_plans
 from swarmsched.scenario import load_scenario
 
 INST = Path(__file__).resolve().parents[1] / "instances"

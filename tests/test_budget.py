@@ -1,7 +1,6 @@
 """The seed 000 Sec. VII power budget on the SWARM-EX model."""
 from pathlib import Path
 
-import numpy as np
 import pytest
 
 from swarmsched.errors import InputError

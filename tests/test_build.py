@@ -1,4 +1,4 @@
-"""scenario + geometry + power -> ScheduleProblem (swarmsched.plan.build).
+"""scenario + geometry + power -> ScheduleProblem (swarmsched.problem.build).
 
 Numbers are checked against the model files (seed 002 Table 1 / Sec. IV-C), the
 refined access windows of the geometry, a hand-written SMAD link budget, and hand
@@ -13,7 +13,7 @@ import pytest
 
 from swarmsched.constants import BOLTZMANN_J_K, SPEED_OF_LIGHT_M_S
 from swarmsched.errors import InputError
-from swarmsched.plan.build import build, pass_efficiency, processor_components, step_fractions
+from swarmsched.problem.build import build, pass_efficiency, processor_components, step_fractions
 from swarmsched.scenario import load_scenario
 
 ROOT = Path(__file__).resolve().parents[1]

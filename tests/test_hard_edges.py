@@ -25,7 +25,7 @@ import swarmsched.cli
 from swarmsched.errors import InputError
 from swarmsched.files import check_output_dir, check_output_path, clean_stale, run_folder, write_atomic
 from swarmsched.scenario.load import validate_file
-from swarmsched.scenario.workload import check_workload, estimate_workload
+from swarmsched.workload import check_workload, estimate_workload
 from swarmsched.scenario.yamlio import ALIAS_EXPANSION_LIMIT, read_yaml
 
 ROOT = Path(__file__).resolve().parent.parent

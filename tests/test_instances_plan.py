@@ -11,9 +11,9 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from swarmsched.plan import Schedule, simulate, solve
-from swarmsched.plan.compare import bound_terms, compare_plans
-from swarmsched.plan.build import build
+from swarmsched import simulate, solve
+from swarmsched.solvers.compare import bound_terms, compare_plans
+from swarmsched.problem.build import build
 from swarmsched.scenario import load_scenario
 
 ROOT = Path(__file__).resolve().parents[1]

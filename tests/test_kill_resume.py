@@ -6,7 +6,6 @@ byte, SIGINT must end in one line and exit 130, and no temporary file may remain
 from __future__ import annotations
 
 import csv
-import os
 import signal
 import subprocess
 import sys

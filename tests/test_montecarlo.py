@@ -14,7 +14,7 @@ import numpy as np
 import pytest
 
 from swarmsched.errors import InputError
-from swarmsched.plan.problem import ScheduleProblem
+from swarmsched.problem.problem import ScheduleProblem
 from swarmsched.uncertainty.efficiency import solve_unknown_level
 from swarmsched.uncertainty.montecarlo import (distribution_summary, pass_efficiency_builder, trace_metrics,
                                                run_generators, run_montecarlo)
@@ -107,7 +107,7 @@ def test_fixed_greedy_plan_replayed_with_the_real_simulator():
     # transmits at 1000 bit/s through every in-view step; under a sampled efficiency the
     # simulator delivers rate * step * sum(eta over in-view steps) (seed 002 Sec. V-B-4:
     # efficiency cuts data, not energy).  Replanning cannot do better here.
-    from swarmsched.plan import simulate, solve
+    from swarmsched import simulate, solve
 
     p = problem()
     build = pass_efficiency_builder(p, DIST)

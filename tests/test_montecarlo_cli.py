@@ -7,18 +7,8 @@ from pathlib import Path
 import pytest
 
 import swarmsched.cli
-import swarmsched.cli.trade  # noqa: F401  (registers the commands until the lead imports it)
-from swarmsched.uncertainty.sweep import scheduler_api
 
 RAX = Path(__file__).resolve().parent.parent / "instances" / "rax-1day.yaml"
-
-
-def _scheduler_ready() -> bool:
-    try:
-        scheduler_api()
-        return True
-    except RuntimeError:
-        return False
 
 
 @pytest.mark.parametrize("args, option", [(["--runs", "0"], "--runs"), (["--seed", "-3"], "--seed"),
@@ -33,12 +23,6 @@ def test_bad_options_exit_2_one_line(args, option, capsys):
 @pytest.mark.skipif(not RAX.exists(), reason="instances/rax-1day.yaml not present")
 def test_same_seed_same_json(capsys):
     args = ["montecarlo", str(RAX), "--runs", "3", "--seed", "5", "--method", "greedy", "--json"]
-    if not _scheduler_ready():
-        # Until swarmsched.plan can build a problem from a scenario: one clear line, exit 1.
-        assert swarmsched.cli.main(args) == 1
-        err = capsys.readouterr().err.strip()
-        assert len(err.splitlines()) == 1 and "scheduler is not available" in err
-        return
     assert swarmsched.cli.main(args) == 0
     first = json.loads(capsys.readouterr().out)
     assert swarmsched.cli.main(args) == 0
@@ -52,7 +36,7 @@ def test_same_seed_same_json(capsys):
 def test_plot_written(tmp_path):
     import numpy as np
 
-    from swarmsched.plan.problem import ScheduleProblem
+    from swarmsched.problem.problem import ScheduleProblem
     from swarmsched.uncertainty.efficiency import solve_unknown_level
     from swarmsched.uncertainty.montecarlo import pass_efficiency_builder, run_montecarlo
 

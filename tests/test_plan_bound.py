@@ -8,7 +8,8 @@ infer it from the UHF figure and check the S-band one against the paper.
 import numpy as np
 import pytest
 
-from swarmsched.plan import ScheduleProblem, cmax_bits, eq16_cmax_bits, implied_net_power_w, simulate, solve
+from swarmsched import ScheduleProblem, cmax_bits, simulate, solve
+from swarmsched.solvers import eq16_cmax_bits, implied_net_power_w
 
 DAY_S = 86400.0
 K_PR = 2.5 / 11100.0                   # J/bit (Appendix A: P_pr / R_pr)

@@ -9,7 +9,7 @@ Tolerance 1e-6 relative: Clarabel runs with gap tolerances 1e-10 on O(1e-2) Mbit
 import numpy as np
 import pytest
 
-from swarmsched.plan import ScheduleProblem, simulate, solve
+from swarmsched import ScheduleProblem, simulate, solve
 
 B_HZ = 1e4
 ALPHA = 1000.0                    # bit/J of the linear model
@@ -97,7 +97,7 @@ def test_last_resort_scs_matches_hand_optimum(monkeypatch):
     # The ladder of CONIC_ATTEMPTS: a Clarabel run cut at one iteration (no plan) must
     # fall through to SCS, which must reach the hand-derived one-step optimum (1e-6
     # relative, as above) and be named in Schedule.info.
-    import swarmsched.plan.optimise as opt
+    import swarmsched.solvers.optimal as opt
     monkeypatch.setattr(opt, "CONIC_ATTEMPTS",
                         (("CLARABEL", "one iteration", dict(max_iter=1)), opt.CONIC_ATTEMPTS[-1]))
     p = one_step(30.0)
@@ -119,7 +119,7 @@ def test_conic_solves_every_shipped_instance(name, horizon_s):
     # the solver's own count, and never above the Shannon curve's ceiling B dt log2(1+cP/B)
     # at full power in every in-view step
     from pathlib import Path
-    from swarmsched.plan.build import build
+    from swarmsched.problem.build import build
     from swarmsched.scenario import load_scenario
     bp = build(load_scenario(Path(__file__).resolve().parents[1] / "instances" / name), horizon_s=horizon_s)
     p = bp.problem

@@ -1,4 +1,4 @@
-"""Lagrangian decomposition of station exclusivity (swarmsched.plan.decompose) against
+"""Lagrangian decomposition of station exclusivity (swarmsched.solvers.decompose) against
 a hand-solved two-satellite case and the monolithic MILP of a small QB50-class fleet."""
 from __future__ import annotations
 
@@ -7,7 +7,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from swarmsched.plan import ScheduleProblem, simulate, solve
+from swarmsched import ScheduleProblem, simulate, solve
 
 ROOT = Path(__file__).resolve().parents[1]
 
@@ -44,7 +44,7 @@ def test_two_satellites_dual_bound_is_the_lp_optimum_and_the_plan_the_milp_optim
 def small_fleet():
     """Four satellites of the QB50-class instance that share passes (release phases
     within 60 deg), six hours."""
-    from swarmsched.plan.build import build
+    from swarmsched.problem.build import build
     from swarmsched.scenario import load_scenario
     sc = load_scenario(ROOT / "instances" / "qb50-1day.yaml")
     keep = [sc.spacecraft[i] for i in (0, 1, 3, 5)]
@@ -54,7 +54,7 @@ def small_fleet():
 
 def test_decompose_against_the_monolithic_milp_on_a_small_fleet(small_fleet):
     p = small_fleet
-    from swarmsched.plan.decompose import contested_cells
+    from swarmsched.solvers.decompose import contested_cells
     assert contested_cells(p).sum() > 0          # the satellites do compete for stations
     milp = solve(p, "milp", fidelity="actualized", mip_gap=1e-6, time_limit_s=120)
     assert milp.status == "optimal"
@@ -100,7 +100,7 @@ def test_master_by_hand_picks_the_better_satellite_for_a_shared_cell():
     that leaves the cell alone.  By hand the fleet LP takes satellite 1's plan and
     satellite 0's cell-free plan: 3.5 Mbit; the cell's price is between 1 - 0.5 (what
     satellite 0 would pay to switch) and 3."""
-    from swarmsched.plan.decompose import Master
+    from swarmsched.solvers.decompose import Master
     m = Master(n_sat=2, n_cells=1)
     m.add(0, 1.0, np.array([0]), np.array([1.0]))
     m.add(1, 3.0, np.array([0]), np.array([1.0]))
@@ -121,7 +121,7 @@ def test_aggregate_prices_by_hand():
     carries 1 Mbit in cell 0 only; satellite 0 has 2 Mbit to send through them, satellite
     1 has 5.  By hand: satellite 0 takes cell 1 (its only use of it), satellite 1 cell 0,
     3 Mbit in all."""
-    from swarmsched.plan.decompose import aggregate_prices
+    from swarmsched.solvers.decompose import aggregate_prices
     cell_bits = [(np.array([0, 1]), np.array([2.0, 2.0])), (np.array([0]), np.array([1.0]))]
     price, share = aggregate_prices(cell_bits, np.array([2.0, 5.0]), 2)
     assert share[0, 1] == pytest.approx(1.0) and share[0, 0] == pytest.approx(0.0, abs=1e-9)

@@ -7,8 +7,8 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from swarmsched.plan import export_model, solve
-from swarmsched.plan.build import build
+from swarmsched.solvers import export_model, solve
+from swarmsched.problem.build import build
 from swarmsched.scenario import load_scenario
 
 ROOT = Path(__file__).resolve().parents[1]

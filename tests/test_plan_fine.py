@@ -1,4 +1,4 @@
-"""The fine replay (swarmsched.plan.fine): a plan judged at 1 s from geometry recomputed at 1 s.
+"""The fine replay (swarmsched.judge.fine): a plan judged at 1 s from geometry recomputed at 1 s.
 
 Expected numbers come from outside the module: the step replay (``simulate``) with bounds
 derived from the energy law's slopes and the access-window refinement tolerance, the
@@ -20,9 +20,9 @@ from swarmsched.constants import BOLTZMANN_J_K, SPEED_OF_LIGHT_M_S
 from swarmsched.errors import InputError
 from swarmsched.geometry import compute_geometry
 from swarmsched.geometry.access import EVENT_TOL_S
-from swarmsched.plan import Schedule, simulate, solve
-from swarmsched.plan.build import build
-from swarmsched.plan.fine import fine_replay, fine_work_samples
+from swarmsched import Schedule, simulate, solve
+from swarmsched.problem.build import build
+from swarmsched.judge.fine import fine_replay, fine_work_samples
 from swarmsched.scenario import load_scenario
 
 ROOT = Path(__file__).resolve().parents[1]

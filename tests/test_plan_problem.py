@@ -2,7 +2,7 @@
 import numpy as np
 import pytest
 
-from swarmsched.plan import ScheduleProblem, find_passes, overlap_segments
+from swarmsched.problem import ScheduleProblem, find_passes, overlap_segments
 
 
 def test_shape_errors_name_the_field():

@@ -9,7 +9,7 @@ Tolerances: the MILP stops at a relative gap of 1e-9 of its bound; 1e-6 relative
 import numpy as np
 from hypothesis import HealthCheck, given, settings, strategies as st
 
-from swarmsched.plan import ScheduleProblem, simulate, solve
+from swarmsched import ScheduleProblem, simulate, solve
 
 REL = 1e-6
 

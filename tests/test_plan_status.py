@@ -2,8 +2,8 @@
 import cvxpy.settings as s
 import numpy as np
 
-from swarmsched.plan import ScheduleProblem, simulate, solve
-from swarmsched.plan.status import CVXPY_STATUS, STATUSES, map_status
+from swarmsched import ScheduleProblem, simulate, solve
+from swarmsched.judge.status import CVXPY_STATUS, STATUSES, map_status
 
 
 def test_every_cvxpy_status_is_mapped():

@@ -7,7 +7,7 @@ HiGHS meets constraints to ~1e-7 in the scaled units (Mbit, kJ).
 import numpy as np
 import pytest
 
-from swarmsched.plan import ScheduleProblem, Schedule, simulate, solve
+from swarmsched import ScheduleProblem, simulate, solve
 
 REL = 1e-6
 

@@ -105,7 +105,7 @@ def test_power_zero_panel_normal_is_bad_input(tmp_path, capsys):
 def test_beta_history_matches_skyfield_and_paper(capsys):
     from skyfield.api import EarthSatellite
 
-    from swarmsched.geometry.beta import beta_history
+    from swarmsched.geometry.history import beta_history
     from swarmsched.geometry.orbits import satrec_from_orbit, tle_lines
     from swarmsched.geometry.sun import skyfield_context
     from swarmsched.scenario import load_scenario

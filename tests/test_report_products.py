@@ -21,8 +21,8 @@ import numpy as np
 import pytest
 
 from swarmsched.cli import main
-from swarmsched.plan import ScheduleProblem, simulate, solve
-from swarmsched.plan.build import build
+from swarmsched import ScheduleProblem, simulate, solve
+from swarmsched.problem.build import build
 from swarmsched.report.commands import command_rows, order_step
 from swarmsched.report.passes import pass_margin_db, window_look_angles
 from swarmsched.report.tables import pass_rows

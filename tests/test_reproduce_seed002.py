@@ -21,8 +21,8 @@ import pytest
 
 from swarmsched.cli import main
 import swarmsched.cli.trade  # noqa: F401  (registers sweep / montecarlo)
-from swarmsched.plan import solve, simulate
-from swarmsched.plan.build import build
+from swarmsched import solve, simulate
+from swarmsched.problem.build import build
 from swarmsched.scenario import load_scenario
 from swarmsched.uncertainty.efficiency import solve_unknown_level
 from swarmsched.uncertainty.figures import series_from_json, trace_figure

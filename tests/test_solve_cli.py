@@ -84,7 +84,7 @@ def test_solve_json_and_files_agree_with_the_replay(capsys, tmp_path):
     # the summary's minimum includes the lowest point inside each step (consuming slices first)
     assert summ["min_soc"] <= min(float(r["soc"]) for r in rows) + 1e-12
     # problem.npz holds every ScheduleProblem field: the plan can be re-checked from it
-    from swarmsched.plan import ScheduleProblem
+    from swarmsched.problem import ScheduleProblem
     again = ScheduleProblem.from_npz(out_dir / "problem.npz")
     assert again.n_steps == 720 and again.mode_names == [c[5:] for c in rows[0] if c.startswith("duty.")]
     # each used pass carries at most rate x duration (fixed rates, seed 002 Sec. IV-C)

@@ -7,7 +7,7 @@ from typing import Optional
 
 import typer
 
-from swarmsched.cli import app
+from swarmsched.cli.app import app
 from swarmsched.errors import InputError
 from swarmsched.files import check_output_path, write_atomic
 from swarmsched.jsonout import dumps

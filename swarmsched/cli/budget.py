@@ -14,10 +14,10 @@ from typing import List, Optional
 
 import typer
 
-from swarmsched.cli import app
+from swarmsched.cli.app import app
 from swarmsched.errors import InputError
 from swarmsched.files import check_output_path, save_figure, write_atomic
-from swarmsched.jsonout import SCHEMA_VERSION, dumps
+from swarmsched.jsonout import dumps
 
 # --------------------------------------------------------------------------- loading
 
@@ -388,7 +388,7 @@ def budget(
     run = run_budget_for(c.model, seq, s, tls, n_orbits=orbits)
     v = run.verdict
     if xlsx:
-        from swarmsched.power.workbook import budget_workbook
+        from swarmsched.report.workbook import budget_workbook
         budget_workbook(xlsx, c.model, run, tls, s, title=c.name)
     if plot:
         _plot(plot, run, f"{c.name}, beta {beta:g} deg, {'EOL year ' + format(s.year, 'g') if s.year else 'BOL'}: "
@@ -449,7 +449,7 @@ def _real_budget(instance, timelines_opt, spacecraft, days, json_out, xlsx) -> N
     f = result.figures
     positive = f["power_positive"]
     if xlsx:
-        from swarmsched.power.workbook import real_budget_workbook
+        from swarmsched.report.workbook import real_budget_workbook
         real_budget_workbook(xlsx, cp, result)
     if json_out:
         print(dumps({"orbit": "real", "status": result.status, "figures": f,

@@ -9,10 +9,9 @@ from typing import List, Optional
 
 import typer
 
-from swarmsched.cli import app
-from swarmsched.jsonout import SCHEMA_VERSION, dumps
+from swarmsched.cli.app import app
 from swarmsched.cli.budget import _load_instance, _pick, _timelines_of
-
+from swarmsched.jsonout import SCHEMA_VERSION, dumps
 
 
 @app.command()

@@ -10,10 +10,11 @@ from typing import Any, List, Optional
 import numpy as np
 import typer
 
-from swarmsched.cli import app
+from swarmsched.cli.app import app
 from swarmsched.errors import InputError
 from swarmsched.files import check_output_path, save_figure
-from swarmsched.geometry.beta import BETA_STEP_S, beta_history, beta_period_days
+from swarmsched.geometry.beta import BETA_STEP_S, beta_period_days
+from swarmsched.geometry.history import beta_history
 from swarmsched.jsonout import dumps
 
 

@@ -1,15 +1,14 @@
 """``swarmsched solve``, ``swarmsched compare`` and ``swarmsched bound``: a thin layer
-over :mod:`swarmsched.plan` (plan, judge, compare) and :mod:`swarmsched.report`.
+over :mod:`swarmsched.solvers` (plan, compare), :mod:`swarmsched.judge` and :mod:`swarmsched.report`.
 
 Every figure printed or written comes from the replay, never from an optimiser's
-objective.  Exit codes (:data:`swarmsched.plan.status.EXIT_CODES`): 0 a plan without
+objective.  Exit codes (:data:`swarmsched.judge.status.EXIT_CODES`): 0 a plan without
 violations; 1 infeasible, violating, or no plan; 2 bad input (one line, nothing
 written).  ``--f-dr`` replaces every radio's data-rate factor (it does not multiply the
 scenario's).
 """
 from __future__ import annotations
 
-import json
 import math
 import re
 import sys
@@ -20,7 +19,7 @@ from typing import Optional
 import numpy as np
 import typer
 
-from swarmsched.cli import app
+from swarmsched.cli.app import app
 from swarmsched.errors import InputError
 from swarmsched.jsonout import dumps
 
@@ -54,7 +53,8 @@ def parse_duration(text: str, option: str = "--horizon") -> float:
 
 
 def _check_options(method, fidelity, horizon, step, f_dr, time_limit, mip_gap, perpetual="cyclic", judge="step"):
-    from swarmsched.plan import FIDELITIES, METHODS, PERPETUAL
+    from swarmsched.problem import FIDELITIES
+    from swarmsched.solvers import METHODS, PERPETUAL
     if method is not None and method not in METHODS:
         raise InputError.one("--method", "method", method, "one of " + ", ".join(METHODS))
     if fidelity not in FIDELITIES:
@@ -84,7 +84,7 @@ JUDGES = ("step", "fine")
 
 
 def _load(instance: str, horizon_s, step, f_dr, fidelity="topological"):
-    from swarmsched.plan.build import build
+    from swarmsched.problem.build import build
     from swarmsched.scenario import load_scenario
     if not Path(instance).is_file():
         raise InputError.one(instance, "", instance, "an existing scenario YAML file (instances/*.yaml)")
@@ -100,7 +100,7 @@ def _fine(built, schedule, judge: str):
     finds violating gets status ``violates`` (the judge is the fine replay then)."""
     if judge == "step":
         return None
-    from swarmsched.plan.fine import fine_replay
+    from swarmsched.judge.fine import fine_replay
     ft = fine_replay(built, schedule)
     if ft.violations and schedule.has_plan:
         kinds = sorted({v["kind"] for v in ft.violations})
@@ -124,6 +124,7 @@ def _pct(x) -> str:
 def _print_summary(summ: dict, schedule, trace, built, out_dir=None) -> None:
     from rich.markup import escape
     from rich.table import Table
+
     from swarmsched.report.tables import pass_rows
     con = _console()
     t = Table(title=escape(f"{summ['instance']}: {summ['method']} / {summ['fidelity']} / perpetual "
@@ -166,7 +167,13 @@ def _write_outputs(out: Path, built, schedule, trace, summ, plot: bool, force: b
                    options: dict | None = None) -> None:
     """The run's files, written into a temporary folder that then replaces ``out`` as a whole."""
     from swarmsched.files import run_folder, run_identity, write_atomic
-    from swarmsched.report.tables import dumps, pass_rows, rows_to_csv, schedule_rows, timeline_rows
+    from swarmsched.report.tables import (
+        dumps,
+        pass_rows,
+        rows_to_csv,
+        schedule_rows,
+        timeline_rows,
+    )
     full = dict(summ)
     full.update({"f_dr": built.f_dr,
                  "final_energy_j": {n: float(trace.energy_j[s, -1]) for s, n in enumerate(built.problem.satellite_names)},
@@ -189,7 +196,7 @@ def _write_outputs(out: Path, built, schedule, trace, summ, plot: bool, force: b
 
 
 def _exit_for(schedule) -> None:
-    from swarmsched.plan.status import EXIT_CODES
+    from swarmsched.judge.status import EXIT_CODES
     if schedule.status not in ("optimal", "heuristic") and schedule.reason:
         print(f"status {schedule.status}: {schedule.reason}", file=sys.stderr)
     code = EXIT_CODES.get(schedule.status, 1)
@@ -226,8 +233,8 @@ def solve(
     as_json: bool = typer.Option(False, "--json", help="print the summary as JSON (docs/json-schema/solve.json)"),
 ) -> None:
     """Plan an instance and replay the plan; every figure comes from the replay."""
-    from swarmsched.plan.compare import plan
     from swarmsched.report.tables import summary
+    from swarmsched.solvers.compare import plan
     horizon_s = _check_options(method, fidelity, horizon, step, f_dr, time_limit, mip_gap, perpetual, judge)
     if plot and out is None:
         raise InputError.one("--plot", "output directory", None, "--out DIR (the figures go there)")
@@ -242,7 +249,7 @@ def solve(
     with phase("geometry, power and the problem's arrays"):
         built = _load(instance, horizon_s, step, f_dr, fidelity)
     if export is not None:
-        from swarmsched.plan import export_model
+        from swarmsched.solvers import export_model
         export_model(built.problem, export, method, fidelity=fidelity, perpetual=perpetual,
                      one_mode_per_step=one_mode_per_step)
     t0 = time.perf_counter()   # the time limit covers the program's build, the solve and the replay
@@ -297,8 +304,9 @@ def compare(
     from the heuristics' start and as the repeatable (cyclic) plan."""
     from rich.markup import escape
     from rich.table import Table
-    from swarmsched.plan.compare import compare_plans
+
     from swarmsched.cli.display import phase
+    from swarmsched.solvers.compare import compare_plans
     horizon_s = _check_options(None, fidelity, horizon, step, f_dr, time_limit, mip_gap, judge=judge)
     with phase("geometry, power and the problem's arrays"):
         built = _load(instance, horizon_s, step, f_dr, fidelity)
@@ -345,7 +353,7 @@ def bound(
     """The seed 002 Eq. 16 capacity per radio: (eta_sol P_sol - P_op) T / (K_pr + 1/alpha)."""
     horizon_s = _check_options(None, "topological", horizon, step, f_dr, None, None)
     built = _load(instance, horizon_s, step, f_dr)
-    from swarmsched.plan.compare import bound_terms
+    from swarmsched.solvers.compare import bound_terms
     terms = bound_terms(built)
     if as_json:
         print(dumps({"radios": terms["radios"], "horizon_s": terms["horizon_s"]}, allow_nan=False))

@@ -10,7 +10,7 @@ from typing import List, Optional
 
 import typer
 
-from swarmsched.cli import app
+from swarmsched.cli.app import app
 from swarmsched.errors import InputError
 from swarmsched.files import check_output_path, save_figure
 
@@ -64,9 +64,15 @@ def sweep(
     also carries its energy / data series (``trace`` column) and the plot is the Fig. 5-style
     energy and data over the horizon, one curve per case.
     """
-    from swarmsched.plan import FIDELITIES
-    from swarmsched.uncertainty.sweep import (END_ENERGY, STATUS, evaluate_case, parse_param, plot_sweep,
-                                              run_sweep)
+    from swarmsched.problem import FIDELITIES
+    from swarmsched.uncertainty.sweep import (
+        END_ENERGY,
+        STATUS,
+        evaluate_case,
+        parse_param,
+        plot_sweep,
+        run_sweep,
+    )
 
     if end_energy not in END_ENERGY:
         raise InputError.one("--end-energy", "", end_energy, "one of " + ", ".join(END_ENERGY))
@@ -207,10 +213,16 @@ def montecarlo(
     restart: bool = typer.Option(False, "--restart", help="start afresh: remove an earlier --out table and its journals instead of resuming"),
 ) -> None:
     """Replay a plan under random link efficiency; distribution of data, min SoC, perpetuity."""
+    from swarmsched.judge.simulate import simulate
+    from swarmsched.problem.build import build_problem as build
     from swarmsched.scenario import load_scenario
+    from swarmsched.solvers.methods import solve
     from swarmsched.uncertainty.efficiency import solve_unknown_level
-    from swarmsched.uncertainty.montecarlo import pass_efficiency_builder, run_generators, run_montecarlo
-    from swarmsched.uncertainty.sweep import scheduler_api
+    from swarmsched.uncertainty.montecarlo import (
+        pass_efficiency_builder,
+        run_generators,
+        run_montecarlo,
+    )
 
     run_generators(seed, runs)  # checks --runs / --seed before any work
     if plot is not None and Path(plot).suffix.lower() not in (".png", ".pdf", ".svg"):
@@ -231,10 +243,6 @@ def montecarlo(
     journals = _montecarlo_journals(instance, out, means, restart, dict(
         seed=seed, method=method.value, replan=replan, mean_efficiency=means, levels=known_levels,
         probabilities=known_probs, intervals=intervals, base_efficiency=base_efficiency, traces=plot is not None))
-    try:
-        build, solve, simulate = scheduler_api()
-    except RuntimeError as error:
-        raise _error(str(error)) from None
     nominal = build(scenario)
     if intervals is not None and not 0 < intervals <= nominal.n_steps:
         raise InputError.one("--intervals", "", intervals, f"a number of intervals in [1, {nominal.n_steps}] (steps)")

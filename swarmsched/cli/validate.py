@@ -7,7 +7,7 @@ from typing import List, Optional
 
 import typer
 
-from swarmsched.cli import app
+from swarmsched.cli.app import app
 
 
 @app.command()

@@ -5,7 +5,7 @@ Mission utility [value-bits].  A mode measures science at its own rate and value
 value-weighted science measured times the share of it brought down:
 ``U_s = V_s * min(1, downlinked_s / measured_s)`` (science never downlinked has no value),
 summed over the swarm.  Every reported figure is the replay's
-(:func:`swarmsched.plan.simulate` at the actualized fidelity: link efficiency, station
+(:func:`swarmsched.judge.simulate` at the actualized fidelity: link efficiency, station
 exclusivity); the planners' own counts only choose.
 
 Per-timeline constants.  Each timeline is flown on every orbit of every satellite that
@@ -54,9 +54,9 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from swarmsched.conops.realorbit import ConopsProblem, fixed_schedule, place
 from swarmsched.errors import InputError
 from swarmsched.power.battery import stored_change_j
-from swarmsched.conops.realorbit import ConopsProblem, fixed_schedule, place
 
 __all__ = ["TimelineConstants", "timeline_constants", "plan_milp", "plan_greedy", "plan_fixed",
            "PlanResult", "evaluate", "check_rules", "swarm_window", "real_budget", "METHODS"]
@@ -110,7 +110,7 @@ def _orbit_stats(gain: np.ndarray):
 
 def timeline_constants(cp: ConopsProblem) -> TimelineConstants:
     """Fly each timeline everywhere it can go, replay it, and tabulate (module docstring)."""
-    from swarmsched.plan import simulate
+    from swarmsched.judge import simulate
 
     t0 = time.perf_counter()
     p = cp.problem
@@ -409,7 +409,7 @@ def plan_milp(cp: ConopsProblem, tc: TimelineConstants, rules=None, *, time_limi
     A = sp.csr_matrix((rows.v, (rows.r, rows.c)), shape=(len(rows.lo), V.n))
     build_s = time.perf_counter() - t0
     t1 = time.perf_counter()
-    from swarmsched.plan.model import _quiet_stdout
+    from swarmsched.solvers.model import _quiet_stdout
     with _quiet_stdout(True):
         res = milp(c, constraints=LinearConstraint(A, rows.lo, rows.hi), integrality=integrality,
                    bounds=Bounds(lo, hi), options={"time_limit": time_limit_s, "mip_rel_gap": mip_rel_gap})
@@ -566,7 +566,7 @@ def plan_fixed(cp: ConopsProblem, sequence: list[str]) -> PlanResult:
 # ----------------------------------------------------------------------------- the judge
 def evaluate(cp: ConopsProblem, result: PlanResult) -> PlanResult:
     """Replay the plan with ``simulate`` and fill ``result.figures`` (module docstring)."""
-    from swarmsched.plan import simulate
+    from swarmsched.judge import simulate
 
     if not result.plan or result.status == "infeasible":
         return result

@@ -10,7 +10,7 @@ Timelines.  A timeline is laid over its orbit from the node
 (:func:`swarmsched.power.timelines.occupancy`, exact fractions of steps), each segment in
 the attitude it names: a segment whose attitude differs from its mode's becomes a mode of
 its own in the problem (``"SP1 [phi-cone]"``: same components, its own solar column), so
-that the one :class:`~swarmsched.plan.problem.ScheduleProblem` carries every attitude a
+that the one :class:`~swarmsched.problem.problem.ScheduleProblem` carries every attitude a
 timeline flies.  A timeline *needs a pass* when one of its segments keys a radio: it is
 rotated in its orbit (its order kept, wrapping at the node) so that the centre of its first
 radio segment falls on the centre of the longest pass of a station that receives that radio
@@ -28,10 +28,10 @@ share of the step, times the sunlit fraction (``dayside``, seed 000 footnote 3: 
 A collecting mode without a ``science`` key measures ``data.collection_rate_bps`` always,
 at value 1.
 
-The plan of fixed timelines becomes a :class:`~swarmsched.plan.schedule.Schedule` (duty per
+The plan of fixed timelines becomes a :class:`~swarmsched.problem.schedule.Schedule` (duty per
 step and mode, the measured bits as the collected bits of in-situ science, transmission to
 the station in view while a keyed mode is on, at the link's rate, within the downlink
-buffer); :func:`swarmsched.plan.simulate` replays it.
+buffer); :func:`swarmsched.judge.simulate` replays it.
 """
 from __future__ import annotations
 
@@ -42,7 +42,12 @@ from datetime import timedelta
 import numpy as np
 
 from swarmsched.errors import InputError
-from swarmsched.power.timelines import Segment, Timeline, occupancy, timelines_from_model
+from swarmsched.power.timelines import (
+    Segment,
+    Timeline,
+    occupancy,
+    timelines_from_model,
+)
 
 __all__ = ["expand_model", "RealOrbits", "real_orbits", "find_nodes", "Placement", "place",
            "mode_science", "ConopsProblem", "conops_problem", "assemble", "fixed_schedule", "first_flyable",
@@ -226,7 +231,7 @@ class ConopsProblem:
 def _sunlit_share(built, T: int) -> np.ndarray:
     """Share of each step outside the Earth's shadow (S, T), from the refined eclipse edges
     (the Sun's centre on the limb, :mod:`swarmsched.geometry.access`)."""
-    from swarmsched.plan.build import step_fractions
+    from swarmsched.problem.build import step_fractions
 
     geo, p = built.geometry, built.problem
     start = built.times_utc[0]
@@ -252,7 +257,7 @@ def conops_problem(scenario, *, days: float | None = None, file: str | None = No
     scenario : Scenario (``swarmsched.scenario.load_scenario``)
     days : horizon [days] (default the scenario's ``duration_s``)
     """
-    from swarmsched.plan.build import build
+    from swarmsched.problem.build import build
 
     t0 = time.perf_counter()
     file = file or str(scenario.path or scenario.name)
@@ -447,7 +452,7 @@ def assemble(cp: ConopsProblem, plan: list[list], *, strict: bool = True):
 
 
 def fixed_schedule(cp: ConopsProblem, plan: list[list], method: str = "fixed", *, strict: bool = True):
-    """The :class:`~swarmsched.plan.schedule.Schedule` of one timeline per orbit per satellite.
+    """The :class:`~swarmsched.problem.schedule.Schedule` of one timeline per orbit per satellite.
 
     Parameters
     ----------
@@ -455,7 +460,7 @@ def fixed_schedule(cp: ConopsProblem, plan: list[list], method: str = "fixed", *
     method : recorded on the schedule
     strict : see :func:`assemble`
     """
-    from swarmsched.plan.schedule import Schedule
+    from swarmsched.problem.schedule import Schedule
 
     p = cp.problem
     duty, tx = assemble(cp, plan, strict=strict)

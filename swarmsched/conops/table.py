@@ -4,7 +4,7 @@ One row per satellite and orbit: orbit number, satellite, UTC of the ascending n
 eclipse minutes, passes (station, minutes in view), generated and used energy [Wh], lowest and
 end SoC [%], science measured and downlinked [Mbit], utility [value-Mbit]; then a summary row
 per satellite and one for the swarm.  Every number is the replay's
-(:func:`swarmsched.plan.simulate`) or the geometry's.
+(:func:`swarmsched.judge.simulate`) or the geometry's.
 """
 from __future__ import annotations
 

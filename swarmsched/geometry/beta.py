@@ -3,7 +3,7 @@ from __future__ import annotations
 
 import numpy as np
 
-__all__ = ["beta_deg", "beta_history", "beta_period_days", "BETA_STEP_S"]
+__all__ = ["beta_deg", "beta_period_days", "BETA_STEP_S"]
 
 #: Step of a beta survey [s] (beta moves < 0.05 deg in 10 min).
 BETA_STEP_S = 600.0
@@ -23,18 +23,6 @@ def beta_deg(r_km: np.ndarray, v_km_s: np.ndarray, sun_km: np.ndarray) -> np.nda
     h /= np.linalg.norm(h, axis=-1, keepdims=True)
     s = sun_km / np.linalg.norm(sun_km, axis=-1, keepdims=True)
     return np.degrees(np.arcsin(np.clip(np.einsum("...i,...i->...", h, s), -1.0, 1.0)))
-
-
-def beta_history(scenario, days: float, step_s: float = BETA_STEP_S):
-    """``(t_s (n,), names, beta_deg (n_sat, n), geometry)`` over ``days`` from the scenario start."""
-    from swarmsched.geometry import TimeGrid, compute_geometry_for
-    from swarmsched.geometry.orbits import satrec_from_orbit
-
-    grid = TimeGrid.from_horizon(scenario.start_utc, days * 86400.0, step_s)
-    sats = [satrec_from_orbit(e.orbit) for e in scenario.spacecraft]
-    geo = compute_geometry_for(sats, grid, names=[e.name for e in scenario.spacecraft],
-                               shadow_model=scenario.shadow_model)
-    return grid.t_s, [e.name for e in scenario.spacecraft], geo.beta_deg, geo
 
 
 def beta_period_days(t_s: np.ndarray, r_eci_km: np.ndarray, v_eci_km_s: np.ndarray,

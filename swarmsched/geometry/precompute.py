@@ -13,17 +13,34 @@ import numpy as np
 from sgp4.api import Satrec
 
 from swarmsched.constants import SECONDS_PER_DAY
-from swarmsched.geometry.access import (AccessWindow, Eclipse, TargetPass, find_intervals,
-                                        refine_maximum)
+from swarmsched.geometry.access import (
+    AccessWindow,
+    Eclipse,
+    TargetPass,
+    find_intervals,
+    refine_maximum,
+)
 from swarmsched.geometry.beta import beta_deg as _beta_deg
 from swarmsched.geometry.frames import gmst_rad, teme_to_ecef
 from swarmsched.geometry.orbits import orbit_tle, satrec_from_tle, tle_lines
 from swarmsched.geometry.propagate import propagate, propagate_one
-from swarmsched.geometry.stations import (geodetic_from_ecef, geodetic_latlon_deg, ground_distance_km, look_angles,
-                                         target_distance_km)
-from swarmsched.geometry.sun import (SUN_NODE_STEP_S, SunInterpolator, dut1_s, shadow_function_km,
-                                     shadow_angles, sun_teme_exact_km, visible_disk_fraction,
-                                     sunlit_fraction as _sunlit_fraction)
+from swarmsched.geometry.stations import (
+    geodetic_from_ecef,
+    geodetic_latlon_deg,
+    ground_distance_km,
+    look_angles,
+    target_distance_km,
+)
+from swarmsched.geometry.sun import (
+    SUN_NODE_STEP_S,
+    SunInterpolator,
+    dut1_s,
+    shadow_angles,
+    shadow_function_km,
+    sun_teme_exact_km,
+    visible_disk_fraction,
+)
+from swarmsched.geometry.sun import sunlit_fraction as _sunlit_fraction
 from swarmsched.geometry.timegrid import TimeGrid, iso_utc_many
 
 
@@ -329,7 +346,7 @@ def compute_geometry(scenario: Any, progress: bool = True) -> Geometry:
     ``spacecraft[i].name`` and ``.orbit`` (tle | omm | elements), ``ground_stations`` and
     ``targets`` (see docs/architecture.md Sec. 7.1).
     """
-    from swarmsched.scenario.workload import check_workload
+    from swarmsched.workload import check_workload
     check_workload(scenario)   # refuse a run that cannot finish before allocating for it
     grid = TimeGrid.from_horizon(scenario.start_utc, float(scenario.duration_s),
                                  float(scenario.step_s))

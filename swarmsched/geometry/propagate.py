@@ -9,7 +9,7 @@ from __future__ import annotations
 from typing import Sequence
 
 import numpy as np
-from sgp4.api import SatrecArray, Satrec
+from sgp4.api import Satrec, SatrecArray
 
 
 def propagate(satrecs: Sequence[Satrec], jd: np.ndarray, fr: np.ndarray

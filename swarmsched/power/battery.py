@@ -2,7 +2,7 @@
 
 Every code path that steps a battery uses this module: the optimiser writes its
 linear form, the greedy heuristic, the infeasibility check, the ConOps budget and
-the plan replay (``swarmsched.plan.simulate``) call it.  See
+the plan replay (``swarmsched.judge.simulate``) call it.  See
 ``docs/architecture.md`` (the energy law).
 
 * A step is made of time slices (the share of the step spent in each mode, with the

@@ -11,10 +11,22 @@ from typing import Any, Mapping, Sequence
 
 import numpy as np
 
-from swarmsched.power.attitude import (DOWNLINK_MIN_ELEVATION_DEG, BodyFrame, Frame, StationView,
-                                       attitude_object, body_frame_from, check_profile, unit)
-from swarmsched.power.solar import (SolarArray, power_from_cosines_w, solar_array_from_model,
-                                    tumble_power_w)
+from swarmsched.power.attitude import (
+    DOWNLINK_MIN_ELEVATION_DEG,
+    BodyFrame,
+    Frame,
+    StationView,
+    attitude_object,
+    body_frame_from,
+    check_profile,
+    unit,
+)
+from swarmsched.power.solar import (
+    SolarArray,
+    power_from_cosines_w,
+    solar_array_from_model,
+    tumble_power_w,
+)
 
 #: Share of an orbit the paper zeroes for an X-band downlink (seed 000 Sec. V-H, "~6 %").
 DOWNLINK_FRACTION_DEFAULT = 0.06

@@ -47,16 +47,18 @@ def _plt():
 
 def _axis_times(built, n: int) -> np.ndarray:
     """Matplotlib date numbers of the first ``n`` step boundaries (UTC)."""
-    import matplotlib.dates as mdates
     from datetime import timedelta
+
+    import matplotlib.dates as mdates
     t0 = built.times_utc[0]
     dt = built.problem.step_s
     return mdates.date2num([t0 + timedelta(seconds=k * dt) for k in range(n)])
 
 
 def _utc_axis(ax) -> None:
-    import matplotlib.dates as mdates
     from datetime import timezone
+
+    import matplotlib.dates as mdates
     loc = mdates.AutoDateLocator(tz=timezone.utc, maxticks=10)
     ax.xaxis.set_major_locator(loc)
     ax.xaxis.set_major_formatter(mdates.ConciseDateFormatter(loc, tz=timezone.utc))
@@ -202,6 +204,7 @@ def rates_figure(built, schedule, trace):
 def modes_figure(built, schedule, trace):
     """Gantt chart of the commands (flyable order), every mode of the model a row."""
     import matplotlib.dates as mdates
+
     from swarmsched.report.commands import satellite_slices
     from swarmsched.report.tables import _seen
 

@@ -198,7 +198,7 @@ def report_html(built, schedule, trace, summ: dict, pass_rows: list[dict], timel
 
     Parameters
     ----------
-    built, schedule, trace : the plan (``swarmsched.plan.build.build``, ``solve``, ``simulate``)
+    built, schedule, trace : the plan (``swarmsched.problem.build.build``, ``solve``, ``simulate``)
     summ : :func:`swarmsched.report.tables.summary` of the plan
     pass_rows, timeline_rows : :func:`~swarmsched.report.tables.pass_rows`,
         :func:`~swarmsched.report.tables.timeline_rows` of the plan

@@ -1,6 +1,6 @@
 """Tables of a replayed plan: schedule.csv, passes.csv, timeline.csv and the summary dict.
 
-Every number comes from the replay (:func:`swarmsched.plan.simulate` -> ``Trace``), except
+Every number comes from the replay (:func:`swarmsched.judge.simulate` -> ``Trace``), except
 the decisions themselves (duty per mode, transmit time), which are the schedule's, and
 the solver's bound and gap, which are labelled as such.
 """
@@ -31,7 +31,7 @@ def _iso(dt) -> str:
 
 def _seen(built, schedule):
     """The problem as the schedule's fidelity sees it (the maximum model averages power)."""
-    from swarmsched.plan.fidelity import at_fidelity
+    from swarmsched.problem.fidelity import at_fidelity
     return at_fidelity(built.problem, schedule.fidelity)
 
 

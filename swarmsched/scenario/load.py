@@ -5,92 +5,29 @@ from __future__ import annotations
 import difflib
 import warnings
 from pathlib import Path
-from typing import Any
 
-from pydantic import BaseModel, ValidationError
+from pydantic import ValidationError
 
 from swarmsched.errors import NO_VALUE, InputError, Problem
 from swarmsched.scenario import schema as S
 from swarmsched.scenario import sources
-from swarmsched.scenario.checks import check_model, check_scenario, check_scenario_models
-from swarmsched.scenario.orbit_spec import (allow_stale_default, StaleElementsWarning, check_element_age, check_omm,
-                                             check_tle)
+from swarmsched.scenario.checks import (
+    check_model,
+    check_scenario,
+    check_scenario_models,
+)
+from swarmsched.scenario.messages import _expected, _path
+from swarmsched.scenario.orbit_spec import (
+    StaleElementsWarning,
+    allow_stale_default,
+    check_element_age,
+    check_omm,
+    check_tle,
+)
 from swarmsched.scenario.yamlio import read_yaml
 
 __all__ = ["load_scenario", "load_model", "validate_file", "file_kind", "problems_of_model",
            "problems_of_scenario"]
-
-
-def _all_field_names() -> set[str]:
-    names: set[str] = set()
-    for obj in vars(S).values():
-        if isinstance(obj, type) and issubclass(obj, BaseModel) and obj is not BaseModel:
-            names |= set(obj.model_fields)
-    return names
-
-
-_FIELD_NAMES = _all_field_names()
-
-
-def _path(loc: tuple, raw: Any) -> str:
-    """('modes', 3, 'components', 2) -> 'modes[FPX9].components[2]' (list items by name when they have one)."""
-    out = ""
-    node = raw
-    for part in loc:
-        if isinstance(part, int):
-            item = node[part] if isinstance(node, list) and 0 <= part < len(node) else None
-            name = item.get("name") if isinstance(item, dict) else None
-            out += f"[{name}]" if isinstance(name, str) and name else f"[{part}]"
-            node = item
-        else:
-            out += f".{part}" if out else str(part)
-            node = node.get(part) if isinstance(node, dict) else None
-    return out
-
-
-def _bound(ctx: dict) -> str:
-    for key, sym in (("gt", ">"), ("ge", ">="), ("lt", "<"), ("le", "<=")):
-        if key in ctx:
-            return f"{sym} {ctx[key]}"
-    return ""
-
-
-def _expected(err: dict) -> str:
-    kind = err["type"]
-    ctx = err.get("ctx") or {}
-    if kind == "missing":
-        return "this required field"
-    if kind == "extra_forbidden":
-        key = str(err["loc"][-1])
-        near = difflib.get_close_matches(key, _FIELD_NAMES, n=1, cutoff=0.6)
-        return f"a known field (did you mean {near[0]!r}?)" if near else "a known field (this one is not in the schema)"
-    if kind in ("greater_than", "greater_than_equal", "less_than", "less_than_equal"):
-        return f"a number {_bound(ctx)}"
-    if kind == "finite_number":
-        return "a finite number (not .nan or .inf)"
-    if kind == "bool_not_number":
-        return "a number, not true/false"
-    if kind in ("float_parsing", "float_type", "int_parsing", "int_type", "int_from_float"):
-        return "an integer" if kind.startswith("int") else "a number"
-    if kind in ("string_type", "string_too_short"):
-        return "a non-empty string" if kind == "string_too_short" else "a string"
-    if kind in ("bool_parsing", "bool_type"):
-        return "true or false"
-    if kind in ("list_type", "tuple_type"):
-        return "a list"
-    if kind in ("too_short", "too_long"):
-        lo, hi = ctx.get("min_length"), ctx.get("max_length")
-        if kind == "too_short":
-            return f"at least {lo} item(s)"
-        return f"at most {hi} item(s)"
-    if kind in ("model_type", "dict_type", "model_attributes_type"):
-        return "a mapping"
-    if kind == "literal_error":
-        return f"one of {ctx.get('expected', '')}"
-    if kind in ("timezone_aware", "datetime_parsing", "datetime_type", "datetime_from_date_parsing", "timezone_naive"):
-        return "an ISO 8601 UTC time with its zone, e.g. \"2009-05-28T00:00:00Z\""
-    msg = str(err.get("msg", "a valid value"))
-    return msg.removeprefix("Value error, ")
 
 
 def _translate(file: str, error: ValidationError, raw: dict, prefix: str = "") -> list[Problem]:
@@ -375,7 +312,7 @@ def validate_file(path: str | Path) -> tuple[str, list[Problem]]:
 
 def _workload_problems(scenario: S.Scenario) -> list[Problem]:
     """The work estimate of the file's own horizon (a command's --horizon may still shorten it)."""
-    from swarmsched.scenario.workload import check_workload
+    from swarmsched.workload import check_workload
 
     try:
         check_workload(scenario)

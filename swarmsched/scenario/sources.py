@@ -26,6 +26,7 @@ from typing import Any, Optional
 from pydantic import ValidationError
 
 from swarmsched.errors import NO_VALUE, Problem
+from swarmsched.scenario.messages import _expected
 
 __all__ = ["read_text_file", "TleRecord", "read_tle_text", "read_omm_records", "select_record", "read_stations_csv",
            "STATION_COLUMNS", "OMM_SUFFIXES"]
@@ -258,8 +259,6 @@ def read_stations_csv(file: str, path: Path) -> tuple[list, list[Problem]]:
             station._origin = (file, f"row {row_no} ({station.name})")
             stations.append(station)
         except ValidationError as error:
-            from swarmsched.scenario.load import _expected
-
             for err in error.errors(include_url=False):
                 column = {"altitude_m": "alt_m"}.get(str(err["loc"][0]), ".".join(map(str, err["loc"])))
                 problems.append(Problem(file, f"row {row_no} ({entry['name'] or '-'}).{column}", err.get("input"),

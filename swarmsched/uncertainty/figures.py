@@ -27,7 +27,7 @@ SAMPLE_EVERY_S = 600.0
 
 
 def trace_series(trace, step_s: float, every_s: float = SAMPLE_EVERY_S, floor_j=None) -> dict:
-    """Time series of a replay (``swarmsched.plan.simulate`` Trace), summed over satellites.
+    """Time series of a replay (``swarmsched.judge.simulate`` Trace), summed over satellites.
 
     Returns ``{"t_h": [h], "energy_kj": [kJ], "soc": [-], "downlinked_mbit": [Mbit]}`` at
     the step boundaries every ``every_s`` (and the last); ``floor_kj`` when ``floor_j`` is given.

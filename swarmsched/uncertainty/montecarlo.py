@@ -8,8 +8,8 @@ The driver is independent of the scheduler; it takes three callables:
 
 * ``build_problem(rng) -> problem``: the schedule problem of one run, its link
   efficiencies sampled from ``rng`` (:func:`pass_efficiency_builder` does this
-  for a :class:`~swarmsched.plan.problem.ScheduleProblem`: one efficiency per pass);
-* ``replay(problem, schedule) -> mapping``: the judge (``swarmsched.plan.simulate``),
+  for a :class:`~swarmsched.problem.problem.ScheduleProblem`: one efficiency per pass);
+* ``replay(problem, schedule) -> mapping``: the judge (``swarmsched.judge.simulate``),
   returning at least ``downlinked_bits``, ``min_soc`` and ``perpetual``;
 * ``solve(problem) -> schedule``, used with ``replan=True`` to re-optimise on
   each sample (the value of knowing the link in advance); otherwise the fixed
@@ -220,7 +220,7 @@ def run_montecarlo(build_problem: Callable[[np.random.Generator], Any], plan: An
 
 
 def trace_metrics(trace: Any, schedule: Any = None) -> dict:
-    """Scalar figures of a replay (``swarmsched.plan.simulate`` Trace) for tables.
+    """Scalar figures of a replay (``swarmsched.judge.simulate`` Trace) for tables.
 
     ``downlinked_bits`` [bit] (all satellites), ``min_soc`` and ``final_soc`` [-]
     (lowest over satellites), ``perpetual`` (every battery ends at or above its
@@ -233,7 +233,7 @@ def trace_metrics(trace: Any, schedule: Any = None) -> dict:
     if callable(getattr(trace, "summary", None)):
         out = {k: (v.item() if isinstance(v, np.generic) else v) for k, v in dict(trace.summary()).items()}
     else:
-        from swarmsched.plan.simulate import ABS_TOL_J, REL_TOL
+        from swarmsched.judge.simulate import ABS_TOL_J, REL_TOL
 
         energy = np.asarray(trace.energy_j, dtype=float)
         soc = np.asarray(trace.soc, dtype=float)
@@ -271,7 +271,7 @@ def pass_efficiency_builder(problem, distribution: EfficiencyDistribution, *, ba
     or scalar (``1.0``: the sampled efficiency alone, as in seed 002 Fig. 8).
     Passes are numbered satellite, station, time, so the draw order is fixed.
     """
-    from swarmsched.plan.problem import find_passes
+    from swarmsched.problem.problem import find_passes
 
     base = np.broadcast_to(np.asarray(problem.eta if base_eta is None else base_eta, dtype=float),
                            problem.eta.shape).copy()

@@ -23,8 +23,8 @@ another machine and be written out there.
 from __future__ import annotations
 
 import copy
-import os
 import hashlib
+import os
 import re
 import tempfile
 import typing

@@ -29,13 +29,9 @@ from __future__ import annotations
 
 import csv
 import io
-import contextlib
 import itertools
-import json
-import logging
 import math
 import os
-import signal
 import tempfile
 from dataclasses import dataclass
 from pathlib import Path
@@ -44,19 +40,37 @@ from typing import Any, Callable, Iterable, Mapping, Sequence
 import numpy as np
 import pandas as pd
 
+from swarmsched.cluster import dask_client
 from swarmsched.errors import InputError
-from swarmsched.files import check_output_path, resume_or_refuse, run_identity, save_figure, write_atomic
-from swarmsched.uncertainty.overrides import (ScenarioDocs, apply_overrides, format_overrides,
-                                              load_overridden, parse_value, read_docs, validate_docs)
+from swarmsched.files import (
+    check_output_path,
+    resume_or_refuse,
+    run_identity,
+    save_figure,
+    write_atomic,
+)
+from swarmsched.judge.simulate import simulate
+from swarmsched.problem.build import build_problem
+from swarmsched.scenario import load_scenario
+from swarmsched.solvers.methods import solve
+from swarmsched.uncertainty.montecarlo import trace_metrics
+from swarmsched.uncertainty.overrides import (
+    ScenarioDocs,
+    apply_overrides,
+    format_overrides,
+    load_overridden,
+    parse_value,
+    read_docs,
+    validate_docs,
+)
 
 __all__ = ["SweepCase", "dask_client", "grid", "build_cases", "expand_aliases", "END_ENERGY", "run_case", "run_sweep",
            "journal_path", "identity_path", "check_resume",
-           "evaluate_case", "evaluate_battery_reserve", "evaluate_access", "parse_param", "plot_sweep", "scheduler_api", "STATUS", "ERROR"]
+           "evaluate_case", "evaluate_battery_reserve", "evaluate_access", "parse_param", "plot_sweep", "STATUS", "ERROR"]
 
 STATUS = "status"
 ERROR = "error"
 #: How long to wait for an existing Dask scheduler to answer [s] (distributed's default is 30 s).
-CONNECT_TIMEOUT_S = 10
 
 Evaluator = Callable[[str], Mapping[str, Any]]
 
@@ -328,8 +342,14 @@ def _write_parquet(frame: pd.DataFrame, out: Path) -> None:
 # --------------------------------------------------------------------------- runners
 def _progress(enabled: bool, total: int, done: int):
     from rich.console import Console
-    from rich.progress import (BarColumn, MofNCompleteColumn, Progress, TextColumn, TimeElapsedColumn,
-                               TimeRemainingColumn)
+    from rich.progress import (
+        BarColumn,
+        MofNCompleteColumn,
+        Progress,
+        TextColumn,
+        TimeElapsedColumn,
+        TimeRemainingColumn,
+    )
 
     progress = Progress(TextColumn("sweep"), BarColumn(), MofNCompleteColumn(), TimeElapsedColumn(),
                         TimeRemainingColumn(), console=Console(stderr=True), disable=not enabled)
@@ -340,57 +360,6 @@ def _progress(enabled: bool, total: int, done: int):
 def _run_serial(cases: list[SweepCase], evaluate: Evaluator, on_row: Callable[[dict], None]) -> None:
     for case in cases:
         on_row(run_case(case, evaluate))
-
-
-def _quiet_cluster(local_cluster, n_workers: int):
-    """A LocalCluster whose worker processes ignore SIGINT: Ctrl-C stops this process only.
-
-    An ignored signal stays ignored in the processes started meanwhile (and Python then
-    installs no KeyboardInterrupt handler in them), so the workers do not each print a
-    traceback; this process shuts them down.
-    """
-    import warnings
-    previous = signal.signal(signal.SIGINT, signal.SIG_IGN) if _main_thread() else None
-    try:
-        with warnings.catch_warnings():
-            # the scheduler's metrics server takes another port when 8787 is taken (another
-            # cluster on this machine): nothing for the user to act on
-            warnings.filterwarnings("ignore", message="Port .* is already in use")
-            return local_cluster(n_workers=n_workers, threads_per_worker=1, processes=True,
-                                 dashboard_address=None, silence_logs=logging.CRITICAL)
-    finally:
-        if previous is not None:
-            signal.signal(signal.SIGINT, previous)
-
-
-def _main_thread() -> bool:
-    import threading
-    return threading.current_thread() is threading.main_thread()
-
-
-@contextlib.contextmanager
-def dask_client(scheduler_address: str | None, workers: int | None):
-    """A ``distributed.Client`` of an existing scheduler (``scheduler_address``, InputError
-    if it does not answer) or of an embedded LocalCluster of ``workers`` processes
-    (default 2, one thread each, no dashboard); closed (and the cluster shut) on exit."""
-    from distributed import Client, LocalCluster
-
-    cluster = None
-    if scheduler_address:
-        try:
-            client = Client(scheduler_address, timeout=CONNECT_TIMEOUT_S)
-        except (OSError, TimeoutError, ValueError) as error:
-            raise InputError.one("--scheduler", "", scheduler_address,
-                                 f"a reachable Dask scheduler address like tcp://host:8786 ({_one_line(error)})") from None
-    else:
-        cluster = _quiet_cluster(LocalCluster, workers or 2)
-        client = Client(cluster)
-    try:
-        yield client
-    finally:
-        client.close()
-        if cluster is not None:
-            cluster.close()
 
 
 def _run_dask(cases: list[SweepCase], evaluate: Evaluator, on_row: Callable[[dict], None],
@@ -513,7 +482,7 @@ def evaluate_battery_reserve(scenario_path: str) -> dict:
     horizon in hours.  For tests and benchmarks of the sweep machinery when the
     scheduler is not wanted.
     """
-    from swarmsched.scenario import load_scenario
+
 
     scenario = load_scenario(scenario_path)
     reserve = 0.0
@@ -533,7 +502,7 @@ def evaluate_access(scenario_path: str) -> dict:
     geometry pass.
     """
     from swarmsched.geometry import compute_geometry
-    from swarmsched.scenario import load_scenario
+
 
     geometry = compute_geometry(load_scenario(scenario_path), progress=False)
     row: dict[str, Any] = {
@@ -544,36 +513,6 @@ def evaluate_access(scenario_path: str) -> dict:
     for name in geometry.station_names:
         row[f"contact_s[{name}]"] = float(sum(w.duration_s for w in geometry.windows if w.station == name))
     return row
-
-
-#: Names under which the scheduler may offer "scenario -> ScheduleProblem" (first found wins),
-#: looked up in these modules in turn.
-_BUILDER_NAMES = ("build_problem", "problem_from_scenario", "build_schedule_problem", "schedule_problem")
-_BUILDER_MODULES = ("swarmsched.plan", "swarmsched.plan.build", "swarmsched.plan.builder")
-
-
-def scheduler_api():
-    """``(build, solve, simulate)`` of the scheduler; RuntimeError (one line) while missing.
-
-    ``build(scenario) -> ScheduleProblem``, ``solve(problem, method, fidelity=...) -> Schedule``,
-    ``simulate(problem, schedule) -> Trace`` (docs/architecture.md Sec. 7.4, "Plan").
-    """
-    import importlib
-
-    build = None
-    for module_name in _BUILDER_MODULES:
-        try:
-            module = importlib.import_module(module_name)
-        except ModuleNotFoundError:
-            continue
-        build = build or next((getattr(module, n) for n in _BUILDER_NAMES if callable(getattr(module, n, None))), None)
-    plan = importlib.import_module("swarmsched.plan")
-    solve, simulate = getattr(plan, "solve", None), getattr(plan, "simulate", None)
-    missing = [n for n, f in (("a scenario -> ScheduleProblem builder (" + "/".join(_BUILDER_NAMES) + ")", build),
-                              ("solve", solve), ("simulate", simulate)) if not callable(f)]
-    if missing:
-        raise RuntimeError(f"the scheduler is not available yet: swarmsched.plan lacks {', '.join(missing)}")
-    return build, solve, simulate
 
 
 #: ``end_energy`` rules of :func:`evaluate_case` for the optimisers.
@@ -591,16 +530,11 @@ def evaluate_case(scenario_path: str, method: str = "greedy", fidelity: str = "t
     under which greedy's plan is feasible and the optimum >= greedy) or ``free``.
     ``traces`` adds a ``trace`` column: the energy / SoC / cumulative data series as JSON
     (:func:`swarmsched.uncertainty.figures.trace_series`) for Fig. 5-style plots.
-    Imports the scheduler lazily and raises RuntimeError (one line; it becomes the
-    case's error row) while no scenario -> problem builder exists.
     """
-    from swarmsched.scenario import load_scenario
-    from swarmsched.uncertainty.montecarlo import trace_metrics
 
     if end_energy not in END_ENERGY:
         raise InputError.one("--end-energy", "", end_energy, "one of " + ", ".join(END_ENERGY))
-    build, solve, simulate = scheduler_api()
-    problem = build(load_scenario(scenario_path))
+    problem = build_problem(load_scenario(scenario_path))
     if method in ("greedy", "energy-aware", "rolling") or end_energy == "perpetual":
         schedule = solve(problem, method, fidelity=fidelity, perpetual="cyclic")
     elif end_energy == "free":

@@ -1,9 +1,9 @@
 """The scheduling program (docs/architecture.md, the scheduling program): one builder
 per constraint family over a shared index of the supports.
 
-:func:`build_program` returns a :class:`~swarmsched.plan.model.LinearModel` (plus the
+:func:`build_program` returns a :class:`~swarmsched.solvers.model.LinearModel` (plus the
 exponential cones of the Shannon link for ``conic``) and the :class:`Index` needed to
-read a :class:`~swarmsched.plan.schedule.Schedule` back.  Every family is vectorised
+read a :class:`~swarmsched.problem.schedule.Schedule` back.  Every family is vectorised
 over time (sparse matrices, no Python loop per step).
 
 Scaled units (solver conditioning): data in Mbit, energy in kJ; duty cycles and
@@ -35,8 +35,8 @@ from dataclasses import dataclass
 import numpy as np
 import scipy.sparse as sp
 
-from swarmsched.plan.model import ExpCone, LinearModel
-from swarmsched.plan.problem import ScheduleProblem, find_passes, link_support
+from swarmsched.problem.problem import ScheduleProblem, find_passes, link_support
+from swarmsched.solvers.model import ExpCone, LinearModel
 
 __all__ = ["build_program", "Index", "PERPETUAL", "END_ENERGY_WEIGHT", "MBIT", "KJ", "useful_modes"]
 

@@ -1,4 +1,4 @@
-"""Scenario + geometry + power -> :class:`~swarmsched.plan.problem.ScheduleProblem`.
+"""Scenario + geometry + power -> :class:`~swarmsched.problem.problem.ScheduleProblem`.
 
 This is the one place where the YAML world (models, stations, radios) meets the
 scheduler's plain arrays.  The mapping, field by field (seed 002 Sec. II-III,
@@ -76,9 +76,9 @@ from typing import Any
 
 import numpy as np
 
-from swarmsched.constants import J_PER_WH, EARTH_MU_KM3_S2
+from swarmsched.constants import EARTH_MU_KM3_S2, J_PER_WH
 from swarmsched.errors import InputError
-from swarmsched.plan.problem import ScheduleProblem
+from swarmsched.problem.problem import ScheduleProblem
 
 __all__ = ["BuiltProblem", "build", "build_problem", "step_fractions", "pass_efficiency",
            "processor_components", "LINK_EFFICIENCY_AT_10_DEG", "LINK_EFFICIENCY_AT_90_DEG"]

@@ -1,11 +1,11 @@
 """The fine replay: a plan judged on a 1 s grid from geometry recomputed at 1 s.
 
-:func:`swarmsched.plan.simulate` replays a plan from the arrays the optimiser used, so it
+:func:`swarmsched.judge.simulate` replays a plan from the arrays the optimiser used, so it
 shares the optimiser's modelling shortcuts: solar power sampled at the start of each step,
 the link capacity sampled once per step, and visibility as a share of the step with no
 place inside it.  :func:`fine_replay` re-evaluates the same plan on a grid of ``step_s``
 (1 s) from geometry, solar power per mode, refined access windows and link budgets
-recomputed on that grid: :func:`swarmsched.plan.build.build` at ``step_s``, one satellite
+recomputed on that grid: :func:`swarmsched.problem.build.build` at ``step_s``, one satellite
 at a time, so every per-second array comes from the functions the coarse build uses.
 The plan's own arrays (loads, battery, processing energy per bit, set-up energy) come
 from the coarse problem.
@@ -61,9 +61,9 @@ from swarmsched.constants import SECONDS_PER_DAY
 from swarmsched.errors import InputError
 from swarmsched.geometry.access import EVENT_TOL_S
 from swarmsched.geometry.timegrid import iso_utc
-from swarmsched.plan.fidelity import at_fidelity
-from swarmsched.plan.schedule import Schedule
 from swarmsched.power.battery import replay_energy, slice_changes_j
+from swarmsched.problem.fidelity import at_fidelity
+from swarmsched.problem.schedule import Schedule
 
 __all__ = ["FineTrace", "fine_replay", "fine_work_samples", "MAX_FINE_SAMPLES", "FINE_STEP_S"]
 
@@ -308,7 +308,7 @@ def _buffer_cap(carried, processed, d0):
 # ----------------------------------------------------------------------------- one satellite
 def _fine_arrays(built, s: int, step_s: float, fidelity: str) -> dict:
     """Per-second solar (N, M), in-view share (N, G) and rate cap (N, G, K) of satellite s."""
-    from swarmsched.plan.build import build
+    from swarmsched.problem.build import build
 
     p = built.problem
     sc = built.scenario
@@ -406,7 +406,7 @@ def _battery_violations(lowest_j, floor_j, cap_j, name, start_utc, step_s) -> li
 
 # ----------------------------------------------------------------------------- the judge
 def _step_figures(problem, schedule) -> dict:
-    from swarmsched.plan.simulate import simulate
+    from swarmsched.judge.simulate import simulate
 
     tr = simulate(problem, schedule)
     e = np.asarray(tr.energy_j, float)
@@ -440,7 +440,7 @@ def fine_replay(built, schedule: Schedule, *, step_s: float = FINE_STEP_S,
 
     Parameters
     ----------
-    built : BuiltProblem, what :func:`swarmsched.plan.build.build` returns; the schedule
+    built : BuiltProblem, what :func:`swarmsched.problem.build.build` returns; the schedule
         was made for ``built.problem``
     schedule : the plan (linear link, topological or actualized fidelity)
     step_s : fine step [s]; must divide the plan's step
@@ -448,7 +448,7 @@ def fine_replay(built, schedule: Schedule, *, step_s: float = FINE_STEP_S,
 
     Returns
     -------
-    FineTrace, with the step replay's figures (:func:`swarmsched.plan.simulate`) in
+    FineTrace, with the step replay's figures (:func:`swarmsched.judge.simulate`) in
     ``step`` and fine minus step in ``difference``.
 
     Raises

@@ -1,11 +1,11 @@
 """Optimal plans: ``lp``, ``milp`` (HiGHS through highspy) and ``conic`` (Clarabel).
 
-The program is built once by :mod:`swarmsched.plan.program` as a solver-neutral
-:class:`~swarmsched.plan.model.LinearModel`; LP and MILP go straight to HiGHS, the
-conic method (Shannon link) through cvxpy to Clarabel.  :func:`solve` is the one entry
-point for every method, the heuristics included.
+The program is built once by :mod:`swarmsched.solvers.program` as a solver-neutral
+:class:`~swarmsched.solvers.model.LinearModel`; LP and MILP go straight to HiGHS, the
+conic method (Shannon link) through cvxpy to Clarabel.  :func:`solve_optimal` solves one
+of them; :func:`swarmsched.solvers.methods.solve` is the one entry point for every method.
 
-A plan's outcome is data (``Schedule.status``, :mod:`swarmsched.plan.status`): an
+A plan's outcome is data (``Schedule.status``, :mod:`swarmsched.judge.status`): an
 infeasible problem comes back with its reason, a time limit with the best plan found,
 its bound and gap; a MILP starts from a heuristic plan (a MIP start), so a time limit
 never returns less than that heuristic.
@@ -17,21 +17,26 @@ import warnings
 
 import numpy as np
 
-from swarmsched.plan.fidelity import at_fidelity, is_exclusive
-from swarmsched.plan.infeasibility import infeasibility_reason
-from swarmsched.plan.model import HighsResult, LinearModel, solve_highs, to_cvxpy, write_model
-from swarmsched.plan.problem import ScheduleProblem
-from swarmsched.plan.program import KJ, MBIT, PERPETUAL, Index, build_program
-from swarmsched.plan.schedule import Schedule
+from swarmsched.heuristics.greedy import greedy
+from swarmsched.judge.simulate import simulate
+from swarmsched.judge.status import map_status
+from swarmsched.problem.fidelity import at_fidelity, is_exclusive
+from swarmsched.problem.infeasibility import infeasibility_reason
+from swarmsched.problem.problem import ScheduleProblem, find_passes
+from swarmsched.problem.schedule import Schedule
+from swarmsched.solvers.model import (
+    HighsResult,
+    LinearModel,
+    _quiet_stdout,
+    solve_highs,
+    to_cvxpy,
+    write_model,
+)
+from swarmsched.solvers.program import KJ, MBIT, PERPETUAL, Index, build_program
 
-__all__ = ["solve", "METHODS", "OPTIMAL_METHODS", "HEURISTIC_METHODS", "CONIC_ATTEMPTS", "export_model",
-           "PERPETUAL"]
+__all__ = ["solve_optimal", "OPTIMAL_METHODS", "CONIC_ATTEMPTS", "export_model", "PERPETUAL", "perpetual_rule"]
 
 OPTIMAL_METHODS = ("lp", "milp", "conic")
-HEURISTIC_METHODS = ("greedy", "energy-aware", "rolling")
-#: Methods that split the fleet (:mod:`swarmsched.plan.decompose`).
-FLEET_METHODS = ("decompose",)
-METHODS = OPTIMAL_METHODS + HEURISTIC_METHODS + FLEET_METHODS
 
 #: The conic method's solver ladder (name, label, settings), tried in order until one
 #: returns an optimum.  Shorter interior-point steps (0.9 of the way to the cone
@@ -53,23 +58,24 @@ SCS_DEFAULT_TIME_S = 60.0
 _REPLAY_SHARE = 0.05
 
 
-def _perpetual_rule(perpetual) -> str:
+def perpetual_rule(perpetual) -> str:
+    """``perpetual`` checked against :data:`PERPETUAL`."""
     if perpetual not in PERPETUAL:
         raise ValueError(f"perpetual: got {perpetual!r}; expected one of {', '.join(PERPETUAL)}")
     return perpetual
 
 
-def solve(problem: ScheduleProblem, method: str = "lp", *, fidelity: str = "topological",
+def solve_optimal(problem: ScheduleProblem, method: str = "milp", *, fidelity: str = "topological",
           perpetual: str = "cyclic", end_energy_j=None, time_limit_s: float | None = None,
           mip_gap: float = 1e-4, one_mode_per_step: bool = False, start: Schedule | None = None,
-          station_price=None, backend: str = "highs", verbose: bool = False, **heuristic_options) -> Schedule:
-    """Plan ``problem`` with ``method`` (:data:`METHODS`).
+          station_price=None, backend: str = "highs", verbose: bool = False) -> Schedule:
+    """The optimal plan of ``problem`` by ``method`` (lp | milp | conic).
 
     Parameters
     ----------
     fidelity : maximum | topological | actualized (seed 002 Sec. III)
     perpetual : cyclic | from-start | off (seed 002 Eq. 12; see
-        :data:`swarmsched.plan.program.PERPETUAL`)
+        :data:`swarmsched.solvers.program.PERPETUAL`)
     end_energy_j : (S,) or scalar [J], energy each battery must end with, on top of
         the perpetuity rule (``compare`` passes greedy's replayed end energy)
     time_limit_s : wall-clock budget [s] of the build and the solve
@@ -80,21 +86,13 @@ def solve(problem: ScheduleProblem, method: str = "lp", *, fidelity: str = "topo
     station_price : (T, G) [Mbit per unit of station time share] subtracted from the
         objective (the multipliers of a Lagrangian decomposition)
     backend : highs (LP/MILP straight to HiGHS) | cvxpy (the same model through cvxpy)
-    heuristic_options : options of the heuristic methods (``orbits`` for rolling) and of
-        ``decompose`` (``scheduler_address``, ``workers``, ``iterations``)
 
     Returns a :class:`Schedule`; infeasible problems come back with
     ``status == "infeasible"`` and a ``reason``, never an exception.
     """
-    if method not in METHODS:
-        raise ValueError(f"method: got {method!r}; expected one of {', '.join(METHODS)}")
-    perpetual = _perpetual_rule(perpetual)
-    if method in HEURISTIC_METHODS:
-        from swarmsched.plan import heuristics
-        return heuristics.run(problem, method, fidelity=fidelity, perpetual=perpetual, mip_gap=mip_gap,
-                              time_limit_s=time_limit_s, **heuristic_options)
-    if method in FLEET_METHODS:
-        return _decompose(problem, fidelity, perpetual, end_energy_j, time_limit_s, mip_gap, heuristic_options)
+    if method not in OPTIMAL_METHODS:
+        raise ValueError(f"method: got {method!r}; expected one of {', '.join(OPTIMAL_METHODS)}")
+    perpetual = perpetual_rule(perpetual)
     t0 = time.perf_counter()
     p = at_fidelity(problem, fidelity)
     if end_energy_j is not None:
@@ -106,7 +104,6 @@ def solve(problem: ScheduleProblem, method: str = "lp", *, fidelity: str = "topo
         return Schedule.idle(p, method, "infeasible", reason=reason, fidelity=fidelity, perpetual=perpetual,
                              build_seconds=time.perf_counter() - t0)
     if method == "milp" and start is None and station_price is None:
-        from swarmsched.plan.greedy import greedy
         start = greedy(problem, fidelity=fidelity)
     budget = None if time_limit_s is None else float(time_limit_s) * (1 - _REPLAY_SHARE)
     if budget is not None and method == "milp" and start is not None and time.perf_counter() - t0 >= budget:
@@ -128,7 +125,6 @@ def solve(problem: ScheduleProblem, method: str = "lp", *, fidelity: str = "topo
     sched = _schedule_from(p, model, ix, res, method, fidelity, perpetual, build_s, start)
     if method == "milp" and res.status == "time_limit" and start is not None and start.has_plan \
             and sched.method == method and sched.info.get("plan_from") is None:
-        from swarmsched.plan.simulate import simulate
         if simulate(problem, start).utility > simulate(problem, sched).utility:
             bound = sched.bound_bits
             sched = start.copy_as(method, "time_limit", reason=(
@@ -154,23 +150,12 @@ def export_model(problem: ScheduleProblem, path: str, method: str = "milp", *, f
     if method not in ("lp", "milp"):
         raise ValueError(f"method: got {method!r}; expected lp or milp (the conic program is not linear)")
     p = at_fidelity(problem, fidelity)
-    model, _ = build_program(p, method, exclusive=is_exclusive(fidelity), perpetual=_perpetual_rule(perpetual), **kw)
+    model, _ = build_program(p, method, exclusive=is_exclusive(fidelity), perpetual=perpetual_rule(perpetual), **kw)
     write_model(model, path)
     return model
 
 
 # ---------------------------------------------------------------------- solving
-def _decompose(problem, fidelity, perpetual, end_energy_j, time_limit_s, mip_gap, options) -> Schedule:
-    """``decompose``: the energy budget check first, then :func:`swarmsched.plan.decompose.decompose`."""
-    from swarmsched.plan.decompose import decompose
-    p = at_fidelity(problem, fidelity)
-    reason = infeasibility_reason(p, end_energy_j, perpetual=perpetual)
-    if reason is not None:
-        return Schedule.idle(p, "decompose", "infeasible", reason=reason, fidelity=fidelity, perpetual=perpetual)
-    return decompose(problem, fidelity=fidelity, perpetual=perpetual, end_energy_j=end_energy_j,
-                     time_limit_s=time_limit_s, mip_gap=max(mip_gap, 1e-4), **options)
-
-
 def _solve_cvxpy(model: LinearModel, method: str, time_limit_s, mip_gap, verbose, bits_ub_mbit=1.0) -> HighsResult:
     """The model through cvxpy: Clarabel's settings ladder for conic, HiGHS otherwise.
 
@@ -205,7 +190,6 @@ def _solve_cvxpy(model: LinearModel, method: str, time_limit_s, mip_gap, verbose
         try:
             with warnings.catch_warnings():
                 warnings.simplefilter("ignore")
-                from swarmsched.plan.model import _quiet_stdout
                 with _quiet_stdout(not verbose):
                     prob.solve(solver=name, verbose=verbose, ignore_dpp=True, canon_backend="SCIPY", **opts)
             st = prob.status
@@ -222,7 +206,6 @@ def _solve_cvxpy(model: LinearModel, method: str, time_limit_s, mip_gap, verbose
         if st == "optimal_inaccurate" and name != "SCS" and kept is None:
             kept = (cm.value(), name)
     seconds = time.perf_counter() - t0
-    from swarmsched.plan.status import map_status
     if status_text == "optimal":
         xv = cm.value()
         res = HighsResult("optimal", xv, float(model.objective() @ xv), None, 0.0, seconds, tried[-1]["solver"])
@@ -250,7 +233,6 @@ def _mip_start(model: LinearModel, ix: Index, start: Schedule | None) -> dict | 
     tx = np.asarray(start.tx_time, float)
     if ix.y_info is not None:
         y_s, y_t0, y_g, y_k, y_pass, y_j = ix.y_info
-        from swarmsched.plan.problem import find_passes
         passes = find_passes(ix.support.any(axis=3).astype(float))
         used = np.array([tx[s, passes.start[i]:passes.stop[i], g, k].sum() > 1e-9
                          for s, g, k, i in zip(y_s, y_g, y_k, y_pass)], bool)

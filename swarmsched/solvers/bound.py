@@ -17,7 +17,7 @@ From a `ScheduleProblem` (per satellite and radio):
   ``min(alpha P_tx, max rate) / P_dl``, taken at the best station for that radio
   (mean over the samples in view, the maximum model's constant path length).
 
-The LP of the maximum model (`swarmsched.plan.fidelity.maximum_model`) equals this
+The LP of the maximum model (`swarmsched.problem.fidelity.maximum_model`) equals this
 exactly when processing needs no mode costlier than idle and neither the duty
 cycles nor the processing rate bind (tested).
 """
@@ -25,8 +25,8 @@ from __future__ import annotations
 
 import numpy as np
 
-from swarmsched.plan.fidelity import maximum_model
-from swarmsched.plan.problem import ScheduleProblem
+from swarmsched.problem.fidelity import maximum_model
+from swarmsched.problem.problem import ScheduleProblem
 
 __all__ = ["eq16_cmax_bits", "cmax_bits", "implied_net_power_w"]
 

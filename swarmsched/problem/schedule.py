@@ -28,7 +28,7 @@ class Schedule:
     pass_used : (S, T, G, K) bool, True at the first step of each pass used
         (pays the radio's set-up energy there)
     link : "linear" (Eq. 9) or "shannon" (conic)
-    status : one of swarmsched.plan.status.STATUSES
+    status : one of swarmsched.judge.status.STATUSES
     objective_bits : the method's own count of downlinked bits (the simulator's
         replay is what gets reported)
     bound_bits : an upper bound on the optimum (LP: its objective; MILP: HiGHS's

@@ -10,7 +10,7 @@ satellites of the actualized program.  Relaxing it with multipliers
 
 and every ``L(lambda)`` bounds the fleet optimum from above (weak duality).  Each
 satellite's priced program is the LP relaxation of its MILP, built once
-(:func:`swarmsched.plan.program.build_program` with ``station_price``) and kept in the
+(:func:`swarmsched.solvers.program.build_program` with ``station_price``) and kept in the
 worker that owns the satellite, so that a new ``lambda`` only changes the objective and
 HiGHS restarts from its last basis.
 
@@ -42,11 +42,13 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from swarmsched.plan.fidelity import at_fidelity
-from swarmsched.plan.model import HighsResult, _highs_lp, _quiet_stdout, solve_highs
-from swarmsched.plan.problem import ScheduleProblem, link_support
-from swarmsched.plan.program import MBIT, build_program
-from swarmsched.plan.schedule import Schedule
+from swarmsched.cluster import dask_client
+from swarmsched.problem.fidelity import at_fidelity
+from swarmsched.problem.problem import ScheduleProblem, link_support
+from swarmsched.problem.schedule import Schedule
+from swarmsched.solvers.model import HighsResult, _highs_lp, _quiet_stdout, solve_highs
+from swarmsched.solvers.optimal import _schedule_from
+from swarmsched.solvers.program import MBIT, build_program
 
 __all__ = ["decompose", "contested_cells", "DualState", "Master", "aggregate_prices"]
 
@@ -64,7 +66,7 @@ REPAIR_EVERY = 4
 
 def contested_cells(problem: ScheduleProblem) -> np.ndarray:
     """(T, G) bool: the steps and stations two or more satellites can use (the
-    ``station_shared`` rows of the program, :func:`swarmsched.plan.program.add_exclusivity`)."""
+    ``station_shared`` rows of the program, :func:`swarmsched.solvers.program.add_exclusivity`)."""
     return link_support(problem).any(axis=3).sum(axis=0) >= 2
 
 
@@ -153,7 +155,6 @@ class SatelliteProgram:
         option it uses most, or unused) and fixed, the rest re-solved: a MILP plan, the
         MILP's optimum wherever the relaxation is tight; the MILP itself where that
         rounding has no plan."""
-        from swarmsched.plan.optimise import _schedule_from
         closed = self.priced_cols[np.isin(self.priced_cell, closed_cells)]
         m = _with_closed(self.model, closed)
         res = self._rounded(m, closed)
@@ -308,7 +309,6 @@ def _runner(payloads, scheduler_address, workers):
     if workers == 0 and not scheduler_address:
         yield _Serial(payloads)
         return
-    from swarmsched.uncertainty.sweep import dask_client
     with dask_client(scheduler_address, workers) as client:
         yield _Dask(client, payloads)
 

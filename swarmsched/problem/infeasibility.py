@@ -16,8 +16,8 @@ from __future__ import annotations
 import numpy as np
 
 from swarmsched.constants import J_PER_WH
-from swarmsched.plan.problem import ScheduleProblem
 from swarmsched.power.battery import replay_energy, slice_changes_j
+from swarmsched.problem.problem import ScheduleProblem
 
 __all__ = ["max_energy_trajectory", "idle_reserve_j", "least_start_energy", "infeasibility_reason"]
 
@@ -87,7 +87,7 @@ def infeasibility_reason(problem: ScheduleProblem, end_energy_j=None, tol_j: flo
     Parameters
     ----------
     end_energy_j : (S,) or scalar or None: energy each battery must end with [J]
-    perpetual : cyclic | from-start | off (:data:`swarmsched.plan.program.PERPETUAL`)
+    perpetual : cyclic | from-start | off (:data:`swarmsched.solvers.program.PERPETUAL`)
     tol_j : slack [J] before a shortfall counts
     """
     p = problem

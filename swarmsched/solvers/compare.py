@@ -1,9 +1,7 @@
 """Plan, judge and compare: the library behind ``solve`` and ``compare``.
 
-* :func:`judge` replays a plan (the step replay, :func:`~swarmsched.plan.simulate`) and
-  sets its status from the replay: a plan with any violation is never ``optimal``, it
-  is ``violates`` with the list of violations.
-* :func:`plan` = :func:`~swarmsched.plan.solve` + :func:`judge`.
+* :func:`plan` = :func:`~swarmsched.solvers.methods.solve` + :func:`~swarmsched.judge.verdict.judge`
+  (the replay sets the status: a plan with any violation is never ``optimal``).
 * :func:`compare_plans` runs every baseline and the optimum on one problem and says what
   each row assumes: the heuristics (greedy of seed 002, energy-aware, rolling horizon),
   the LP relaxation and the MILP from the heuristics' start (ending with at least the
@@ -19,11 +17,12 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from swarmsched.plan.optimise import HEURISTIC_METHODS, solve
-from swarmsched.plan.schedule import Schedule
-from swarmsched.plan.simulate import Trace, simulate
+from swarmsched.judge.simulate import Trace
+from swarmsched.judge.verdict import judge
+from swarmsched.problem.schedule import Schedule
+from swarmsched.solvers.methods import HEURISTIC_METHODS, solve
 
-__all__ = ["judge", "plan", "compare_plans", "PlanRow", "bound_terms", "ROW_ASSUMPTIONS"]
+__all__ = ["plan", "compare_plans", "PlanRow", "bound_terms", "ROW_ASSUMPTIONS"]
 
 #: What each row of :func:`compare_plans` assumes.
 ROW_ASSUMPTIONS = {
@@ -38,20 +37,6 @@ ROW_ASSUMPTIONS = {
 }
 _KIND = {"greedy": "heuristic", "energy-aware": "heuristic", "rolling": "heuristic", "lp": "bound",
          "milp": "optimal", "lp_cyclic": "bound", "milp_cyclic": "optimal"}
-
-
-def judge(problem, schedule: Schedule) -> Trace:
-    """Replay ``schedule`` and set its status from the replay (``violates`` with the list
-    of violations when the replay finds any; a plan that is a bound keeps saying so)."""
-    trace = simulate(problem, schedule)
-    schedule.violations = [v.as_dict(problem) for v in trace.violations]
-    if trace.violations and schedule.has_plan:
-        schedule.info["status_before_replay"] = schedule.status
-        kinds = sorted({v.kind for v in trace.violations})
-        schedule.status = "violates"
-        schedule.reason = (f"the replay finds {len(trace.violations)} violation(s): {', '.join(kinds)}"
-                           + (f"; {schedule.reason}" if schedule.reason else ""))
-    return trace
 
 
 def plan(problem, method: str = "milp", **kw) -> tuple[Schedule, Trace]:
@@ -123,7 +108,7 @@ def bound_terms(built) -> dict:
     * alpha = rate / P_dl: the station's fixed rate (or the mean in-view link-budget
       rate) of the best station receiving the radio, over the transmitter's draw.
     """
-    from swarmsched.plan.bound import eq16_cmax_bits
+    from swarmsched.solvers.bound import eq16_cmax_bits
     p = built.problem
     radios = {}
     per_sat = []

@@ -20,7 +20,7 @@ Conventions the optimiser, the greedy heuristic and the simulator share:
 """
 from __future__ import annotations
 
-from dataclasses import dataclass, field, fields, replace
+from dataclasses import dataclass, field, fields
 from typing import Sequence
 
 import numpy as np

@@ -4,7 +4,7 @@ It steps the battery and the data buffers forward from the decisions alone.  A
 decision that would breach a bound is executed as far as physics allows and recorded
 as a :class:`Violation` (beyond a tolerance that absorbs solver round-off, stated at
 :data:`REL_TOL`).  Every reported figure comes from a replay (this one, or the fine
-replay of :mod:`swarmsched.plan.fine` on a 1 s grid).
+replay of :mod:`swarmsched.judge.fine` on a 1 s grid).
 
 Energy: the one energy law (:mod:`swarmsched.power.battery`).  Each mode's share of a
 step is a time slice with its own net energy ``duty x (solar - load) x dt`` minus the
@@ -23,10 +23,10 @@ from datetime import timedelta
 
 import numpy as np
 
-from swarmsched.plan.fidelity import at_fidelity, is_exclusive
-from swarmsched.plan.problem import ScheduleProblem, find_passes
-from swarmsched.plan.schedule import Schedule
 from swarmsched.power.battery import replay_energy, slice_changes_j
+from swarmsched.problem.fidelity import at_fidelity, is_exclusive
+from swarmsched.problem.problem import ScheduleProblem, find_passes
+from swarmsched.problem.schedule import Schedule
 
 __all__ = ["simulate", "Trace", "Violation", "REL_TOL", "shannon_bits"]
 

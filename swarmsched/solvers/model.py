@@ -1,6 +1,6 @@
 """A solver-neutral linear (mixed-integer) model: named variable blocks and row blocks.
 
-The scheduling program (:mod:`swarmsched.plan.program`) is written once, as blocks of
+The scheduling program (:mod:`swarmsched.solvers.program`) is written once, as blocks of
 sparse rows ``lo <= A x <= hi`` over named variable blocks with bounds; backends hand
 it to a solver:
 
@@ -228,6 +228,7 @@ def solve_highs(model: LinearModel, *, time_limit_s: float | None = None, mip_ga
     that plan.
     """
     import time as _time
+
     import highspy
     with _quiet_stdout(not verbose):
         h = highspy.Highs()

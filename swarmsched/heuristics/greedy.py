@@ -21,7 +21,7 @@ violated".  In each step, for each satellite (in order):
    also leaves the energy the downlinks of the next pass of each station take
    (:func:`downlink_energy_ahead_j`), so it never starves the downlink it feeds.
 
-Passes (runs of :func:`~swarmsched.plan.problem.link_support`): in the first step of a
+Passes (runs of :func:`~swarmsched.problem.problem.link_support`): in the first step of a
 pass with data on board the heuristic uses it if the set-up energy is affordable, and (discrete rate sets) picks the rate that carries the most bits over
 the pass; the first ``setup_time_s`` of a used pass carry nothing.  With exclusivity
 (actualized), a station serves the first satellite that transmits to it and tracks it
@@ -40,10 +40,10 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from swarmsched.plan.fidelity import at_fidelity, is_exclusive
-from swarmsched.plan.infeasibility import idle_reserve_j, infeasibility_reason
-from swarmsched.plan.problem import ScheduleProblem, find_passes, link_support
-from swarmsched.plan.schedule import Schedule
+from swarmsched.problem.fidelity import at_fidelity, is_exclusive
+from swarmsched.problem.infeasibility import idle_reserve_j, infeasibility_reason
+from swarmsched.problem.problem import ScheduleProblem, find_passes, link_support
+from swarmsched.problem.schedule import Schedule
 
 __all__ = ["greedy", "Greedy", "keying_extra_w", "downlink_energy_ahead_j"]
 
@@ -178,7 +178,7 @@ class Greedy:
 
     ``policy`` (an object with ``worth(s, t, g, k)`` and ``process_limit_bits(s, t)``)
     lets a heuristic skip costly passes and process only what good passes carry
-    (:mod:`swarmsched.plan.heuristics`).
+    (:mod:`swarmsched.heuristics.energy_aware`).
     """
 
     def __init__(self, problem: ScheduleProblem, fidelity: str = "topological", policy=None):

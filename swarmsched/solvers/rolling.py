@@ -1,0 +1,70 @@
+"""The rolling horizon: re-solve the LP (the MILP where passes carry overheads) over the
+next ``orbits`` orbits (default 2) every orbit and fly the first orbit, what an operator
+does with this tool day to day.  It is a baseline of :func:`swarmsched.solvers.compare.compare_plans`.
+"""
+from __future__ import annotations
+
+import time
+
+import numpy as np
+
+from swarmsched.heuristics.greedy import Greedy
+from swarmsched.judge.simulate import simulate
+from swarmsched.problem.fidelity import at_fidelity
+from swarmsched.problem.infeasibility import idle_reserve_j
+from swarmsched.problem.problem import ScheduleProblem
+from swarmsched.problem.schedule import Schedule
+from swarmsched.solvers.optimal import solve_optimal
+
+__all__ = ["rolling_horizon", "ROLLING_ONBOARD_VALUE", "ROLLING_RAW_VALUE", "DEFAULT_ORBIT_S"]
+
+#: Value per processed bit left on board at the end of a rolling window (it is flown
+#: down in a later window): keeps each window from ignoring the passes beyond it.
+ROLLING_ONBOARD_VALUE = 0.2
+#: Value per raw bit left on board at the end of a rolling window: collect over the zones a
+#: window crosses for the passes beyond it (processing then decides what is worth it).
+ROLLING_RAW_VALUE = 0.01
+#: Orbit period assumed when the problem does not carry one [s].
+DEFAULT_ORBIT_S = 5400.0
+
+
+def rolling_horizon(problem: ScheduleProblem, *, fidelity: str = "topological", orbits: int = 2,
+                    mip_gap: float = 1e-4) -> Schedule:
+    """Re-plan the next ``orbits`` orbits every orbit and fly the first (see the module docstring)."""
+    t0 = time.perf_counter()
+    p = at_fidelity(problem, fidelity)
+    S, T, M, G, K = p.n_sat, p.n_steps, p.n_modes, p.n_stations, p.n_radios
+    period = float(np.median(p.orbit_period_s)) if p.orbit_period_s is not None else DEFAULT_ORBIT_S
+    fly = max(1, int(round(period / p.step_s)))
+    span = max(fly, int(round(orbits * period / p.step_s)))
+    inner = "milp" if p.has_pass_decisions else "lp"
+    out = Schedule.idle(p, "rolling", "heuristic", fidelity=fidelity)
+    out.mode_processed_bits = np.zeros((S, T, M))
+    out.mode_collected_bits = np.zeros((S, T, M))
+    E, R, D = p.battery_initial_j.copy(), p.raw_initial_bits.copy(), p.downlink_initial_bits.copy()
+    reserve = idle_reserve_j(p)
+    windows = 0
+    for a in range(0, T, fly):
+        b = min(T, a + span)
+        sub = problem.window(a, b, battery_initial_j=E, raw_initial_bits=R, downlink_initial_bits=D,
+                             onboard_value=np.maximum(problem.onboard_value, ROLLING_ONBOARD_VALUE),
+                             onboard_raw_value=np.maximum(problem.onboard_raw_value, ROLLING_RAW_VALUE))
+        sched = solve_optimal(sub, inner, fidelity=fidelity, perpetual="off", mip_gap=mip_gap,
+                      end_energy_j=reserve[:, b] if b < T else None)
+        if not sched.has_plan:
+            sched = Greedy(sub, fidelity).run()
+        n = min(fly, b - a)
+        tr = simulate(sub, sched)
+        for name in ("duty", "tx_time", "bits", "pass_used"):
+            getattr(out, name)[:, a:a + n] = getattr(sched, name)[:, :n]
+        out.mode_processed_bits[:, a:a + n] = sched.slice_bits(sub, "processed")[:, :n]
+        out.mode_collected_bits[:, a:a + n] = sched.slice_bits(sub, "collected")[:, :n]
+        E, R, D = tr.energy_j[:, n].copy(), tr.raw_bits[:, n].copy(), tr.downlink_buffer_bits[:, n].copy()
+        windows += 1
+    out.processed_bits = out.mode_processed_bits.sum(axis=2)
+    out.collected_bits = out.mode_collected_bits.sum(axis=2)
+    out.objective_bits = float(out.bits.sum())
+    out.solve_seconds = time.perf_counter() - t0
+    out.info = {"rule": f"rolling horizon: {inner} over the next {orbits} orbits ({span * p.step_s:.0f} s), "
+                        f"re-planned every orbit ({fly * p.step_s:.0f} s), first orbit flown", "windows": windows}
+    return out

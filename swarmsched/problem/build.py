@@ -9,7 +9,11 @@ docs/architecture.md Sec. 6):
   keys scaled by their data-rate factor, and *without* the processor when the
   processor is drawn per bit (below).
 * ``solar_w`` (S, T, M): :func:`swarmsched.power.generation.mode_power_w`, the
-  geometric array output of each mode's attitude profile.
+  geometric array output of each mode's attitude profile, its mean over each step and
+  (``solar_floor_w``) its lowest value inside the step, both sampled at 1 s where the work
+  allows (:func:`solar_floor`; the samples at step starts where it does not): the
+  optimiser counts on the lowest value wherever a mode consumes at some second of the
+  step, so that its plans hold at 1 s.
 * ``mode_allowed``: all True (collecting modes stay allowed everywhere; they collect
   nothing outside a target zone because ``collect_bps`` is 0 there).
 * ``mode_radio`` (S, M, K): the mode holds the radio's transmitter component.
@@ -80,7 +84,7 @@ from swarmsched.constants import EARTH_MU_KM3_S2, J_PER_WH
 from swarmsched.errors import InputError
 from swarmsched.problem.problem import ScheduleProblem
 
-__all__ = ["BuiltProblem", "build", "build_problem", "step_fractions", "pass_efficiency",
+__all__ = ["BuiltProblem", "build", "build_problem", "step_fractions", "pass_efficiency", "solar_floor",
            "processor_components", "LINK_EFFICIENCY_AT_10_DEG", "LINK_EFFICIENCY_AT_90_DEG"]
 
 #: Link efficiency of a pass culminating at 10 deg / 90 deg elevation (seed 002 Sec. V-B-4,
@@ -348,6 +352,7 @@ def build(scenario, geometry=None, *, fidelity: str = "topological", horizon_s: 
 
     solar = mode_power_w(scenario, geometry, eol=eol)
     solar_w = np.stack([solar[sc.name] for sc in sats])          # (S, T, M)
+    solar_floor_w, solar_w = solar_floor(scenario, solar_w, eol=eol)
 
     load_w = np.zeros((S, M))
     mode_radio = np.zeros((S, M, K), bool)
@@ -450,7 +455,7 @@ def build(scenario, geometry=None, *, fidelity: str = "topological", horizon_s: 
         downlink_capacity_bits=dl_cap, raw_initial_bits=raw0, downlink_initial_bits=dl0,
         collect_to_downlink=direct, fix_initial_energy=fixed_energy, fix_initial_buffers=fixed_buffers,
         onboard_value=np.array([sc.onboard_value for sc in sats]), setup_time_s=setup_time, min_pass_s=min_pass,
-        orbit_period_s=orbit_period_s,
+        orbit_period_s=orbit_period_s, solar_floor_w=solar_floor_w,
         shannon_bandwidth_hz=bandwidth, shannon_snr_per_w=snr_c,
         satellite_names=[sc.name for sc in sats], mode_names=mode_names,
         station_names=[st.name for st in stations], radio_names=radio_names, start_utc=start,
@@ -486,6 +491,61 @@ def _science_bps(sats, mode_collects, collect_rate, zone, sunlit, T):
             share = {"always": np.ones(T), "dayside": sunlit[s, :T], "target": zone[s]}[sci.when]
             out[s, :, m] = sci.rate_bps * share
     return out
+
+
+#: Most satellite-samples the within-step solar floor may cost: 14 days of one satellite at
+#: 1 s.  Longer runs sample each step more coarsely (the sub-step is the smallest divisor
+#: of the step that fits).
+SOLAR_FLOOR_SAMPLES = 14 * 86400
+
+
+def solar_sub_step_s(step_s: float, n_steps: int, n_sat: int) -> float:
+    """Sub-step [s] at which :func:`solar_floor` samples each step: 1 s where
+    :data:`SOLAR_FLOOR_SAMPLES` allows, else the smallest whole-second divisor of the step
+    that fits (the step itself when none does or the step is not a whole second)."""
+    whole = int(round(step_s))
+    if whole < 2 or abs(step_s - whole) > 1e-9:
+        return float(step_s)
+    for h in range(1, whole):
+        if whole % h == 0 and n_steps * (whole // h) * n_sat <= SOLAR_FLOOR_SAMPLES:
+            return float(h)
+    return float(step_s)
+
+
+def solar_floor(scenario, solar_w: np.ndarray, *, eol: bool = False) -> tuple[np.ndarray, np.ndarray]:
+    """``(floor, mean)`` (S, T, M) [W]: the lowest and the mean array power of each mode
+    inside each step.
+
+    The array output per mode (:func:`swarmsched.power.generation.mode_power_w`) on a grid
+    of :func:`solar_sub_step_s` (1 s where the work allows), its minimum over the sub-steps
+    of each step ``[t_k, t_k + step_s)``.  A plan that counts on this power at every second
+    of a step holds at 1 s wherever the sub-step is 1 s (eclipse entries and exits inside
+    a step, attitude changes).  ``solar_w`` (the samples at step starts) where the sub-step
+    is the step.
+    """
+    from swarmsched.geometry import compute_geometry
+    from swarmsched.power.generation import mode_power_w
+
+    S, T, M = solar_w.shape
+    dt = float(scenario.step_s)
+    h = solar_sub_step_s(dt, T, S)
+    if h >= dt:
+        return solar_w.copy(), solar_w.copy()
+    n = int(round(dt / h))
+    fine = scenario.model_copy(update={"step_s": h})
+    try:
+        geometry = compute_geometry(fine, progress=False)
+    except InputError:        # the sub-sampled geometry is over the work limits: the samples
+        return solar_w.copy(), solar_w.copy()
+    power = mode_power_w(fine, geometry, eol=eol)
+    low, mean = np.empty_like(solar_w), np.empty_like(solar_w)
+    for s, sc in enumerate(scenario.spacecraft):
+        p = power[sc.name][:T * n]
+        if p.shape[0] < T * n:
+            p = np.concatenate([p, np.repeat(p[-1:], T * n - p.shape[0], axis=0)])
+        low[s] = p.reshape(T, n, M).min(axis=1)
+        mean[s] = p.reshape(T, n, M).mean(axis=1)
+    return low, mean
 
 
 def _union(intervals):

@@ -43,7 +43,7 @@ class ScheduleProblem:
     """
 
     step_s: float
-    solar_w: np.ndarray            # (S,T,M) [W] array power in each mode's attitude
+    solar_w: np.ndarray            # (S,T,M) [W] array power in each mode's attitude (step mean)
     load_w: np.ndarray             # (S,M) or (S,T,M) [W] incl. transmitters of keyed radios
     mode_allowed: np.ndarray       # (S,T,M) bool
     mode_radio: np.ndarray         # (S,M,K) bool: mode keys up radio k
@@ -85,6 +85,7 @@ class ScheduleProblem:
     radio_names: list[str] = field(default_factory=list)
     start_utc: object = None
     orbit_period_s: float | None = None        # for orbit-based heuristics (rolling horizon)
+    solar_floor_w: np.ndarray | None = None    # (S,T,M) [W] lowest array power inside each step (default solar_w)
 
     # ------------------------------------------------------------------ checks
     def __post_init__(self) -> None:
@@ -139,6 +140,8 @@ class ScheduleProblem:
         arr("setup_time_s", (S, K), default=0.0)
         arr("min_pass_s", (S, K), default=0.0)
         arr("eta", (S, T, G), default=1.0)
+        arr("solar_floor_w", (S, T, M), default=solar)
+        self.solar_floor_w = np.minimum(self.solar_floor_w, solar)
         if self.collect_bps is not None and np.ndim(self.collect_bps) == 3:
             arr("collect_bps", (S, T, M))
         else:
@@ -244,6 +247,22 @@ class ScheduleProblem:
         """Solar minus load per mode (S, T, M) [W]."""
         return self.solar_w - self.load_stm_w
 
+    @property
+    def net_floor_w(self) -> np.ndarray:
+        """Lowest solar power inside each step minus load, per mode (S, T, M) [W]: what a
+        plan may count on at every second of the step."""
+        return self.solar_floor_w - self.load_stm_w
+
+    @property
+    def net_plan_w(self) -> np.ndarray:
+        """Net power per mode the optimiser plans with (S, T, M) [W]: the step's lowest solar
+        power where the mode consumes at some second of the step (an eclipse entry or exit
+        inside the step, or a load above the array), so the battery floor holds at every
+        second whatever seconds the slice flies; the step's mean where it charges at every
+        second (the energy law is linear there; ``solar_w`` is the step's mean power as built)."""
+        low = self.net_floor_w
+        return np.where(low < 0, low, self.net_power_w)
+
     def rate_cap_bps(self, with_eta: bool = True) -> np.ndarray:
         """Highest bit rate per (S,T,G,K): min(alpha * P_tx, max rate) [bit/s] (Eq. 9).
 
@@ -327,7 +346,7 @@ class ScheduleProblem:
         return ScheduleProblem(**values)
 
     #: fields with a time axis (axis 1)
-    _TIMED = ("solar_w", "mode_allowed", "visible", "alpha_bpj", "max_rate_bps", "eta", "collect_bps",
+    _TIMED = ("solar_w", "solar_floor_w", "mode_allowed", "visible", "alpha_bpj", "max_rate_bps", "eta", "collect_bps",
               "shannon_snr_per_w")
 
     def window(self, start: int, stop: int, **changes) -> "ScheduleProblem":

@@ -140,9 +140,10 @@ def useful_modes(p: ScheduleProblem, conic: bool = False) -> np.ndarray:
 
 
 def _slice_net_w(p: ScheduleProblem, conic: bool) -> np.ndarray:
-    """Net power of each mode (S, T, M) [W]; conic: without the keyed transmitters'
-    draw (the transmit energy is a decision there)."""
-    net = p.net_power_w
+    """Net power of each mode (S, T, M) [W] the plan may count on at every second of the
+    step (:attr:`ScheduleProblem.net_plan_w`); conic:
+    without the keyed transmitters' draw (the transmit energy is a decision there)."""
+    net = p.net_plan_w
     if conic:
         net = net + np.einsum("smk,sk->sm", p.mode_radio.astype(float), p.tx_power_w)[:, None, :]
     return net

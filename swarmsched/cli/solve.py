@@ -52,7 +52,7 @@ def parse_duration(text: str, option: str = "--horizon") -> float:
     return value
 
 
-def _check_options(method, fidelity, horizon, step, f_dr, time_limit, mip_gap, perpetual="cyclic", judge="step"):
+def _check_options(method, fidelity, horizon, step, f_dr, time_limit, mip_gap, perpetual="sustain", judge="step"):
     from swarmsched.problem import FIDELITIES
     from swarmsched.solvers import METHODS, PERPETUAL
     if method is not None and method not in METHODS:
@@ -100,14 +100,8 @@ def _fine(built, schedule, judge: str):
     finds violating gets status ``violates`` (the judge is the fine replay then)."""
     if judge == "step":
         return None
-    from swarmsched.judge.fine import fine_replay
-    ft = fine_replay(built, schedule)
-    if ft.violations and schedule.has_plan:
-        kinds = sorted({v["kind"] for v in ft.violations})
-        schedule.info["status_before_fine_replay"] = schedule.status
-        schedule.status = "violates"
-        schedule.reason = f"the fine replay (1 s) finds {len(ft.violations)} violation(s): {', '.join(kinds)}"
-    return ft.summary()
+    from swarmsched.judge.fine import fine_judge
+    return fine_judge(built, schedule).summary()
 
 
 def _console():
@@ -196,8 +190,8 @@ def _write_outputs(out: Path, built, schedule, trace, summ, plot: bool, force: b
 
 
 def _exit_for(schedule) -> None:
-    from swarmsched.judge.status import EXIT_CODES
-    if schedule.status not in ("optimal", "heuristic") and schedule.reason:
+    from swarmsched.judge.status import EXIT_CODES, is_clean
+    if not is_clean(schedule.status) and schedule.reason:
         print(f"status {schedule.status}: {schedule.reason}", file=sys.stderr)
     code = EXIT_CODES.get(schedule.status, 1)
     if code:
@@ -213,14 +207,14 @@ def _remaining(time_limit, t0):
 @app.command()
 def solve(
     instance: str = typer.Argument(..., help="scenario file (instances/*.yaml)"),
-    method: str = typer.Option("lp", "--method", help="lp | milp | conic | greedy | energy-aware | rolling | decompose"),
+    method: str = typer.Option("milp", "--method", help="milp (default: discrete rates, set-up, minimum pass) | lp (the relaxation: a bound, no commands) | conic | greedy | energy-aware | rolling | decompose"),
     fidelity: str = typer.Option("topological", "--fidelity", help="maximum | topological | actualized"),
     horizon: Optional[str] = typer.Option(None, "--horizon", help="horizon: 86400, 86400s, 90m, 24h, 1d (default: the scenario's)"),
     step: Optional[float] = typer.Option(None, "--step", help="step [s] (default: the scenario's)"),
     f_dr: Optional[float] = typer.Option(None, "--f-dr", help="data-rate factor for every radio [ratio] (replaces the scenario's)"),
     time_limit: Optional[float] = typer.Option(None, "--time-limit", help="wall-clock budget of the program's build, the solve and the replay [s]"),
     mip_gap: Optional[float] = typer.Option(None, "--mip-gap", help="relative MIP gap [fraction], in [0, 1) (default 1e-4)"),
-    perpetual: str = typer.Option("cyclic", "--perpetual", help="cyclic (start chosen, end >= start) | from-start | off"),
+    perpetual: str = typer.Option("sustain", "--perpetual", help="sustain (default: start from the scenario's state, end with at least the lower of the start energy and the steady-state level) | cyclic (the steady state: start chosen, end >= start) | from-start | off"),
     one_mode_per_step: bool = typer.Option(False, "--one-mode-per-step", help="milp: one mode per step (binary duty cycles; for short horizons)"),
     orbits: int = typer.Option(2, "--orbits", help="rolling: orbits planned ahead [count]", min=1),
     judge: str = typer.Option("step", "--judge", help="replay that judges the plan: step | fine (1 s, geometry recomputed)"),

@@ -42,7 +42,7 @@ import numpy as np
 
 from swarmsched.problem.fidelity import at_fidelity, is_exclusive
 from swarmsched.problem.infeasibility import idle_reserve_j, infeasibility_reason
-from swarmsched.problem.problem import ScheduleProblem, find_passes, link_support
+from swarmsched.problem.problem import ScheduleProblem, link_support
 from swarmsched.problem.schedule import Schedule
 
 __all__ = ["greedy", "Greedy", "keying_extra_w", "downlink_energy_ahead_j"]
@@ -189,7 +189,7 @@ class Greedy:
         self.support = link_support(p)
         self.cap = p.rate_cap_bps(with_eta=False)
         can = self.support.any(axis=3)
-        self.passes = find_passes(can.astype(float))
+        self.passes = p.link_passes
         self.shared = (can.sum(axis=0) >= 2) if self.exclusive else np.zeros((T, G), bool)
         self.owner = [(-1, -1)] * G
         self.best_idle = best_modes(p, np.ones((S, M), bool))

@@ -61,11 +61,13 @@ from swarmsched.constants import SECONDS_PER_DAY
 from swarmsched.errors import InputError
 from swarmsched.geometry.access import EVENT_TOL_S
 from swarmsched.geometry.timegrid import iso_utc
+from swarmsched.judge.simulate import ABS_TOL_BITS, ABS_TOL_J, REL_TOL, Violation, end_energy_need_j, simulate
+from swarmsched.judge.status import fine_verdict
 from swarmsched.power.battery import replay_energy, slice_changes_j
 from swarmsched.problem.fidelity import at_fidelity
 from swarmsched.problem.schedule import Schedule
 
-__all__ = ["FineTrace", "fine_replay", "fine_work_samples", "MAX_FINE_SAMPLES", "FINE_STEP_S"]
+__all__ = ["FineTrace", "fine_replay", "fine_judge", "fine_work_samples", "MAX_FINE_SAMPLES", "FINE_STEP_S"]
 
 #: Default fine step [s].
 FINE_STEP_S = 1.0
@@ -78,10 +80,6 @@ MAX_FINE_SAMPLES = 7 * int(SECONDS_PER_DAY) * 10 * 5
 #: the fine access windows are refined independently, each edge to EVENT_TOL_S.
 TIME_TOL_S = 2.0 * EVENT_TOL_S
 
-#: Relative and absolute tolerances of the bit and energy checks (solver round-off).
-REL_TOL = 1e-6
-ABS_TOL_BITS = 1.0
-ABS_TOL_J = 1e-2
 
 
 @dataclass
@@ -100,7 +98,9 @@ class FineTrace:
     capacity_j, floor_j : (S,) battery capacity and floor ``battery_min_j`` [J]
     solar_j : (S,) array output in the modes flown, before curtailment [J]
     curtailed_j : (S,) surplus that did not fit in the battery [J]
-    violations : list of dicts ``{kind, satellite, station, utc, amount, unit}``
+    violations : list of :class:`~swarmsched.judge.simulate.Violation` (``at_s`` the second,
+        ``station`` of a link violation)
+    problem : the plan's ScheduleProblem (names and start for :meth:`violation_list`)
     step : figures of the step replay ``{bits, bits_per_satellite, min_energy_j,
         final_energy_j, min_soc, final_soc}``
     samples : work of the replay [fine steps x satellites x modes]
@@ -123,6 +123,11 @@ class FineTrace:
     step: dict = field(default_factory=dict)
     samples: int = 0
     seconds: float = 0.0
+    problem: object = None
+
+    def violation_list(self) -> list[dict]:
+        """The violations as dicts (:meth:`Violation.as_dict`)."""
+        return [v.as_dict(self.problem) for v in self.violations]
 
     @property
     def downlinked_bits(self) -> float:
@@ -192,8 +197,9 @@ class FineTrace:
             "min_soc": self.min_soc.tolist(), "final_soc": self.final_soc.tolist(),
             "lowest_utc": [iso_utc(t) for t in self.lowest_utc],
             "violations": len(self.violations),
-            "violations_by_kind": {k: sum(v["kind"] == k for v in self.violations)
-                                   for k in sorted({v["kind"] for v in self.violations})},
+            "violations_by_kind": {k: sum(v.kind == k for v in self.violations)
+                                   for k in sorted({v.kind for v in self.violations})},
+            "violation_list": self.violation_list(),
             "step": {k: (v.tolist() if isinstance(v, np.ndarray) else v) for k, v in self.step.items()},
             "difference": self.difference,
         }
@@ -263,33 +269,58 @@ def _mode_layout(d, tx_first, bits_m, net_w, pref):
     return x
 
 
-def _transmit(x, mode_radio, vis, cap_bps, want, bits_req):
+def _transmit(x, mode_radio, vis, cap_bps, want, bits_req, blocked=None):
     """Transmit time per fine step (T, n, G, K), in fine steps.
 
     ``want`` (T, G, K) planned transmit time [fine steps]; each radio serves one station at
     a time (most requested bits first), best rate first, where its mode is on and the
-    station in view.
+    station in view; a station hears one radio at a time (the radios share its in-view
+    seconds); ``blocked`` (T, n, G, K) the share of each fine step a pass's set-up takes.
     """
     T, n, G = vis.shape
     K = cap_bps.shape[3]
     rows = np.arange(T)
     j = np.broadcast_to(np.arange(n, dtype=float), (T, n))
     tau = np.zeros((T, n, G, K))
-    for k in range(K):
+    heard = np.zeros((T, n, G))
+    for k in np.argsort(-bits_req.sum(axis=(0, 1)), kind="stable"):
         on = x @ mode_radio[:, k].astype(float)
         stations = np.argsort(-bits_req[:, :, k], axis=1, kind="stable")
         for r in range(G):
             g = stations[:, r]
             c = cap_bps[rows, :, g, k]
-            avail = np.where(c > 0, np.minimum(on, vis[rows, :, g]), 0.0)
+            free = vis[rows, :, g] - heard[rows, :, g]
+            if blocked is not None:
+                free = free - blocked[rows, :, g, k]
+            avail = np.where(c > 0, np.clip(np.minimum(on, free), 0.0, None), 0.0)
             got = _fill(avail, np.lexsort((j, -c), axis=-1), want[rows, g, k])
             tau[rows, :, g, k] = got
+            heard[rows, :, g] += got
             on = np.clip(on - got, 0.0, None)
     return tau
 
 
+def _setup_blocked(p, s: int, vis, step_s: float):
+    """(T, n, G, K) share of each fine step that set-up takes: the first ``setup_time_s`` of
+    in-view seconds of each pass of :attr:`ScheduleProblem.link_passes` (from AOS at 1 s)."""
+    T, n, G = vis.shape
+    K = p.n_radios
+    out = np.zeros((T, n, G, K))
+    if not np.any(p.setup_time_s[s] > 0):
+        return out
+    ps = p.link_passes
+    for i in np.flatnonzero(ps.satellite == s):
+        g, a, b = ps.station[i], ps.start[i], ps.stop[i]
+        v = vis[a:b, :, g].reshape(-1) * step_s
+        before = np.concatenate([[0.0], np.cumsum(v)[:-1]])
+        for k in np.flatnonzero(p.setup_time_s[s] > 0):
+            out[a:b, :, g, k] = (np.clip(p.setup_time_s[s, k] - before, 0.0, v) / step_s).reshape(b - a, n)
+    return out
+
+
 def _buffer_cap(carried, processed, d0):
-    """Scale each step's downlink (T, G, K) to the downlink buffer (planned processing in)."""
+    """Scale each step's downlink (T, G, K) to the downlink buffer (``processed`` (T,) the
+    planned inflow: processed bits, and collected bits where there is no processing stage)."""
     out = carried.sum(axis=(1, 2))
     D = d0 + np.cumsum(processed - out)
     if (D >= -ABS_TOL_BITS - REL_TOL * np.abs(D)).all():
@@ -322,8 +353,11 @@ def _fine_arrays(built, s: int, step_s: float, fidelity: str) -> dict:
     return {"solar_w": pf.solar_w[0], "visible": pf.visible[0], "cap_bps": cap}
 
 
-def _step_layout(p, schedule: Schedule, s: int, solar, vis, n: int, step_s: float):
-    """Mode layout of satellite s: ``(x (T, n, M), d (T, M) fine steps per mode, processing J (T, M))``."""
+def _step_layout(p, schedule: Schedule, s: int, solar, vis, n: int, step_s: float, blocked=None):
+    """Mode layout of satellite s: ``(x (T, n, M), d (T, M) fine steps per mode, processing J (T, M))``.
+
+    A transmitting mode prefers the seconds its stations are in view outside the set-up of
+    the radios it sends with (``blocked`` (T, n, G, K))."""
     duty = np.clip(np.asarray(schedule.duty, float)[s], 0.0, None)
     dsum = duty.sum(axis=1, keepdims=True)
     d = np.where(dsum > 0, duty / np.where(dsum > 0, dsum, 1.0), 0.0) * n
@@ -338,7 +372,10 @@ def _step_layout(p, schedule: Schedule, s: int, solar, vis, n: int, step_s: floa
     serves = np.einsum("tgk,mk->tgm", want, radio) > 0                   # (T, G, M)
     pref = np.zeros(solar.shape)
     for g in range(vis.shape[2]):
-        pref = np.maximum(pref, vis[:, :, g, None] * serves[:, None, g, :])
+        free = vis[:, :, g]
+        if blocked is not None:
+            free = np.clip(free - (blocked[:, :, g, :] * (want[:, None, g, :] > 0)).max(axis=2, initial=0.0), 0.0, None)
+        pref = np.maximum(pref, free[:, :, None] * serves[:, None, g, :])
     return _mode_layout(d, tx_first, bits_m, net_w, pref), d, proc_j
 
 
@@ -362,57 +399,84 @@ def _replay_satellite(built, schedule: Schedule, s: int, step_s: float, n: int) 
     solar = fine["solar_w"].reshape(T, n, M)
     vis = fine["visible"].reshape(T, n, G)
     cap = fine["cap_bps"].reshape(T, n, G, K)
-    x, d, proc_j = _step_layout(p, schedule, s, solar, vis, n, step_s)
+    relaxed = bool(schedule.info.get("relaxation"))
+    blocked = None if relaxed else _setup_blocked(p, s, vis, step_s)
+    x, d, proc_j = _step_layout(p, schedule, s, solar, vis, n, step_s, blocked)
 
     want = np.clip(np.asarray(schedule.tx_time, float)[s], 0.0, None) * n
     bits_req = np.clip(np.asarray(schedule.bits, float)[s], 0.0, None)
-    tau = _transmit(x, p.mode_radio[s], vis, cap, want, bits_req)
+    tau = _transmit(x, p.mode_radio[s], vis, cap, want, bits_req, blocked)
     capacity = np.einsum("tjgk,tjgk->tgk", cap, tau) * step_s
     e0, _, dl0 = schedule.start_state(p)
-    carried = _buffer_cap(np.minimum(bits_req, capacity), np.asarray(schedule.processed_bits, float)[s], dl0[s])
+    inflow = np.asarray(schedule.processed_bits, float)[s]
+    if p.collect_to_downlink[s]:      # no processing stage: collected bits go straight to the downlink buffer
+        inflow = inflow + np.asarray(schedule.collected_bits, float)[s]
+    carried = _buffer_cap(np.minimum(bits_req, capacity), inflow, dl0[s])
 
     draw, gain = slice_changes_j(_slices_j(p, schedule, s, x, d, proc_j, solar, tau, step_s),
                                  p.charge_efficiency[s], p.discharge_efficiency[s])
     rep = replay_energy(float(e0[s]), draw, gain, float(p.battery_capacity_j[s]), 0.0,
                         float(p.discharge_efficiency[s]), float(p.charge_efficiency[s]))
-    return {"carried": carried, "bits_req": bits_req, "want": want, "placed": tau.sum(axis=1),
+    setup_steps = np.zeros(want.shape, bool) if blocked is None else blocked.sum(axis=1) > 0
+    cap_max = cap.max(axis=1)
+    return {"carried": carried, "bits_req": bits_req, "want": want, "placed": tau.sum(axis=1), "setup": setup_steps, "cap_max": cap_max,
             "capacity": capacity, "energy_j": rep.energy_j, "lowest_j": rep.lowest_j,
             "curtailed_j": float(rep.curtailed_j.sum()), "solar_j": float((x * solar).sum() * step_s)}
 
 
-def _transmit_violations(res, name, stations, times_utc, step_s) -> list[dict]:
+def _transmit_violations(res, s: int, n: int, dt: float) -> list[Violation]:
+    """``setup_time`` / ``tx_outside_view`` (planned transmit time with no second to go on:
+    inside a used pass's set-up, or with the station out of view or the radio off, [s]) and
+    ``link_rate`` (bits planned beyond the caps of the seconds transmitted, [bit])."""
     out = []
+    step_s = dt / n
     missing_s = (res["want"] - res["placed"]) * step_s
     for t, g, k in np.argwhere(missing_s > TIME_TOL_S):
-        out.append({"kind": "tx_outside_view", "satellite": name, "station": stations[g],
-                    "utc": iso_utc(times_utc[t]), "amount": float(missing_s[t, g, k]), "unit": "s"})
+        kind = "setup_time" if res["setup"][t, g, k] else "tx_outside_view"
+        out.append(Violation(kind, s, int(t), float(missing_s[t, g, k]), "s", station=int(g), at_s=float(t * dt)))
     with np.errstate(invalid="ignore", divide="ignore"):
         placed_share = np.where(res["want"] > 0, np.minimum(res["placed"] / res["want"], 1.0), 0.0)
     over = res["bits_req"] * placed_share - res["capacity"]
     tol = REL_TOL * res["bits_req"] + ABS_TOL_BITS
     for t, g, k in np.argwhere(over > tol):
-        out.append({"kind": "link_rate", "satellite": name, "station": stations[g],
-                    "utc": iso_utc(times_utc[t]), "amount": float(over[t, g, k]), "unit": "bit"})
+        out.append(Violation("link_rate", s, int(t), float(over[t, g, k]), "bit", station=int(g), at_s=float(t * dt)))
     return out
 
 
-def _battery_violations(lowest_j, floor_j, cap_j, name, start_utc, step_s) -> list[dict]:
+def _battery_violations(lowest_j, floor_j, cap_j, s: int, n: int, step_s: float) -> list[Violation]:
     below = floor_j - lowest_j
     idx = np.flatnonzero(below > REL_TOL * cap_j + ABS_TOL_J)
-    return [{"kind": "battery_below_min", "satellite": name, "station": None,
-             "utc": iso_utc(start_utc + timedelta(seconds=float(i) * step_s)),
-             "amount": float(below[i]), "unit": "J"} for i in idx]
+    return [Violation("battery_below_min", s, int(i // n), float(below[i]), "J", at_s=float(i) * step_s) for i in idx]
+
+
+def _plan_violations(p, schedule: Schedule, res, s: int, n: int) -> list[Violation]:
+    """What the whole horizon of satellite ``s`` owes its plan at 1 s: the downlinked bits
+    it claims (``downlink_shortfall`` [bit]) and its perpetuity rule (``perpetuity_energy`` [J])."""
+    out = []
+    T = p.n_steps
+    planned, carried = float(res["bits_req"].sum()), float(res["carried"].sum())
+    # the coarse and fine access windows are refined independently (TIME_TOL_S at each edge)
+    edge = (res["want"] > 0) & (p.visible[s][:, :, None] < 1.0)
+    tol = REL_TOL * planned + ABS_TOL_BITS + float((res["cap_max"] * edge).sum()) * TIME_TOL_S
+    if planned - carried > tol:
+        out.append(Violation("downlink_shortfall", s, T - 1, planned - carried, "bit", at_s=float(p.horizon_s)))
+    need = end_energy_need_j(p, schedule, schedule.start_state(p)[0])
+    if need is not None:
+        short = float(need[s] - res["energy_j"][-1])
+        if short > REL_TOL * p.battery_capacity_j[s] + ABS_TOL_J:
+            out.append(Violation("perpetuity_energy", s, T - 1, short, "J", at_s=float(p.horizon_s)))
+    return out
 
 
 # ----------------------------------------------------------------------------- the judge
 def _step_figures(problem, schedule) -> dict:
-    from swarmsched.judge.simulate import simulate
-
+    """The step replay's figures; ``min_energy_j`` its lowest point inside the steps too
+    (like the fine replay's lowest point inside each second)."""
     tr = simulate(problem, schedule)
     e = np.asarray(tr.energy_j, float)
-    per_sat = getattr(tr, "downlinked_bits_per_satellite", np.full(problem.n_sat, np.nan))
-    return {"bits": float(tr.downlinked_bits), "bits_per_satellite": np.asarray(per_sat, float),
-            "min_energy_j": e.min(axis=1), "final_energy_j": e[:, -1],
+    low = np.minimum(e.min(axis=1), np.asarray(tr.lowest_energy_j, float).min(axis=1, initial=np.inf))
+    return {"bits": float(tr.downlinked_bits), "bits_per_satellite": np.asarray(tr.downlinked_bits_per_satellite, float),
+            "min_energy_j": low, "final_energy_j": e[:, -1],
             "min_soc": np.asarray(tr.min_soc, float), "final_soc": e[:, -1] / problem.battery_capacity_j}
 
 
@@ -462,12 +526,14 @@ def fine_replay(built, schedule: Schedule, *, step_s: float = FINE_STEP_S,
     start = built.times_utc[0]
     names = list(p.satellite_names)
     per = [_replay_satellite(built, schedule, s, step_s, n) for s in range(p.n_sat)]
+    pf = at_fidelity(p, schedule.fidelity)
     violations = []
     for s, res in enumerate(per):
-        violations += _transmit_violations(res, names[s], p.station_names, built.times_utc, step_s)
+        violations += _transmit_violations(res, s, n, p.step_s)
         violations += _battery_violations(res["lowest_j"], float(p.battery_min_j[s]),
-                                          float(p.battery_capacity_j[s]), names[s], start, step_s)
-    violations.sort(key=lambda v: (v["utc"], v["satellite"], v["kind"]))
+                                          float(p.battery_capacity_j[s]), s, n, step_s)
+        violations += _plan_violations(pf, schedule, res, s, n)
+    violations.sort(key=lambda v: (v.at_s, v.satellite, v.kind))
     stack = lambda key: np.stack([res[key] for res in per])
     return FineTrace(
         step_s=float(step_s), start_utc=start, satellite_names=names, station_names=list(p.station_names),
@@ -476,4 +542,16 @@ def fine_replay(built, schedule: Schedule, *, step_s: float = FINE_STEP_S,
         solar_j=np.array([res["solar_j"] for res in per]),
         curtailed_j=np.array([res["curtailed_j"] for res in per]), violations=violations,
         step=_step_figures(p, schedule), samples=fine_work_samples(built, step_s),
-        seconds=time.perf_counter() - t0)
+        seconds=time.perf_counter() - t0, problem=p)
+
+
+def fine_judge(built, schedule: Schedule, *, step_s: float = FINE_STEP_S,
+               max_samples: int = MAX_FINE_SAMPLES) -> FineTrace:
+    """The 1 s judge: :func:`fine_replay`, then its verdict on ``schedule`` (status
+    ``violates`` with the reason where it finds violations, :func:`~swarmsched.judge.status.fine_verdict`)
+    and its violations added to ``schedule.violations`` (so that every violation counted is
+    listed)."""
+    ft = fine_replay(built, schedule, step_s=step_s, max_samples=max_samples)
+    schedule.violations = list(schedule.violations) + ft.violation_list()
+    fine_verdict(schedule, [{"kind": v.kind} for v in ft.violations])
+    return ft

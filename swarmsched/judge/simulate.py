@@ -25,10 +25,11 @@ import numpy as np
 
 from swarmsched.power.battery import replay_energy, slice_changes_j
 from swarmsched.problem.fidelity import at_fidelity, is_exclusive
-from swarmsched.problem.problem import ScheduleProblem, find_passes
+from swarmsched.problem.problem import ScheduleProblem
 from swarmsched.problem.schedule import Schedule
 
-__all__ = ["simulate", "Trace", "Violation", "REL_TOL", "shannon_bits"]
+__all__ = ["simulate", "Trace", "Violation", "REL_TOL", "ABS_TOL_BITS", "ABS_TOL_J", "shannon_bits",
+           "end_energy_need_j"]
 
 #: Relative tolerance on decisions before a violation is recorded.  HiGHS and
 #: Clarabel meet constraints to ~1e-7 in the scaled units (Mbit, kJ), i.e. 0.1 bit
@@ -41,26 +42,36 @@ ABS_TOL_J = 1e-2
 
 @dataclass
 class Violation:
-    """A bound the plan breaks: ``kind`` at ``step`` of ``satellite`` (-1: the station)."""
+    """A bound the plan breaks: ``kind`` at ``step`` of ``satellite`` (-1: the station).
+
+    Both judges record these: the step replay at a step, the fine replay (1 s) also at
+    ``at_s`` seconds from the horizon start and, for a link, at ``station`` (-1: none)."""
 
     kind: str
     satellite: int
     step: int
     excess: float
     unit: str
+    station: int = -1
+    at_s: float | None = None
 
     def __str__(self) -> str:
         return f"{self.kind}: satellite {self.satellite} step {self.step}: {self.excess:.6g} {self.unit}"
 
     def as_dict(self, problem: ScheduleProblem) -> dict:
-        """``{kind, satellite, utc, amount, unit}`` (satellite by name, UTC of the step start)."""
+        """``{kind, satellite, utc, step, amount, unit}`` (satellite by name, UTC of the step
+        start or of the second) and ``station`` (by name) where there is one."""
         sat = problem.satellite_names[self.satellite] if 0 <= self.satellite < problem.n_sat else None
         utc = None
-        if problem.start_utc is not None and self.step >= 0:
+        at_s = self.at_s if self.at_s is not None else (self.step * problem.step_s if self.step >= 0 else None)
+        if problem.start_utc is not None and at_s is not None:
             from swarmsched.geometry.timegrid import iso_utc
-            utc = iso_utc(problem.start_utc + timedelta(seconds=self.step * problem.step_s))
-        return {"kind": self.kind, "satellite": sat, "utc": utc, "step": self.step,
-                "amount": float(self.excess), "unit": self.unit}
+            utc = iso_utc(problem.start_utc + timedelta(seconds=float(at_s)))
+        out = {"kind": self.kind, "satellite": sat, "utc": utc, "step": self.step,
+               "amount": float(self.excess), "unit": self.unit}
+        if 0 <= self.station < problem.n_stations:
+            out["station"] = problem.station_names[self.station]
+        return out
 
 
 @dataclass
@@ -173,15 +184,21 @@ def _transmit_time(p, schedule, duty, exclusive, rec):
     scale_r = np.where(radio_tx > radio_on, radio_on / np.where(radio_tx > 0, radio_tx, 1.0), 1.0)
     tx = tx * scale_r[:, :, None, :]
     if np.any(p.setup_time_s > 0) and not schedule.info.get("relaxation"):
-        passes = find_passes(p.visible)
+        # set-up: the first setup_time_s of a used pass's view (from AOS) carry nothing
+        passes = p.link_passes
+        share = p.setup_share
         for i in range(len(passes)):
             s, g, a, b = passes.satellite[i], passes.station[i], passes.start[i], passes.stop[i]
-            for k in range(p.n_radios):
-                sent = tx[s, a:b, g, k].sum()
-                room = p.visible[s, a:b, g].sum() - p.setup_time_s[s, k] / p.step_s
-                if sent > 1e-9 and sent > room + 1e-6:
-                    rec.items.append(Violation("setup_time", int(s), int(a), float((sent - room) * p.step_s), "s"))
-                    tx[s, a:b, g, k] *= max(room, 0.0) / sent
+            for k in np.flatnonzero(p.setup_time_s[s] > 0):
+                sent = tx[s, a:b, g, k]
+                if sent.sum() <= 1e-9:
+                    continue
+                room = np.clip(p.visible[s, a:b, g] - share[s, a:b, g, k], 0.0, None)
+                over = sent - room
+                if (over > 1e-6).any():
+                    rec.items.append(Violation("setup_time", int(s), int(a + np.argmax(over > 1e-6)),
+                                               float(np.clip(over, 0.0, None).sum() * p.step_s), "s"))
+                    tx[s, a:b, g, k] = np.minimum(sent, room)
     if exclusive:
         station_load = tx.sum(axis=(0, 3))  # (T, G)
         over = station_load - 1.0
@@ -295,16 +312,28 @@ def _energy(p, schedule, duty, proc_slices, tx_energy, E0, rec):
     return rep, net
 
 
+def end_energy_need_j(p, schedule, start_j) -> np.ndarray | None:
+    """(S,) [J] the plan must end with under its rule: ``schedule.end_energy_j`` (the
+    ``sustain`` level, a caller's end energy) and the start energy under ``cyclic`` and
+    ``from-start``; None when nothing is required."""
+    need = None
+    if schedule.perpetual in ("cyclic", "from-start"):
+        need = np.asarray(start_j, float).copy()
+    if schedule.end_energy_j is not None:
+        req = np.minimum(np.broadcast_to(np.asarray(schedule.end_energy_j, float), (p.n_sat,)), p.battery_capacity_j)
+        need = req.copy() if need is None else np.maximum(need, req)
+    return need
+
+
 def _perpetuity(p, schedule, E, R, D, rec):
-    rule = schedule.perpetual
-    if rule not in ("cyclic", "from-start"):
-        return
     T = E.shape[1] - 1
-    tol = REL_TOL * p.battery_capacity_j + ABS_TOL_J
-    short = E[:, 0] - E[:, -1]
-    for s in np.flatnonzero(short > tol):
-        rec.items.append(Violation("perpetuity_energy", int(s), T - 1, float(short[s]), "J"))
-    if rule == "cyclic":
+    need = end_energy_need_j(p, schedule, E[:, 0])
+    if need is not None:
+        tol = REL_TOL * p.battery_capacity_j + ABS_TOL_J
+        short = need - E[:, -1]
+        for s in np.flatnonzero(short > tol):
+            rec.items.append(Violation("perpetuity_energy", int(s), T - 1, float(short[s]), "J"))
+    if schedule.perpetual == "cyclic":
         for name, buf in (("perpetuity_raw", R), ("perpetuity_downlink", D)):
             short = np.where(p.fix_initial_buffers, 0.0, buf[:, 0] - buf[:, -1])
             for s in np.flatnonzero(short > _tol(buf[:, 0])):
@@ -320,7 +349,7 @@ def _utility(p, bits, mode_col, R, D) -> float:
 
 def _pass_bits(p, bits, used):
     out = []
-    pas = find_passes(p.visible)
+    pas = p.link_passes
     per = bits.sum(axis=3)  # (S,T,G)
     for i in range(len(pas)):
         s, g, a, b = int(pas.satellite[i]), int(pas.station[i]), int(pas.start[i]), int(pas.stop[i])

@@ -9,7 +9,8 @@ they reach us, so this table is keyed by cvxpy's status strings
 """
 from __future__ import annotations
 
-__all__ = ["STATUSES", "CVXPY_STATUS", "map_status", "SOLUTION_STATUSES", "EXIT_CODES"]
+__all__ = ["STATUSES", "CVXPY_STATUS", "HIGHS_STATUS", "map_status", "map_highs_status", "SOLUTION_STATUSES",
+           "EXIT_CODES", "CLEAN_STATUSES", "is_clean", "relaxation_of", "fine_verdict"]
 
 STATUSES = ("optimal", "heuristic", "time_limit", "infeasible", "violates", "unbounded", "error")
 
@@ -36,10 +37,47 @@ CVXPY_STATUS: dict[str | None, str] = {
     None: "error",
 }
 
+#: HiGHS model status text (``Highs.modelStatusToString``) -> swarmsched status.
+HIGHS_STATUS: dict[str, str] = {
+    "Optimal": "optimal", "Time limit reached": "time_limit", "Infeasible": "infeasible",
+    "Primal infeasible or unbounded": "infeasible", "Unbounded": "unbounded",
+    "Iteration limit reached": "time_limit", "Interrupted by user": "time_limit",
+}
+
 #: swarmsched statuses that come with a plan.
 SOLUTION_STATUSES = ("optimal", "heuristic", "time_limit")
+#: Statuses of a finished plan with nothing to qualify it (no limit hit, no violation).
+CLEAN_STATUSES = ("optimal", "heuristic")
 
 
 def map_status(cvxpy_status: str | None) -> str:
     """Map a cvxpy status string to one of :data:`STATUSES` (unknown -> "error")."""
     return CVXPY_STATUS.get(cvxpy_status, "error")
+
+
+def map_highs_status(text: str) -> str:
+    """Map a HiGHS model status text to one of :data:`STATUSES` (unknown -> "error")."""
+    return HIGHS_STATUS.get(text, "error")
+
+
+def is_clean(status: str) -> bool:
+    """The status of a finished plan with nothing to qualify it (:data:`CLEAN_STATUSES`)."""
+    return status in CLEAN_STATUSES
+
+
+def relaxation_of(schedule) -> str | None:
+    """What a relaxation leaves out (a bound, not a plan to fly), or None for a plan."""
+    info = getattr(schedule, "info", None) or {}
+    return info.get("relaxation")
+
+
+def fine_verdict(schedule, violations: list) -> None:
+    """The 1 s judge's verdict on ``schedule``: a plan with fine-replay ``violations``
+    (dicts with a ``kind``) gets status ``violates`` and the reason; its status before
+    is kept in ``info["status_before_fine_replay"]``."""
+    if not violations or schedule.status not in SOLUTION_STATUSES:
+        return
+    kinds = sorted({v["kind"] for v in violations})
+    schedule.info["status_before_fine_replay"] = schedule.status
+    schedule.status = "violates"
+    schedule.reason = f"the fine replay (1 s) finds {len(violations)} violation(s): {', '.join(kinds)}"

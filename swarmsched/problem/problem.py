@@ -275,6 +275,55 @@ class ScheduleProblem:
             cap = cap * self.eta[..., None]
         return cap
 
+    def planning_view(self) -> "ScheduleProblem":
+        """The problem as the planners see it: ``solar_w`` replaced by the power each mode
+        may count on (:attr:`net_plan_w` + load), so that a plan that holds here holds at
+        every second of each step.  The heuristics plan on it; a replay on it gives the
+        energy a planner can promise (``compare``'s end energies)."""
+        if np.array_equal(self.solar_floor_w, self.solar_w):
+            return self
+        return self.copy(solar_w=self.net_plan_w + self.load_stm_w)
+
+    @property
+    def link_passes(self) -> "Passes":
+        """The passes: maximal runs of steps in which some radio's link to a station can
+        carry bits (runs of ``link_support(p).any(axis=3)``), computed once per problem.
+
+        The one pass definition of the program (pass binaries, set-up), the heuristics
+        and both judges (set-up checks, bits per pass); "AOS" of a pass is the start of
+        its view in its first step."""
+        cached = self.__dict__.get("_link_passes")
+        if cached is None:
+            cached = find_passes(link_support(self).any(axis=3).astype(float))
+            self.__dict__["_link_passes"] = cached
+        return cached
+
+    @property
+    def setup_share(self) -> np.ndarray:
+        """(S, T, G, K) share of each step that a used pass's set-up takes [-].
+
+        Set-up is the first ``setup_time_s`` of radio k's view in each pass of
+        :attr:`link_passes` (from AOS): in step t the part of the view between AOS and
+        AOS + ``setup_time_s``.  A used pass carries no data there (at most
+        ``visible - setup_share`` of each step)."""
+        cached = self.__dict__.get("_setup_share")
+        if cached is not None:
+            return cached
+        S, T, G, K = self.n_sat, self.n_steps, self.n_stations, self.n_radios
+        out = np.zeros((S, T, G, K))
+        if np.any(self.setup_time_s > 0):
+            ps = self.link_passes
+            inside = ps.index >= 0                                            # (S, T, G)
+            view_s = np.where(inside, self.visible, 0.0) * self.step_s
+            for i in range(len(ps)):
+                s, g, a, b = ps.satellite[i], ps.station[i], ps.start[i], ps.stop[i]
+                v = view_s[s, a:b, g]
+                before = np.concatenate([[0.0], np.cumsum(v)[:-1]])
+                for k in np.flatnonzero(self.setup_time_s[s] > 0):
+                    out[s, a:b, g, k] = np.clip(self.setup_time_s[s, k] - before, 0.0, v) / self.step_s
+        self.__dict__["_setup_share"] = out
+        return out
+
     # -------------------------------------------------------------- helpers
     def copy(self, **changes) -> "ScheduleProblem":
         """A new problem with some fields replaced (arrays are copied)."""

@@ -24,7 +24,9 @@ class Schedule:
         step's total over the processing (collecting) modes in proportion to duty
     initial_energy_j, initial_raw_bits, initial_downlink_bits : (S,) or None: where
         the plan starts (a cyclic plan chooses them); None: the problem's
-    perpetual : "cyclic" | "from-start" | "off", the perpetuity rule it was made under
+    perpetual : "sustain" | "cyclic" | "from-start" | "off", the perpetuity rule it was made under
+    end_energy_j : (S,) [J] or None: energy each battery must end with (the ``sustain``
+        level, or a caller's end energy); the judges check it
     pass_used : (S, T, G, K) bool, True at the first step of each pass used
         (pays the radio's set-up energy there)
     link : "linear" (Eq. 9) or "shannon" (conic)
@@ -60,6 +62,7 @@ class Schedule:
     initial_downlink_bits: np.ndarray | None = None
     perpetual: str = "off"
     violations: list = field(default_factory=list)
+    end_energy_j: np.ndarray | None = None
 
     @property
     def has_plan(self) -> bool:

@@ -17,6 +17,7 @@ from datetime import datetime, timezone
 import numpy as np
 
 from swarmsched.constants import J_PER_WH
+from swarmsched.judge.status import is_clean
 
 __all__ = ["report_html", "COMMAND_ORDER_NOTE"]
 
@@ -80,7 +81,7 @@ def figure_png_base64(fig, dpi: int = 100) -> str:
 
 def _summary_section(summ: dict, trace, pass_rows: list[dict]) -> str:
     status = summ["status"]
-    cls = "ok" if status in ("optimal", "heuristic") and summ["violations"] == 0 else "bad"
+    cls = "ok" if is_clean(status) and summ["violations"] == 0 and not summ.get("relaxation") else "bad"
     kpis = [("downlinked", f"{summ['downlinked_bits'] / 1e6:,.3f} Mbit"),
             ("status", f'<span class="{cls}">{_esc(status)}</span>'),
             ("min SoC", f"{100 * summ['min_soc']:.2f} %"), ("final SoC", f"{100 * summ['final_soc']:.2f} %"),

@@ -14,12 +14,15 @@ import numpy as np
 
 from swarmsched.constants import J_PER_WH
 from swarmsched.jsonout import SCHEMA_VERSION
+from swarmsched.judge.status import relaxation_of
+from swarmsched.solvers.program import PERPETUAL_LABELS
 
 __all__ = ["SCHEMA_VERSION", "summary", "schedule_rows", "pass_rows", "timeline_rows", "ascending_node_orbits",
            "rows_to_csv", "SUMMARY_KEYS"]
 
 #: Keys of a plan's summary (``solve --json``, ``summary.json``), in order.
-SUMMARY_KEYS = ("schema_version", "instance", "method", "fidelity", "perpetual", "status", "reason", "judge",
+SUMMARY_KEYS = ("schema_version", "instance", "method", "fidelity", "perpetual", "perpetual_label", "status", "reason",
+                "relaxation", "judge",
                 "downlinked_bits", "utility", "bound_bits", "mip_gap", "data", "per_satellite", "initial_soc",
                 "min_soc", "final_soc", "violations", "violation_list", "build_seconds", "solve_seconds", "notes")
 
@@ -67,8 +70,10 @@ def summary(instance: str, built, schedule, trace, *, judge: str = "step", fine=
         "method": schedule.method,
         "fidelity": schedule.fidelity,
         "perpetual": schedule.perpetual,
+        "perpetual_label": PERPETUAL_LABELS.get(schedule.perpetual, schedule.perpetual),
         "status": schedule.status,
         "reason": schedule.reason,
+        "relaxation": relaxation_of(schedule),
         "judge": judge,
         "downlinked_bits": float(trace.downlinked_bits),
         "utility": float(trace.utility),

@@ -17,7 +17,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from swarmsched.judge.simulate import Trace
+from swarmsched.judge.simulate import Trace, simulate
 from swarmsched.judge.verdict import judge
 from swarmsched.problem.schedule import Schedule
 from swarmsched.solvers.methods import HEURISTIC_METHODS, solve
@@ -79,7 +79,10 @@ def compare_plans(problem, fidelity: str = "topological", *, time_limit_s=None, 
         if h in names or any(n.startswith(("lp", "milp")) for n in names):
             add(h, h, perpetual="off", **({"orbits": orbits} if h == "rolling" else {}), **kw)
     heur = [r for r in rows if r.kind == "heuristic" and r.schedule.has_plan]
-    end = np.min([r.trace.final_energy_j for r in heur], axis=0) if heur else None
+    # the heuristics' end energy as the planners count it (the lowest power inside each step
+    # where a mode consumes): the same energy model as the program's
+    view = problem.planning_view()
+    end = np.min([simulate(view, r.schedule).final_energy_j for r in heur], axis=0) if heur else None
     best = max(heur, key=lambda r: r.trace.downlinked_bits) if heur else None
     for name, method, opts in (
             ("lp", "lp", dict(perpetual="off", end_energy_j=end)),

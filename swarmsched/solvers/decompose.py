@@ -202,7 +202,7 @@ class SatelliteProgram:
 
     def _round_passes(self, yv: np.ndarray) -> np.ndarray:
         """Each (pass, radio) at the rate option with the largest relaxed value, if any."""
-        _, _, _, y_k, y_pass, _ = self.ix.y_info
+        y_k, y_pass = self.ix.y_vars.radio, self.ix.y_vars.pass_id
         group = y_pass * self.p.n_radios + y_k
         order = np.lexsort((-yv, group))
         first = np.r_[True, group[order][1:] != group[order][:-1]]

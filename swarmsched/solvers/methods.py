@@ -33,15 +33,16 @@ METHODS = OPTIMAL_METHODS + HEURISTIC_METHODS + FLEET_METHODS
 
 
 def solve(problem: ScheduleProblem, method: str = "milp", *, fidelity: str = "topological",
-          perpetual: str = "cyclic", end_energy_j=None, time_limit_s: float | None = None,
+          perpetual: str = "sustain", end_energy_j=None, time_limit_s: float | None = None,
           mip_gap: float = 1e-4, orbits: int = 2, **options) -> Schedule:
     """Plan ``problem`` with ``method`` (:data:`METHODS`).
 
     Parameters
     ----------
     fidelity : maximum | topological | actualized (seed 002 Sec. III)
-    perpetual : cyclic | from-start | off (seed 002 Eq. 12; see
-        :data:`swarmsched.solvers.program.PERPETUAL`)
+    perpetual : sustain (start where the spacecraft is, end with at least the lower of
+        the start energy and the steady-state level) | cyclic (the steady state) |
+        from-start | off (seed 002 Eq. 12; :data:`swarmsched.solvers.program.PERPETUAL`)
     end_energy_j : (S,) or scalar [J], energy each battery must end with, on top of
         the perpetuity rule
     time_limit_s : wall-clock budget [s]
@@ -72,6 +73,8 @@ def solve(problem: ScheduleProblem, method: str = "milp", *, fidelity: str = "to
 
 def _decompose(problem, fidelity, perpetual, end_energy_j, time_limit_s, mip_gap, options) -> Schedule:
     """``decompose``: the energy budget check first, then :func:`swarmsched.solvers.decompose.decompose`."""
+    if perpetual == "sustain":   # per satellite the steady state is not known: end with the start energy
+        perpetual = "from-start"
     p = at_fidelity(problem, fidelity)
     reason = infeasibility_reason(p, end_energy_j, perpetual=perpetual)
     if reason is not None:

@@ -26,6 +26,8 @@ from dataclasses import dataclass, field
 import numpy as np
 import scipy.sparse as sp
 
+from swarmsched.judge.status import map_highs_status
+
 __all__ = ["VarBlock", "LinearModel", "HighsResult", "solve_highs", "to_cvxpy", "write_model"]
 
 
@@ -211,13 +213,6 @@ def _highs_lp(model: LinearModel, names: bool):
     return lp
 
 
-_HIGHS_STATUS = {
-    "Optimal": "optimal", "Time limit reached": "time_limit", "Infeasible": "infeasible",
-    "Primal infeasible or unbounded": "infeasible", "Unbounded": "unbounded",
-    "Iteration limit reached": "time_limit", "Interrupted by user": "time_limit",
-}
-
-
 def solve_highs(model: LinearModel, *, time_limit_s: float | None = None, mip_gap: float = 1e-4,
                 start: dict | None = None, verbose: bool = False) -> HighsResult:
     """Solve with HiGHS.
@@ -255,7 +250,7 @@ def solve_highs(model: LinearModel, *, time_limit_s: float | None = None, mip_ga
         h.run()
     seconds = _time.perf_counter() - t0
     text = h.modelStatusToString(h.getModelStatus())
-    status = _HIGHS_STATUS.get(text, "error")
+    status = map_highs_status(text)
     info = h.getInfo()
     sol = h.getSolution()
     # a time-limited LP has no plan to stand behind; a MIP has its incumbent (2 = feasible)

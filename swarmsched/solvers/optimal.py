@@ -22,7 +22,7 @@ from swarmsched.judge.simulate import simulate
 from swarmsched.judge.status import map_status
 from swarmsched.problem.fidelity import at_fidelity, is_exclusive
 from swarmsched.problem.infeasibility import infeasibility_reason
-from swarmsched.problem.problem import ScheduleProblem, find_passes
+from swarmsched.problem.problem import ScheduleProblem
 from swarmsched.problem.schedule import Schedule
 from swarmsched.solvers.model import (
     HighsResult,
@@ -34,7 +34,8 @@ from swarmsched.solvers.model import (
 )
 from swarmsched.solvers.program import KJ, MBIT, PERPETUAL, Index, build_program
 
-__all__ = ["solve_optimal", "OPTIMAL_METHODS", "CONIC_ATTEMPTS", "export_model", "PERPETUAL", "perpetual_rule"]
+__all__ = ["solve_optimal", "OPTIMAL_METHODS", "CONIC_ATTEMPTS", "export_model", "PERPETUAL", "perpetual_rule",
+           "steady_state_energy_j", "sustain_end_energy_j"]
 
 OPTIMAL_METHODS = ("lp", "milp", "conic")
 
@@ -65,8 +66,30 @@ def perpetual_rule(perpetual) -> str:
     return perpetual
 
 
+def steady_state_energy_j(problem: ScheduleProblem, method: str = "milp", *, fidelity: str = "topological",
+                          time_limit_s: float | None = None, mip_gap: float = 1e-4) -> np.ndarray | None:
+    """(S,) [J]: the steady-state level, the start energy of the ``cyclic`` optimum of
+    ``method`` (None when that optimum has no plan)."""
+    cyc = solve_optimal(problem, method, fidelity=fidelity, perpetual="cyclic", time_limit_s=time_limit_s,
+                        mip_gap=mip_gap)
+    if not cyc.has_plan or cyc.initial_energy_j is None:
+        return None
+    return np.asarray(cyc.initial_energy_j, float)
+
+
+def sustain_end_energy_j(problem: ScheduleProblem, steady_j, end_energy_j=None) -> np.ndarray:
+    """(S,) [J] a ``sustain`` plan must end with: the lower of the start energy and the
+    steady-state level ``steady_j`` (the start energy where it is None), and at least
+    ``end_energy_j`` where given."""
+    start = np.asarray(problem.battery_initial_j, float)
+    need = start if steady_j is None else np.minimum(start, np.asarray(steady_j, float))
+    if end_energy_j is not None:
+        need = np.maximum(need, np.broadcast_to(np.asarray(end_energy_j, float), need.shape))
+    return np.minimum(need, problem.battery_capacity_j)
+
+
 def solve_optimal(problem: ScheduleProblem, method: str = "milp", *, fidelity: str = "topological",
-          perpetual: str = "cyclic", end_energy_j=None, time_limit_s: float | None = None,
+          perpetual: str = "sustain", end_energy_j=None, time_limit_s: float | None = None,
           mip_gap: float = 1e-4, one_mode_per_step: bool = False, start: Schedule | None = None,
           station_price=None, backend: str = "highs", verbose: bool = False) -> Schedule:
     """The optimal plan of ``problem`` by ``method`` (lp | milp | conic).
@@ -74,8 +97,9 @@ def solve_optimal(problem: ScheduleProblem, method: str = "milp", *, fidelity: s
     Parameters
     ----------
     fidelity : maximum | topological | actualized (seed 002 Sec. III)
-    perpetual : cyclic | from-start | off (seed 002 Eq. 12; see
-        :data:`swarmsched.solvers.program.PERPETUAL`)
+    perpetual : sustain | cyclic | from-start | off (seed 002 Eq. 12; see
+        :data:`swarmsched.solvers.program.PERPETUAL`); ``sustain`` solves the ``cyclic``
+        program first for the steady-state level
     end_energy_j : (S,) or scalar [J], energy each battery must end with, on top of
         the perpetuity rule (``compare`` passes greedy's replayed end energy)
     time_limit_s : wall-clock budget [s] of the build and the solve
@@ -94,6 +118,17 @@ def solve_optimal(problem: ScheduleProblem, method: str = "milp", *, fidelity: s
         raise ValueError(f"method: got {method!r}; expected one of {', '.join(OPTIMAL_METHODS)}")
     perpetual = perpetual_rule(perpetual)
     t0 = time.perf_counter()
+    if perpetual == "sustain":
+        steady = steady_state_energy_j(problem, method, fidelity=fidelity, time_limit_s=time_limit_s, mip_gap=mip_gap)
+        end_energy_j = sustain_end_energy_j(at_fidelity(problem, fidelity), steady, end_energy_j)
+        if time_limit_s is not None:
+            time_limit_s = max(float(time_limit_s) - (time.perf_counter() - t0), 1e-3)
+        sched = solve_optimal(problem, method, fidelity=fidelity, perpetual="off", end_energy_j=end_energy_j,
+                              time_limit_s=time_limit_s, mip_gap=mip_gap, one_mode_per_step=one_mode_per_step,
+                              start=start, station_price=station_price, backend=backend, verbose=verbose)
+        sched.perpetual = "sustain"
+        sched.info["steady_state_energy_j"] = None if steady is None else [float(v) for v in steady]
+        return sched
     p = at_fidelity(problem, fidelity)
     if end_energy_j is not None:
         end_energy_j = np.minimum(np.broadcast_to(np.asarray(end_energy_j, float), (p.n_sat,)), p.battery_capacity_j)
@@ -123,6 +158,8 @@ def solve_optimal(problem: ScheduleProblem, method: str = "milp", *, fidelity: s
         res = solve_highs(model, time_limit_s=left, mip_gap=mip_gap, verbose=verbose,
                           start=_mip_start(model, ix, start) if method == "milp" and left is None else None)
     sched = _schedule_from(p, model, ix, res, method, fidelity, perpetual, build_s, start)
+    if end_energy_j is not None:
+        sched.end_energy_j = np.asarray(end_energy_j, float).copy()
     if method == "milp" and res.status == "time_limit" and start is not None and start.has_plan \
             and sched.method == method and sched.info.get("plan_from") is None:
         if simulate(problem, start).utility > simulate(problem, sched).utility:
@@ -231,9 +268,10 @@ def _mip_start(model: LinearModel, ix: Index, start: Schedule | None) -> dict | 
         return None
     out = {}
     tx = np.asarray(start.tx_time, float)
-    if ix.y_info is not None:
-        y_s, y_t0, y_g, y_k, y_pass, y_j = ix.y_info
-        passes = find_passes(ix.support.any(axis=3).astype(float))
+    if ix.y_vars is not None:
+        yv = ix.y_vars
+        y_s, y_g, y_k, y_pass, y_j = yv.satellite, yv.station, yv.radio, yv.pass_id, yv.rate_option
+        passes = ix.p.link_passes
         used = np.array([tx[s, passes.start[i]:passes.stop[i], g, k].sum() > 1e-9
                          for s, g, k, i in zip(y_s, y_g, y_k, y_pass)], bool)
         rates = ix.p.rates_bps
@@ -242,10 +280,8 @@ def _mip_start(model: LinearModel, ix: Index, start: Schedule | None) -> dict | 
         chosen = np.array([(rates[k][j] if rates[k] else np.nan) for k, j in zip(y_k, y_j)])
         match = np.where(np.isnan(chosen), True, np.isclose(rate_of, chosen, rtol=1e-6))
         out["y"] = (used & match).astype(float)
-    if ix.v_info is not None:
-        key, v_s = ix.v_info
-        G = ix.p.n_stations
-        v_t, v_g = key // G, key % G
+    if ix.v_vars is not None:
+        v_s, v_t, v_g = ix.v_vars.satellite, ix.v_vars.step, ix.v_vars.station
         out["v"] = (tx[v_s, v_t, v_g, :].sum(axis=-1) > 1e-9).astype(float)
     if model.blocks["x"].integer:
         duty = np.asarray(start.duty, float).reshape(-1)[ix.ax]
@@ -283,10 +319,10 @@ def _decode(p: ScheduleProblem, model: LinearModel, ix: Index, xv: np.ndarray) -
         else:
             np.add.at(bits, idx, ix.bits_coef * w * MBIT)
     used = np.zeros((S, T, G, K), bool)
-    if "y" in model.blocks:
-        y_s, y_t0, y_g, y_k, _, _ = ix.y_info
+    if ix.y_vars is not None:
+        yv = ix.y_vars
         on = model.value(xv, "y") > 0.5
-        used[y_s[on], y_t0[on], y_g[on], y_k[on]] = True
+        used[yv.satellite[on], yv.first_step[on], yv.station[on], yv.radio[on]] = True
     mode_proc = np.zeros(S * T * M)
     mode_col = np.zeros(S * T * M)
     if "pm" in model.blocks:

@@ -35,20 +35,27 @@ from dataclasses import dataclass
 import numpy as np
 import scipy.sparse as sp
 
-from swarmsched.problem.problem import ScheduleProblem, find_passes, link_support
+from swarmsched.problem.problem import ScheduleProblem, link_support
 from swarmsched.solvers.model import ExpCone, LinearModel
 
-__all__ = ["build_program", "Index", "PERPETUAL", "END_ENERGY_WEIGHT", "MBIT", "KJ", "useful_modes"]
+__all__ = ["build_program", "Index", "PassVars", "OwnerVars", "PERPETUAL", "PERPETUAL_LABELS", "END_ENERGY_WEIGHT", "MBIT", "KJ", "useful_modes"]
 
 MBIT = 1e6
 KJ = 1e3
 #: Total weight [Mbit of utility] of the end-energy tie-breaker: 1e-7 Mbit = 0.1 bit,
 #: so it never outweighs a bit; it only breaks ties toward plans that keep energy.
 END_ENERGY_WEIGHT = 1e-7
-#: Perpetuity rules (seed 002 Eq. 12).  ``cyclic``: the start energy and buffers are
-#: decisions (unless the problem fixes them) and the horizon ends with at least them;
+#: Perpetuity rules (seed 002 Eq. 12).  ``sustain`` (the default of ``solve``): start
+#: where the spacecraft is (the problem's start energy and buffers) and end with at
+#: least the lower of the start energy and the steady-state level (the start energy of
+#: the ``cyclic`` optimum); the solvers pass it to the program as ``off`` with that end
+#: energy.  ``cyclic`` (the steady state): the start energy and buffers are decisions
+#: (unless the problem fixes them) and the horizon ends with at least them;
 #: ``from-start``: start as given, end energy >= start; ``off``: no end condition.
-PERPETUAL = ("cyclic", "from-start", "off")
+PERPETUAL = ("sustain", "cyclic", "from-start", "off")
+#: What each rule is called in tables and reports.
+PERPETUAL_LABELS = {"sustain": "from the spacecraft's state, ends sustainably", "cyclic": "steady state",
+                    "from-start": "from the spacecraft's state, ends with its start energy", "off": "no end condition"}
 
 
 def _csr(rows, cols, vals, shape):
@@ -58,6 +65,36 @@ def _csr(rows, cols, vals, shape):
 
 def _eye(n, vals=1.0):
     return sp.diags(np.broadcast_to(np.asarray(vals, float), (n,)), format="csr")
+
+
+@dataclass(frozen=True)
+class PassVars:
+    """The MILP's pass binaries ``y``, one per (pass, radio, rate option), in column order.
+
+    ``satellite, first_step, station, radio`` (n,) int; ``pass_id`` (n,) the pass in
+    :attr:`ScheduleProblem.link_passes`; ``rate_option`` (n,) the index into
+    ``rates_bps[radio]`` (0 for a continuous rate)."""
+
+    satellite: np.ndarray
+    first_step: np.ndarray
+    station: np.ndarray
+    radio: np.ndarray
+    pass_id: np.ndarray
+    rate_option: np.ndarray
+
+    @property
+    def size(self) -> int:
+        return int(self.satellite.size)
+
+
+@dataclass(frozen=True)
+class OwnerVars:
+    """The MILP's station owners ``v``, one per (shared step and station, satellite), in
+    column order: ``step, station, satellite`` (n,) int."""
+
+    step: np.ndarray
+    station: np.ndarray
+    satellite: np.ndarray
 
 
 @dataclass
@@ -85,8 +122,8 @@ class Index:
     o_vis: np.ndarray
     o_eta: np.ndarray
     bits_coef: np.ndarray   # Mbit per unit w
-    y_info: tuple | None = None     # per y: (satellite, first step, station, radio, pass, rate option)
-    v_info: tuple | None = None     # per v: (shared step x station key, satellite)
+    y_vars: PassVars | None = None   # the pass binaries (add_passes)
+    v_vars: OwnerVars | None = None  # the station owners (add_passes)
     exclusive: bool = False
     bits_ub_mbit: float = 1.0
 
@@ -255,6 +292,45 @@ def add_links(m: LinearModel, ix: Index) -> None:
         m.add_rows("view_shared", [(w, _csr(rinv, multi, 1.0, (rk.size, no)))], hi=vis)
 
 
+def add_station_radios(m: LinearModel, ix: Index) -> None:
+    """A station hears one radio of a satellite at a time: the transmit times of the radios
+    that send to station g in a step add up to at most the time the satellite keys any of
+    them (the duty of the modes keying one of those radios), so that they can follow one
+    another inside the keying slices (two radios keyed by one mode do not send at once)."""
+    w = m.blocks.get("w")
+    if w is None:
+        return
+    p = ix.p
+    G, K = p.n_stations, p.n_radios
+    stg = ix.o_st * G + ix.o_g
+    keys, inv = np.unique(stg, return_inverse=True)
+    radios = np.zeros((keys.size, K), bool)
+    radios[inv, ix.o_k] = True
+    if not (radios.sum(axis=1) > 1).any():
+        return
+    multi = np.flatnonzero(radios.sum(axis=1) > 1)
+    row_of = np.full(keys.size, -1)
+    row_of[multi] = np.arange(multi.size)
+    sel = np.flatnonzero(row_of[inv] >= 0)
+    # x entries of the same (s, t) whose mode keys one of the row's radios
+    keyed = p.mode_radio[ix.x_s, ix.x_m]                           # (nx, K)
+    st_rows = keys[multi] // G
+    order = np.argsort(st_rows, kind="stable")
+    xs_sorted = np.argsort(ix.x_st, kind="stable")
+    lo = np.searchsorted(ix.x_st[xs_sorted], st_rows[order], "left")
+    hi = np.searchsorted(ix.x_st[xs_sorted], st_rows[order], "right")
+    r_idx, x_idx = [], []
+    for r, a, b in zip(order, lo, hi):
+        xi = xs_sorted[a:b]
+        xi = xi[(keyed[xi] & radios[multi[r]]).any(axis=1)]
+        r_idx.append(np.full(xi.size, r))
+        x_idx.append(xi)
+    r_idx = np.concatenate(r_idx) if r_idx else np.zeros(0, int)
+    x_idx = np.concatenate(x_idx) if x_idx else np.zeros(0, int)
+    m.add_rows("station_radio_time", [(w, _csr(row_of[inv[sel]], sel, 1.0, (multi.size, w.size))),
+                                      (m.blocks["x"], -_csr(r_idx, x_idx, 1.0, (multi.size, ix.ax.size)))], hi=0.0)
+
+
 def add_exclusivity(m: LinearModel, ix: Index) -> None:
     """A station serves one satellite at a time where two or more can use it
     (actualized fidelity, seed 002 Sec. III-C)."""
@@ -291,46 +367,40 @@ def add_collection(m: LinearModel, ix: Index) -> None:
                                                                        (n, ix.ax.size)))], hi=0.0)
 
 
-def add_passes(m: LinearModel, ix: Index) -> None:
+def add_passes(m: LinearModel, ix: Index) -> tuple[PassVars | None, OwnerVars | None]:
     """MILP: a pass is used at one rate or not (set-up energy and time), and a shared
-    station serves one satellite in each step it is shared (hand-over at step ends)."""
+    station serves one satellite in each step it is shared (hand-over at step ends).
+
+    Passes are :attr:`ScheduleProblem.link_passes`.  Set-up time is the first
+    ``setup_time_s`` of a used pass's view, from AOS (:attr:`ScheduleProblem.setup_share`):
+    a used pass transmits at most ``visible - setup_share`` of each step.  Returns the
+    records of the ``y`` and ``v`` columns."""
     w = m.blocks.get("w")
     if w is None:
-        return
+        return None, None
     p = ix.p
     S, T, K = p.n_sat, p.n_steps, p.n_radios
-    passes = find_passes(ix.support.any(axis=3).astype(float))
+    passes = p.link_passes
     o_pass = passes.index[ix.o_s, ix.o_t, ix.o_g]
     discrete = np.array([bool(p.rates_bps[k]) for k in range(K)])
     need = discrete[ix.o_k] | (p.setup_energy_j[ix.o_s, ix.o_k] > 0) | (p.setup_time_s[ix.o_s, ix.o_k] > 0)
     sel = np.flatnonzero(need)
+    y_vars = v_vars = None
     if sel.size:
         n_opt = max((len(r) for r in p.rates_bps), default=0) + 1
         key = (o_pass[sel] * K + ix.o_k[sel]) * n_opt + ix.o_j[sel]
         ykeys, yinv = np.unique(key, return_inverse=True)
         ny = ykeys.size
         y = m.add_var("y", ny, 0.0, 1.0, integer=True)
+        room = np.clip(ix.o_vis[sel] - p.setup_share[ix.o_s[sel], ix.o_t[sel], ix.o_g[sel], ix.o_k[sel]], 0.0, None)
         m.add_rows("pass_rate", [(w, _csr(np.arange(sel.size), sel, 1.0, (sel.size, w.size))),
-                                 (y, -_csr(np.arange(sel.size), yinv, ix.o_vis[sel], (sel.size, ny)))], hi=0.0)
+                                 (y, -_csr(np.arange(sel.size), yinv, room, (sel.size, ny)))], hi=0.0)
         pr = ykeys // n_opt
         prs, prinv = np.unique(pr, return_inverse=True)
         m.add_rows("one_rate_per_pass", [(y, _csr(prinv, np.arange(ny), 1.0, (prs.size, ny)))], hi=1.0)
         y_pass, y_k = pr // K, pr % K
-        y_s = passes.satellite[y_pass]
-        ix.y_info = (y_s, passes.start[y_pass], passes.station[y_pass], y_k, y_pass, ykeys % n_opt)
-        # set-up time: the first setup_time_s of a used pass carry nothing
-        st_frac = p.setup_time_s[y_s, y_k] / p.step_s
-        has_t = np.flatnonzero(st_frac > 0)
-        if has_t.size:
-            view = np.array([p.visible[passes.satellite[i], passes.start[i]:passes.stop[i], passes.station[i]].sum()
-                             for i in y_pass[has_t]])
-            opt_key = (o_pass[sel] * K + ix.o_k[sel])
-            rows_of = {int(v): r for r, v in enumerate(pr[has_t])}
-            r_sel = np.array([rows_of.get(int(v), -1) for v in opt_key])
-            keep = r_sel >= 0
-            m.add_rows("pass_setup_time",
-                       [(w, _csr(r_sel[keep], sel[keep], 1.0, (has_t.size, w.size))),
-                        (y, _csr(np.arange(has_t.size), has_t, st_frac[has_t] - view, (has_t.size, ny)))], hi=0.0)
+        y_vars = PassVars(satellite=passes.satellite[y_pass], first_step=passes.start[y_pass],
+                          station=passes.station[y_pass], radio=y_k, pass_id=y_pass, rate_option=ykeys % n_opt)
     multi = ix.support.any(axis=3).sum(axis=0) >= 2 if ix.exclusive else None
     if multi is not None:
         G = p.n_stations
@@ -344,7 +414,8 @@ def add_passes(m: LinearModel, ix: Index) -> None:
                                          (v, -_csr(np.arange(sel.size), vinv, 1.0, (sel.size, vkeys.size)))], hi=0.0)
             segs, sinv = np.unique(vkeys // S, return_inverse=True)
             m.add_rows("one_owner", [(v, _csr(sinv, np.arange(vkeys.size), 1.0, (segs.size, vkeys.size)))], hi=1.0)
-            ix.v_info = (vkeys // S, vkeys % S)
+            v_vars = OwnerVars(step=(vkeys // S) // G, station=(vkeys // S) % G, satellite=vkeys % S)
+    return y_vars, v_vars
 
 
 def add_shannon(m: LinearModel, ix: Index) -> None:
@@ -420,10 +491,10 @@ def add_energy(m: LinearModel, ix: Index, perpetual: str, end_energy_j=None) -> 
     neg_terms = slice_terms(np.flatnonzero(neg), 1.0 / eta_d)
     pos_terms = slice_terms(np.flatnonzero(pos), eta_c)
     extra = []      # battery draws outside the mode slices: set-up, conic transmit energy
-    if "y" in m.blocks:
-        y_s, y_t0, _, y_k, _, _ = ix.y_info
-        setup = p.setup_energy_j[y_s, y_k] / KJ / p.discharge_efficiency[y_s]
-        extra.append((m.blocks["y"], _csr(y_s * T + y_t0, np.arange(m.blocks["y"].size), -setup,
+    if ix.y_vars is not None:
+        yv = ix.y_vars
+        setup = p.setup_energy_j[yv.satellite, yv.radio] / KJ / p.discharge_efficiency[yv.satellite]
+        extra.append((m.blocks["y"], _csr(yv.satellite * T + yv.first_step, np.arange(m.blocks["y"].size), -setup,
                                           (ST, m.blocks["y"].size))))
     if "en" in m.blocks:
         en = m.blocks["en"]
@@ -540,18 +611,21 @@ def build_program(p: ScheduleProblem, method: str, *, exclusive: bool, perpetual
     """
     if perpetual not in PERPETUAL:
         raise ValueError(f"perpetual: got {perpetual!r}; expected one of {', '.join(PERPETUAL)}")
+    if perpetual == "sustain":   # the solvers give the end energy; the program sees no rule beyond it
+        perpetual = "off"
     milp = method == "milp"
     ix = build_index(p, method)
     ix.exclusive = bool(exclusive)
     m = LinearModel()
     add_duty(m, ix, binary=milp and one_mode_per_step)
     add_links(m, ix)
+    add_station_radios(m, ix)
     if exclusive:
         add_exclusivity(m, ix)
     add_processing(m, ix)
     add_collection(m, ix)
     if milp:
-        add_passes(m, ix)
+        ix.y_vars, ix.v_vars = add_passes(m, ix)
     if method == "conic":
         add_shannon(m, ix)
     add_energy(m, ix, perpetual, end_energy_j)

@@ -54,7 +54,7 @@ def rolling_horizon(problem: ScheduleProblem, *, fidelity: str = "topological", 
         if not sched.has_plan:
             sched = Greedy(sub, fidelity).run()
         n = min(fly, b - a)
-        tr = simulate(sub, sched)
+        tr = simulate(sub.planning_view(), sched)   # the state handed on, as the planner counts energy
         for name in ("duty", "tx_time", "bits", "pass_used"):
             getattr(out, name)[:, a:a + n] = getattr(sched, name)[:, :n]
         out.mode_processed_bits[:, a:a + n] = sched.slice_bits(sub, "processed")[:, :n]

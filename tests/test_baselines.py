@@ -34,7 +34,9 @@ def test_greedy_downlinks_inside_the_science_zone(cube):
     p = cube.problem
     g = solve(p, "greedy")
     tg = simulate(p, g)
-    lp = solve(p, "lp", perpetual="off", end_energy_j=tg.final_energy_j)
+    # greedy's end energy as the planners count it (the lowest power inside a step where a
+    # mode consumes), the energy model the LP plans with
+    lp = solve(p, "lp", perpetual="off", end_energy_j=simulate(p.planning_view(), g).final_energy_j)
     tl = simulate(p, lp)
     assert tg.violations == [] and tl.violations == []
     # over the zone greedy downlinks first and collects with the rest of the step: it

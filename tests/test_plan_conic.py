@@ -123,7 +123,7 @@ def test_conic_solves_every_shipped_instance(name, horizon_s):
     from swarmsched.scenario import load_scenario
     bp = build(load_scenario(Path(__file__).resolve().parents[1] / "instances" / name), horizon_s=horizon_s)
     p = bp.problem
-    s = solve(p, "conic")
+    s = solve(p, "conic", perpetual="cyclic")
     tr = simulate(p, s)
     assert s.status == "optimal" and tr.violations == [], [str(v) for v in tr.violations[:3]]
     assert tr.downlinked_bits == pytest.approx(s.objective_bits, rel=1e-6, abs=1.0)

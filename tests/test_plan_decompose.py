@@ -56,10 +56,10 @@ def test_decompose_against_the_monolithic_milp_on_a_small_fleet(small_fleet):
     p = small_fleet
     from swarmsched.solvers.decompose import contested_cells
     assert contested_cells(p).sum() > 0          # the satellites do compete for stations
-    milp = solve(p, "milp", fidelity="actualized", mip_gap=1e-6, time_limit_s=120)
+    milp = solve(p, "milp", fidelity="actualized", perpetual="cyclic", mip_gap=1e-6, time_limit_s=120)
     assert milp.status == "optimal"
     opt_mbit = milp.info["objective_utility_mbit"]
-    d = solve(p, "decompose", fidelity="actualized", mip_gap=1e-4, time_limit_s=120, workers=2)
+    d = solve(p, "decompose", fidelity="actualized", perpetual="cyclic", mip_gap=1e-4, time_limit_s=120, workers=2)
     value_mbit = d.info["objective_utility_mbit"]
     assert d.bound_bits / 1e6 >= opt_mbit * (1 - 1e-6)
     assert value_mbit <= opt_mbit * (1 + 1e-6)

@@ -92,7 +92,7 @@ def test_greedy_rax_fine_agrees_with_step_within_derived_tolerance(rax_10h):
     # the lowest point is at or below every sampled boundary, and in the horizon
     assert fine.min_energy_j[0] <= fine.energy_j[0, ::n].min() + 1e-9
     assert b.times_utc[0] <= fine.lowest_utc[0] <= b.times_utc[-1] + (b.times_utc[1] - b.times_utc[0])
-    assert not [v for v in fine.violations if v["kind"] != "battery_below_min"]
+    assert not [v for v in fine.violations if v.kind != "battery_below_min"]
 
 
 def test_fine_replay_at_the_plan_step_is_the_step_replay(rax_10h):
@@ -151,7 +151,7 @@ def test_two_radios_sharing_a_partly_visible_step_fall_short():
     assert fine.downlinked_bits == pytest.approx(expect, abs=9600.0 * EVENT_TOL_S)
     assert fine.shortfall_bits[0] == pytest.approx(step.downlinked_bits - expect, abs=9600.0 * EVENT_TOL_S)
     assert fine.difference["bits"] == pytest.approx(expect - step.downlinked_bits, abs=9600.0 * EVENT_TOL_S)
-    out = [x for x in fine.violations if x["kind"] == "tx_outside_view"]
+    out = [x for x in fine.violation_list() if x["kind"] == "tx_outside_view"]
     assert len(out) == 1 and out[0]["station"] == "sri-uhf" and out[0]["unit"] == "s"
     assert out[0]["amount"] == pytest.approx(2 * half * p.step_s - in_view_s, abs=EVENT_TOL_S)
     assert out[0]["utc"] == b.times_utc[t].strftime("%Y-%m-%dT%H:%M:%SZ")
@@ -196,10 +196,10 @@ def test_rate_sampled_at_the_step_start_overstates_a_descending_pass():
     fine = fine_replay(b, sched)
     assert fine.downlinked_bits == pytest.approx(carried, rel=1e-9)
     assert fine.shortfall_bits[0] == pytest.approx(planned - carried, rel=1e-9)
-    over = [v for v in fine.violations if v["kind"] == "link_rate"]
+    over = [v for v in fine.violation_list() if v["kind"] == "link_rate"]
     assert len(over) == 1 and over[0]["unit"] == "bit" and over[0]["station"] == "boulder"
     assert over[0]["amount"] == pytest.approx(planned - carried, rel=1e-9)
-    assert not [v for v in fine.violations if v["kind"] == "tx_outside_view"]
+    assert not [v for v in fine.violations if v.kind == "tx_outside_view"]
 
 
 def test_solar_energy_over_an_orbit_fine_and_coarse():

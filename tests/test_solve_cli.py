@@ -59,7 +59,7 @@ def test_missing_instance_exit_2(capsys, tmp_path):
 def test_solve_json_and_files_agree_with_the_replay(capsys, tmp_path):
     out_dir = tmp_path / "run"
     code, out, _ = _run(capsys, "solve", RAX, "--method", "milp", "--perpetual", "off", "--horizon", "12h",
-                        "--out", str(out_dir), "--plot", "--json")
+                        "--judge", "step", "--out", str(out_dir), "--plot", "--json")
     assert code == 0
     summ = json.loads(out)
     assert set(summ) == SUMMARY_KEYS and summ["judge"] == "step"
@@ -126,7 +126,7 @@ def test_compare_json(capsys):
 
 def test_compare_table(capsys):
     code, out, _ = _run(capsys, "compare", RAX, "--horizon", "12h")
-    assert code == 0 and "milp_cyclic" in out and "vs greedy" in out and "the plan a mission would fly" in out
+    assert code == 0 and "milp_cyclic" in out and "vs greedy" in out and "steady state" in out
 
 
 def test_bound_json_ratio(capsys):

@@ -52,7 +52,7 @@ def parse_duration(text: str, option: str = "--horizon") -> float:
     return value
 
 
-def _check_options(method, fidelity, horizon, step, f_dr, time_limit, mip_gap, perpetual="sustain", judge="step"):
+def _check_options(method, fidelity, horizon, step, f_dr, time_limit, mip_gap, perpetual="sustain", judge="auto"):
     from swarmsched.problem import FIDELITIES
     from swarmsched.solvers import METHODS, PERPETUAL
     if method is not None and method not in METHODS:
@@ -77,10 +77,11 @@ def _check_options(method, fidelity, horizon, step, f_dr, time_limit, mip_gap, p
     return horizon_s
 
 
-#: Which replay judges the plan and gives the headline figures: the step replay (the
-#: problem's arrays) or the fine replay (1 s, geometry recomputed; its work estimate
-#: refuses horizons beyond its limit).
-JUDGES = ("step", "fine")
+#: Which replay judges the plan and gives the headline figures: ``auto`` (the fine replay
+#: where its work estimate allows, else the step replay), the step replay (the problem's
+#: arrays) or the fine replay (1 s, geometry recomputed; its work estimate refuses horizons
+#: beyond its limit).
+JUDGES = ("auto", "step", "fine")
 
 
 def _load(instance: str, horizon_s, step, f_dr, fidelity="topological"):
@@ -96,11 +97,11 @@ def _load(instance: str, horizon_s, step, f_dr, fidelity="topological"):
 
 
 def _fine(built, schedule, judge: str):
-    """The fine replay's summary, or None when ``judge`` is step; a plan the fine replay
-    finds violating gets status ``violates`` (the judge is the fine replay then)."""
-    if judge == "step":
+    """The fine replay's summary, or None when the judge is the step replay (``auto``: the
+    fine replay where it applies, :func:`swarmsched.judge.fine.resolve_judge`)."""
+    from swarmsched.judge.fine import fine_judge, resolve_judge
+    if resolve_judge(judge, built, schedule) == "step":
         return None
-    from swarmsched.judge.fine import fine_judge
     return fine_judge(built, schedule).summary()
 
 
@@ -121,8 +122,9 @@ def _print_summary(summ: dict, schedule, trace, built, out_dir=None) -> None:
 
     from swarmsched.report.tables import pass_rows
     con = _console()
-    t = Table(title=escape(f"{summ['instance']}: {summ['method']} / {summ['fidelity']} / perpetual "
-                           f"{summ['perpetual']} -> {summ['status']}"))
+    kind = " (relaxation: a bound, not a plan to fly)" if summ.get("relaxation") else ""
+    t = Table(title=escape(f"{summ['instance']}: {summ['method']}{kind} / {summ['fidelity']} / "
+                           f"{summ['perpetual_label']} -> {summ['status']}"))
     for c in ("satellite", "downlinked [Mbit]", "collected [Mbit]", "on board at end [Mbit]", "start SoC [%]",
               "min SoC [%]", "final SoC [%]", "passes used"):
         t.add_column(escape(c), justify="left" if c == "satellite" else "right")
@@ -153,8 +155,12 @@ def _print_summary(summ: dict, schedule, trace, built, out_dir=None) -> None:
         con.print(escape(f"  {v['kind']}: {v['satellite']} {v['utc']}: {v['amount']:.6g} {v['unit']}"))
     if schedule.reason:
         con.print(escape(f"reason: {schedule.reason}"))
+    if summ.get("relaxation"):
+        con.print(escape(f"relaxation: {summ['relaxation']}; a bound on what the MILP can plan: no commands.csv "
+                         "or passes.ics"))
     if out_dir is not None:
-        con.print(f"written: {out_dir}/ (schedule.csv, passes.csv, timeline.csv, summary.json, problem.npz)")
+        con.print(f"written: {out_dir}/ (schedule.csv, passes.csv, timeline.csv, summary.json, problem.npz, "
+                  + ("report.html)" if summ.get("relaxation") else "commands.csv, passes.ics, report.html)"))
 
 
 def _write_outputs(out: Path, built, schedule, trace, summ, plot: bool, force: bool = False,
@@ -217,7 +223,7 @@ def solve(
     perpetual: str = typer.Option("sustain", "--perpetual", help="sustain (default: start from the scenario's state, end with at least the lower of the start energy and the steady-state level) | cyclic (the steady state: start chosen, end >= start) | from-start | off"),
     one_mode_per_step: bool = typer.Option(False, "--one-mode-per-step", help="milp: one mode per step (binary duty cycles; for short horizons)"),
     orbits: int = typer.Option(2, "--orbits", help="rolling: orbits planned ahead [count]", min=1),
-    judge: str = typer.Option("step", "--judge", help="replay that judges the plan: step | fine (1 s, geometry recomputed)"),
+    judge: str = typer.Option("auto", "--judge", help="replay that judges the plan: auto (default: fine where its work estimate allows, a week of ten satellites; else step) | step | fine (1 s, geometry recomputed)"),
     export: Optional[str] = typer.Option(None, "--export", help="also write the LP/MILP as FILE.mps or FILE.lp"),
     scheduler: Optional[str] = typer.Option(None, "--scheduler", help="decompose: address of an existing Dask scheduler (tcp://host:8786)"),
     workers: Optional[int] = typer.Option(None, "--workers", help="decompose: LocalCluster worker processes [count] (default 2; 0: serial)", min=0),
@@ -253,7 +259,7 @@ def solve(
                                **({"orbits": orbits} if method == "rolling" else {}),
                                **({"scheduler_address": scheduler, "workers": workers} if method == "decompose" else {}),
                                **({"mip_gap": mip_gap} if mip_gap is not None else {}))
-    with phase("fine replay at 1 s"):
+    with phase("the judge's replay"):
         fine = _fine(built, schedule, judge)
     summ = summary(instance, built, schedule, trace, judge="fine" if fine else "step", fine=fine)
     if out is not None:
@@ -291,11 +297,11 @@ def compare(
     time_limit: Optional[float] = typer.Option(None, "--time-limit", help="solver time limit per plan [s]"),
     mip_gap: Optional[float] = typer.Option(None, "--mip-gap", help="relative MIP gap [fraction], in [0, 1)"),
     orbits: int = typer.Option(2, "--orbits", help="rolling: orbits planned ahead [count]", min=1),
-    judge: str = typer.Option("step", "--judge", help="replay that judges every plan: step | fine (1 s, geometry recomputed)"),
+    judge: str = typer.Option("auto", "--judge", help="replay that judges every plan: auto (default: fine where its work estimate allows; else step) | step | fine (1 s, geometry recomputed)"),
     as_json: bool = typer.Option(False, "--json", help="print {schema_version, instance, rows: [...]}"),
 ) -> None:
     """Every baseline (greedy, energy-aware, rolling) beside the LP bound and the MILP,
-    from the heuristics' start and as the repeatable (cyclic) plan."""
+    from the scenario's state and as the steady state (cyclic)."""
     from rich.markup import escape
     from rich.table import Table
 
@@ -312,7 +318,7 @@ def compare(
         print(dumps(doc, allow_nan=False))
         return
     t = Table(title=escape(f"{instance}: {fidelity}"))
-    fine_col = judge == "fine"
+    fine_col = any("fine" in sm for sm in doc["rows"])
     for c in ("plan", "kind", "status", "downlinked [Mbit]") + (("step replay [Mbit]",) if fine_col else ()) + (
               "vs greedy", "vs best heuristic", "collected [Mbit]",
               "on board at end [Mbit]", "start SoC [%]", "min SoC [%]", "final SoC [%]", "passes used",

@@ -67,7 +67,7 @@ from swarmsched.power.battery import replay_energy, slice_changes_j
 from swarmsched.problem.fidelity import at_fidelity
 from swarmsched.problem.schedule import Schedule
 
-__all__ = ["FineTrace", "fine_replay", "fine_judge", "fine_work_samples", "MAX_FINE_SAMPLES", "FINE_STEP_S"]
+__all__ = ["FineTrace", "fine_replay", "fine_judge", "fine_applies", "JUDGES", "resolve_judge", "fine_work_samples", "MAX_FINE_SAMPLES", "FINE_STEP_S"]
 
 #: Default fine step [s].
 FINE_STEP_S = 1.0
@@ -219,6 +219,33 @@ def fine_work_samples(built, step_s: float = FINE_STEP_S) -> int:
     """Samples a fine replay of ``built`` costs: fine steps x satellites x modes."""
     p = built.problem
     return p.n_steps * _fine_steps_per_step(built, step_s) * p.n_sat * p.n_modes
+
+
+#: Judges of a plan: ``auto`` (the default: the fine replay where :func:`fine_applies`,
+#: else the step replay), ``step`` (the problem's arrays), ``fine`` (1 s, geometry recomputed).
+JUDGES = ("auto", "step", "fine")
+
+
+def fine_applies(built, schedule: Schedule, step_s: float = FINE_STEP_S,
+                 max_samples: int = MAX_FINE_SAMPLES) -> bool:
+    """Whether the fine replay can judge ``schedule``: a linear-link plan with geometry
+    (topological or actualized fidelity) whose work is within ``max_samples`` (a week of
+    ten satellites with five modes at 1 s)."""
+    try:
+        _fine_steps_per_step(built, step_s)
+    except InputError:
+        return False
+    return (schedule.fidelity != "maximum" and schedule.link == "linear"
+            and fine_work_samples(built, step_s) <= max_samples)
+
+
+def resolve_judge(judge: str, built, schedule: Schedule) -> str:
+    """``step`` or ``fine`` for a judge of :data:`JUDGES` (``auto``: :func:`fine_applies`)."""
+    if judge not in JUDGES:
+        raise ValueError(f"judge: got {judge!r}; expected one of {', '.join(JUDGES)}")
+    if judge == "auto":
+        return "fine" if schedule.has_plan and fine_applies(built, schedule) else "step"
+    return judge
 
 
 # ----------------------------------------------------------------------------- primitives

@@ -7,7 +7,8 @@ so each step is cut into time slices, one per mode with a non-zero duty, of leng
 1. consuming slices first (net power ``solar - load < 0`` in that step), then charging
    slices, each group in the model's mode order;
 2. in a step where the satellite transmits, the slices of the modes that key a radio are laid
-   over the view of the stations their radios send to in that step: in order of the end of
+   over the view of the stations their radios send to in that step (a radio with a set-up time
+   from AOS + ``setup_time_s``: the set-up seconds carry no data): in order of the end of
    that view (earliest first; a keying mode that sends nothing has the whole step), each from
    its view's start or right after the previous keying slice, whichever is later, but early
    enough that the keying slices still to come fit before the step ends.  The other slices
@@ -118,11 +119,13 @@ def _step_views(built, problem, tx: np.ndarray, s: int) -> list[dict[int, tuple[
         t0 = t * dt
         radio_view: dict[int, tuple[float, float]] = {}
         for w in windows:
-            a = max((w.aos_utc - start).total_seconds(), t0)
+            aos = (w.aos_utc - start).total_seconds()
             b = min((w.los_utc - start).total_seconds(), t0 + dt)
-            if b <= a:
-                continue
             for k in np.flatnonzero(sending[t, st_index[w.station]]):
+                # set-up: the radio's first setup_time_s after AOS carry no data
+                a = max(aos + float(problem.setup_time_s[s, k]), t0)
+                if b <= a:
+                    continue
                 lo, hi = radio_view.get(int(k), (a, b))
                 radio_view[int(k)] = (min(lo, a), max(hi, b))
         for m in keying:

@@ -89,6 +89,8 @@ def _summary_section(summ: dict, trace, pass_rows: list[dict]) -> str:
             ("passes used", f"{sum(r['used'] for r in pass_rows)} / {len(pass_rows)}")]
     if summ.get("bound_bits") is not None:
         kpis.insert(1, ("solver bound", f"{summ['bound_bits'] / 1e6:,.3f} Mbit"))
+    if summ.get("relaxation"):
+        kpis.insert(1, ("plan", '<span class="bad">relaxation: a bound, not a plan to fly</span>'))
     top = "".join(f'<div class="kpi">{_esc(k)}<b>{v}</b></div>' for k, v in kpis)
     rows = []
     for name, v in summ["per_satellite"].items():
@@ -171,9 +173,15 @@ def plan_notes(built, schedule, trace, summ: dict, command_rows: list[dict] | No
     notes = [f"scenario {sc.name}: {getattr(sc, 'description', '') or ''}".rstrip(": "),
              f"horizon {p.horizon_s / 3600:g} h from {built.times_utc[0]:%Y-%m-%d %H:%M:%S} UTC in {p.n_steps} steps "
              f"of {p.step_s:g} s",
-             f"method {schedule.method}, fidelity {schedule.fidelity}, status {summ['status']}"]
-    for e in sc.spacecraft:
-        notes.append(f"{e.name}: model {e.model.name} ({e.model_path}), initial SoC {100 * e.soc0:.1f} %")
+             f"method {schedule.method}, fidelity {schedule.fidelity}, status {summ['status']}",
+             f"perpetuity: {summ.get('perpetual_label', schedule.perpetual)}"]
+    if summ.get("relaxation"):
+        notes.append(f"relaxation: {summ['relaxation']}; a bound, not a plan to fly (no commands.csv or passes.ics)")
+    start_soc = trace.energy_j[:, 0] / built.problem.battery_capacity_j
+    for s, e in enumerate(sc.spacecraft):
+        given = f"; the scenario's state is {100 * e.soc0:.1f} %" if abs(start_soc[s] - e.soc0) > 5e-4 else ""
+        notes.append(f"{e.name}: model {e.model.name} ({e.model_path}), initial SoC {100 * start_soc[s]:.1f} %"
+                     + (f" (the {summ.get('perpetual_label')} start{given})" if given else ""))
     notes.append("data-rate factor per radio: " + ", ".join(f"{k} {v:g}" for k, v in built.f_dr.items()))
     notes += list(built.notes)
     if schedule.reason:

@@ -8,11 +8,15 @@
 * ``passes.ics``: one calendar event per used pass (RFC 5545; :mod:`swarmsched.report.calendar`);
 * ``report.html``: the self-contained report (:mod:`swarmsched.report.html`).
 
-Each file is written atomically (:func:`swarmsched.files.write_atomic`).
+A relaxation (``lp``, a bound: :func:`swarmsched.judge.status.relaxation_of`) is not a plan
+to fly: its folder has ``report.html`` (which says so) and no ``commands.csv`` or
+``passes.ics``.  Each file is written atomically (:func:`swarmsched.files.write_atomic`).
 """
 from __future__ import annotations
 
 from pathlib import Path
+
+from swarmsched.judge.status import relaxation_of
 
 __all__ = ["write_plan_products", "PRODUCT_NAMES"]
 
@@ -22,7 +26,8 @@ PRODUCT_NAMES = ("commands.csv", "passes.ics", "report.html")
 
 def write_plan_products(out_dir: str | Path, built, schedule, trace, summ: dict,
                         compare_rows: list[dict] | None = None) -> list[str]:
-    """Write :data:`PRODUCT_NAMES` into ``out_dir`` (created if missing); returns their paths.
+    """Write :data:`PRODUCT_NAMES` into ``out_dir`` (created if missing; a relaxation: only
+    ``report.html``); returns their paths.
 
     Parameters
     ----------
@@ -40,11 +45,12 @@ def write_plan_products(out_dir: str | Path, built, schedule, trace, summ: dict,
     out = Path(out_dir)
     out.mkdir(parents=True, exist_ok=True)
     passes = pass_rows(built, schedule, trace)
-    commands = command_rows(built, schedule, trace)
-    texts = {"commands.csv": rows_to_csv(commands),
-             "passes.ics": passes_calendar(passes, f"{summ['instance']} {summ['method']}"),
-             "report.html": report_html(built, schedule, trace, summ, passes, timeline_rows(built, schedule, trace),
-                                        compare_rows, command_rows=commands)}
+    relaxed = relaxation_of(schedule) is not None
+    commands = [] if relaxed else command_rows(built, schedule, trace)
+    texts = {} if relaxed else {"commands.csv": rows_to_csv(commands),
+                                "passes.ics": passes_calendar(passes, f"{summ['instance']} {summ['method']}")}
+    texts["report.html"] = report_html(built, schedule, trace, summ, passes, timeline_rows(built, schedule, trace),
+                                       compare_rows, command_rows=commands)
     paths = []
     for name, text in texts.items():
         write_atomic(out / name, text)

@@ -6,8 +6,10 @@
   each row assumes: the heuristics (greedy of seed 002, energy-aware, rolling horizon),
   the LP relaxation and the MILP from the heuristics' start (ending with at least the
   lowest end energy of the heuristics, so the MILP, which starts from the best of them,
-  is never below any), and the cyclic LP/MILP: start energy and buffers chosen, the
-  horizon ends with at least them - the repeatable plan a mission would fly.
+  is never below any; the heuristics' end energy as the planners count energy,
+  :meth:`~swarmsched.problem.problem.ScheduleProblem.planning_view`), and the steady state
+  (the cyclic LP/MILP): start energy and buffers chosen, the horizon ends with at least
+  them - the plan that repeats, not the spacecraft's state now.
 * :func:`bound_terms`: seed 002 Eq. 16 per radio with its terms.
 """
 from __future__ import annotations
@@ -29,11 +31,13 @@ ROW_ASSUMPTIONS = {
     "greedy": "heuristic, seed 002 Sec. IV-A: downlink at every opportunity; starts as the scenario says",
     "energy-aware": "heuristic: keys a radio only on cheap passes (energy per bit), processes what they carry",
     "rolling": "heuristic: LP/MILP over the next orbits, re-planned every orbit, first orbit flown",
-    "lp": "LP relaxation (a bound): same start as the heuristics, ends with >= their lowest end energy",
-    "milp": "optimal plan: same start as the heuristics, ends with >= their lowest end energy; "
-            "starts from the best heuristic",
-    "lp_cyclic": "LP relaxation (a bound) of the repeatable plan: start energy and buffers chosen, end >= start",
-    "milp_cyclic": "the plan a mission would fly: repeatable (start energy and buffers chosen, end >= start)",
+    "lp": "LP relaxation (a bound, not a plan to fly): starts as the scenario says, like the heuristics; "
+          "ends with >= their lowest end energy",
+    "milp": "optimal plan: starts as the scenario says, like the heuristics; ends with >= their lowest end energy; "
+            "starts its search from the best heuristic",
+    "lp_cyclic": "LP relaxation (a bound) of the steady state: start energy and buffers chosen, end >= start",
+    "milp_cyclic": "steady state: the plan that repeats day after day (start energy and buffers chosen, "
+                   "end >= start), not the spacecraft's state now",
 }
 _KIND = {"greedy": "heuristic", "energy-aware": "heuristic", "rolling": "heuristic", "lp": "bound",
          "milp": "optimal", "lp_cyclic": "bound", "milp_cyclic": "optimal"}

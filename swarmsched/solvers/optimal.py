@@ -69,8 +69,10 @@ def perpetual_rule(perpetual) -> str:
 def steady_state_energy_j(problem: ScheduleProblem, method: str = "milp", *, fidelity: str = "topological",
                           time_limit_s: float | None = None, mip_gap: float = 1e-4) -> np.ndarray | None:
     """(S,) [J]: the steady-state level, the start energy of the ``cyclic`` optimum of
-    ``method`` (None when that optimum has no plan)."""
-    cyc = solve_optimal(problem, method, fidelity=fidelity, perpetual="cyclic", time_limit_s=time_limit_s,
+    ``method`` with the start energy and buffers free (the plan that repeats, whatever the
+    state now; None when that optimum has no plan)."""
+    free = problem.copy(fix_initial_energy=np.zeros(problem.n_sat, bool), fix_initial_buffers=np.zeros(problem.n_sat, bool))
+    cyc = solve_optimal(free, method, fidelity=fidelity, perpetual="cyclic", time_limit_s=time_limit_s,
                         mip_gap=mip_gap)
     if not cyc.has_plan or cyc.initial_energy_j is None:
         return None
@@ -118,6 +120,10 @@ def solve_optimal(problem: ScheduleProblem, method: str = "milp", *, fidelity: s
         raise ValueError(f"method: got {method!r}; expected one of {', '.join(OPTIMAL_METHODS)}")
     perpetual = perpetual_rule(perpetual)
     t0 = time.perf_counter()
+    if perpetual == "sustain" and fidelity == "maximum":
+        # the maximum model's battery is sized never to bind: its steady state is any start,
+        # and its perpetuity is Eq. 12's (end with the start energy)
+        perpetual = "from-start"
     if perpetual == "sustain":
         steady = steady_state_energy_j(problem, method, fidelity=fidelity, time_limit_s=time_limit_s, mip_gap=mip_gap)
         end_energy_j = sustain_end_energy_j(at_fidelity(problem, fidelity), steady, end_energy_j)
@@ -346,9 +352,14 @@ def _schedule_from(p, model, ix, res: HighsResult, method, fidelity, perpetual, 
         info["attempts"] = res.attempts
     if res.inaccurate:
         info["inaccurate"] = True   # the replay's violations say how much
-    if method in ("lp", "conic") and (any(len(r) > 1 for r in p.rates_bps) or np.any(p.setup_energy_j > 0) or np.any(p.setup_time_s > 0)):
-        # the relaxation ignores pass overheads and discrete rates: a bound, replayed
-        # under its own rules (simulate skips the overhead checks for it)
+    if method == "lp":
+        # the relaxation of the MILP: a bound, replayed under its own rules (the judges skip
+        # the set-up checks for it); it writes no commands
+        info["relaxation"] = ("LP relaxation: continuous rates, no pass set-up energy or time, no minimum pass"
+                              if p.has_pass_decisions or np.any(p.min_pass_s > 0) else
+                              "LP relaxation (no discrete rates or pass overheads here: its value is the MILP's)")
+    elif method == "conic" and (any(len(r) > 1 for r in p.rates_bps) or np.any(p.setup_energy_j > 0)
+                                or np.any(p.setup_time_s > 0)):
         info["relaxation"] = "no pass set-up energy or time, continuous rates"
     common = dict(fidelity=fidelity, build_seconds=build_s, solve_seconds=res.seconds, info=info,
                   perpetual=perpetual)

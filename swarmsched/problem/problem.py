@@ -28,6 +28,12 @@ import numpy as np
 __all__ = ["ScheduleProblem", "find_passes", "overlap_segments", "Passes", "link_support"]
 
 
+#: A step whose lowest array power is below this share of its mean holds a jump (an
+#: eclipse entry or exit, a downlink that zeroes generation); elsewhere the power varies
+#: smoothly over a step and its mean is what the step delivers.
+SOLAR_JUMP_SHARE = 0.9
+
+
 def _shape_error(name: str, got, expected: str) -> ValueError:
     return ValueError(f"ScheduleProblem.{name}: got shape {tuple(got)}; expected {expected}")
 
@@ -256,12 +262,13 @@ class ScheduleProblem:
     @property
     def net_plan_w(self) -> np.ndarray:
         """Net power per mode the optimiser plans with (S, T, M) [W]: the step's lowest solar
-        power where the mode consumes at some second of the step (an eclipse entry or exit
-        inside the step, or a load above the array), so the battery floor holds at every
-        second whatever seconds the slice flies; the step's mean where it charges at every
-        second (the energy law is linear there; ``solar_w`` is the step's mean power as built)."""
+        power where the step holds a jump (lowest below :data:`SOLAR_JUMP_SHARE` of the mean:
+        an eclipse entry or exit inside the step) and the mode consumes at some second of it,
+        so the battery floor holds at every second whatever seconds the slice flies; the
+        step's mean elsewhere (``solar_w`` is the step's mean power as built)."""
         low = self.net_floor_w
-        return np.where(low < 0, low, self.net_power_w)
+        jump = self.solar_floor_w < SOLAR_JUMP_SHARE * self.solar_w
+        return np.where((low < 0) & jump, low, self.net_power_w)
 
     def rate_cap_bps(self, with_eta: bool = True) -> np.ndarray:
         """Highest bit rate per (S,T,G,K): min(alpha * P_tx, max rate) [bit/s] (Eq. 9).

@@ -177,6 +177,13 @@ def plan_notes(built, schedule, trace, summ: dict, command_rows: list[dict] | No
              f"perpetuity: {summ.get('perpetual_label', schedule.perpetual)}"]
     if summ.get("relaxation"):
         notes.append(f"relaxation: {summ['relaxation']}; a bound, not a plan to fly (no commands.csv or passes.ics)")
+    if getattr(schedule, "end_energy_j", None) is not None:
+        need = np.asarray(schedule.end_energy_j, float) / built.problem.battery_capacity_j
+        steady = (getattr(schedule, "info", {}) or {}).get("steady_state_energy_j")
+        notes.append("end energy at least " + ", ".join(f"{100 * x:.1f} %" for x in need) + " SoC"
+                     + ("" if steady is None else " (the lower of the start and the steady-state level "
+                        + ", ".join(f"{100 * e / c:.1f} %" for e, c in zip(steady, built.problem.battery_capacity_j))
+                        + ")"))
     start_soc = trace.energy_j[:, 0] / built.problem.battery_capacity_j
     for s, e in enumerate(sc.spacecraft):
         given = f"; the scenario's state is {100 * e.soc0:.1f} %" if abs(start_soc[s] - e.soc0) > 5e-4 else ""

@@ -50,7 +50,8 @@ def check_instance(bp, fidelity="topological", **kw):
         assert tr.downlinked_bits == pytest.approx(s.objective_bits, rel=1e-6, abs=1.0), name
     heur = [r for r in rows.values() if r.kind == "heuristic"]
     best = max(r.trace.downlinked_bits for r in heur)
-    low_end = np.min([r.trace.final_energy_j for r in heur], axis=0)
+    # the heuristics' end energy as the planners count it (compare_plans' end condition)
+    low_end = np.min([simulate(p.planning_view(), r.schedule).final_energy_j for r in heur], axis=0)
     lp, milp = rows["lp"].trace, rows["milp"].trace
     assert rows["lp"].schedule.status == rows["milp"].schedule.status == "optimal"
     assert lp.downlinked_bits >= milp.downlinked_bits * (1 - 1e-9) - 1.0

@@ -110,7 +110,7 @@ def test_solve_perpetual_infeasible_is_a_result(capsys):
 
 
 def test_compare_json(capsys):
-    code, out, _ = _run(capsys, "compare", RAX, "--horizon", "12h", "--json")
+    code, out, _ = _run(capsys, "compare", RAX, "--horizon", "12h", "--judge", "step", "--json")
     assert code == 0
     doc = json.loads(out)
     res = {r["plan"]: r for r in doc["rows"]}

@@ -182,8 +182,7 @@ class Greedy:
     """
 
     def __init__(self, problem: ScheduleProblem, fidelity: str = "topological", policy=None):
-        # the power a mode may count on at every second of a step: its plans hold at 1 s
-        p = at_fidelity(problem, fidelity).planning_view()
+        p = at_fidelity(problem, fidelity)
         self.p, self.fidelity, self.policy = p, fidelity, None
         S, T, M, G, K = p.n_sat, p.n_steps, p.n_modes, p.n_stations, p.n_radios
         self.exclusive = is_exclusive(fidelity)

@@ -95,6 +95,35 @@ def _load(instance: str, horizon_s, step, f_dr, fidelity="topological"):
     return build(sc, fidelity=fidelity, horizon_s=horizon_s, step_s=step, f_dr=f_dr)
 
 
+#: Help texts of the daily-loop options ``solve``, ``compare`` and ``conops`` share.
+START_HELP = "start of the plan, UTC (2025-03-20T06:00:00Z; default: the scenario's start_utc)"
+STATE_HELP = ("telemetry CSV / JSON records (satellite,utc,soc[,energy_wh,raw_bits,processed_bits]): "
+              "the latest row per satellite at or before --start is the start state")
+STATE_AGE_HELP = "largest age of the state at --start (default 6h)"
+TLE_FILE_HELP = "TLE / 3LE or OMM (.json/.csv/.xml) file replacing every orbit of the scenario"
+
+
+def _load_day(instance, horizon, step, f_dr, fidelity, start=None, state=None, state_max_age=None,
+              tle_file=None, keep=None, freeze=None):
+    """The day's problem (:func:`swarmsched.ops.day.prepare_day`) from the command-line options."""
+    from swarmsched.ops.day import prepare_day
+    from swarmsched.ops.inputs import parse_utc
+    from swarmsched.ops.state import STATE_MAX_AGE_S
+    return prepare_day(instance, fidelity=fidelity, horizon_s=parse_duration(horizon) if horizon else None,
+                       step_s=step, f_dr=f_dr, start_utc=parse_utc(start) if start else None, element_file=tle_file,
+                       state_file=state, keep=keep, freeze_s=parse_duration(freeze, "--freeze") if freeze else None,
+                       state_max_age_s=parse_duration(state_max_age, "--state-max-age") if state_max_age
+                       else STATE_MAX_AGE_S)
+
+
+def _assumed(summ: dict, day, perpetual: str) -> dict:
+    """``summ`` with the plan's ``assumptions`` (:func:`swarmsched.ops.assumptions.plan_assumptions`)."""
+    from swarmsched.ops.assumptions import plan_assumptions
+    summ["assumptions"] = plan_assumptions(day.built.scenario, perpetual=perpetual, judge=summ["judge"],
+                                           state=day.state, frozen=day.frozen)
+    return summ
+
+
 def _fine(built, schedule, judge: str):
     """The fine replay's summary, or None when ``judge`` is step; a plan the fine replay
     finds violating gets status ``violates`` (the judge is the fine replay then)."""
@@ -159,12 +188,16 @@ def _print_summary(summ: dict, schedule, trace, built, out_dir=None) -> None:
         con.print(escape(f"  {v['kind']}: {v['satellite']} {v['utc']}: {v['amount']:.6g} {v['unit']}"))
     if schedule.reason:
         con.print(escape(f"reason: {schedule.reason}"))
+    if summ.get("assumptions"):
+        from swarmsched.ops.assumptions import assumption_lines
+        for line in assumption_lines(summ["assumptions"]):
+            con.print(escape(f"assumed: {line}"))
     if out_dir is not None:
         con.print(f"written: {out_dir}/ (schedule.csv, passes.csv, timeline.csv, summary.json, problem.npz)")
 
 
 def _write_outputs(out: Path, built, schedule, trace, summ, plot: bool, force: bool = False,
-                   options: dict | None = None) -> None:
+                   options: dict | None = None, day=None) -> None:
     """The run's files, written into a temporary folder that then replaces ``out`` as a whole."""
     from swarmsched.files import run_folder, run_identity, write_atomic
     from swarmsched.report.tables import (
@@ -180,6 +213,9 @@ def _write_outputs(out: Path, built, schedule, trace, summ, plot: bool, force: b
                  "objective_bits": float(schedule.objective_bits) if np.isfinite(schedule.objective_bits) else None})
     full["identity"] = run_identity(summ["instance"], options or {},
                                     horizon_s=float(built.scenario.duration_s), step_s=float(built.problem.step_s))
+    if day is not None:
+        from swarmsched.ops.day import identity_inputs
+        full["identity"]["inputs"] = identity_inputs(day)
     texts = {"schedule.csv": rows_to_csv(schedule_rows(built, schedule, trace)),
              "passes.csv": rows_to_csv(pass_rows(built, schedule, trace)),
              "timeline.csv": rows_to_csv(timeline_rows(built, schedule, trace)),
@@ -188,6 +224,7 @@ def _write_outputs(out: Path, built, schedule, trace, summ, plot: bool, force: b
         for name, text in texts.items():
             write_atomic(tmp / name, text)
         write_atomic(tmp / "problem.npz", built.problem.to_npz_bytes())
+        write_atomic(tmp / "schedule.npz", schedule.to_npz_bytes())
         from swarmsched.report.products import write_plan_products
         write_plan_products(tmp, built, schedule, trace, summ)
         if plot:
@@ -231,10 +268,16 @@ def solve(
     force: bool = typer.Option(False, "--force", help="replace an --out folder that already holds files"),
     plot: bool = typer.Option(False, "--plot", help="also energy/data/rates/modes PNGs in --out"),
     as_json: bool = typer.Option(False, "--json", help="print the summary as JSON (docs/json-schema/solve.json)"),
+    start: Optional[str] = typer.Option(None, "--start", help=START_HELP),
+    state: Optional[str] = typer.Option(None, "--state", help=STATE_HELP),
+    state_max_age: Optional[str] = typer.Option(None, "--state-max-age", help=STATE_AGE_HELP),
+    tle_file: Optional[str] = typer.Option(None, "--tle-file", help=TLE_FILE_HELP),
+    keep: Optional[str] = typer.Option(None, "--keep", help="a solve --out folder whose commands fly unchanged over --freeze"),
+    freeze: Optional[str] = typer.Option(None, "--freeze", help="span from --start kept from --keep (90m, 3h; whole steps)"),
 ) -> None:
     """Plan an instance and replay the plan; every figure comes from the replay."""
+    from swarmsched.ops.day import plan_day
     from swarmsched.report.tables import summary
-    from swarmsched.solvers.compare import plan
     horizon_s = _check_options(method, fidelity, horizon, step, f_dr, time_limit, mip_gap, perpetual, judge)
     if plot and out is None:
         raise InputError.one("--plot", "output directory", None, "--out DIR (the figures go there)")
@@ -247,27 +290,29 @@ def solve(
         raise InputError.one("--export", "model file", export, "FILE.mps or FILE.lp with --method lp or milp")
     from swarmsched.cli.display import phase
     with phase("geometry, power and the problem's arrays"):
-        built = _load(instance, horizon_s, step, f_dr, fidelity)
+        day = _load_day(instance, horizon, step, f_dr, fidelity, start, state, state_max_age, tle_file, keep, freeze)
+        built = day.built
     if export is not None:
         from swarmsched.solvers import export_model
         export_model(built.problem, export, method, fidelity=fidelity, perpetual=perpetual,
                      one_mode_per_step=one_mode_per_step)
     t0 = time.perf_counter()   # the time limit covers the program's build, the solve and the replay
     with phase(f"{method}: build, solve and replay"):
-        schedule, trace = plan(built.problem, method, fidelity=fidelity, perpetual=perpetual,
+        schedule, trace = plan_day(day, method, fidelity=fidelity, perpetual=perpetual,
                                time_limit_s=_remaining(time_limit, t0), one_mode_per_step=one_mode_per_step,
                                **({"orbits": orbits} if method == "rolling" else {}),
                                **({"scheduler_address": scheduler, "workers": workers} if method == "decompose" else {}),
                                **({"mip_gap": mip_gap} if mip_gap is not None else {}))
     with phase("fine replay at 1 s"):
         fine = _fine(built, schedule, judge)
-    summ = summary(instance, built, schedule, trace, judge="fine" if fine else "step", fine=fine)
+    summ = _assumed(summary(instance, built, schedule, trace, judge="fine" if fine else "step", fine=fine), day,
+                    schedule.perpetual)
     if out is not None:
         with phase("report: tables, products and figures"):
                 _write_outputs(Path(out), built, schedule, trace, summ, plot, force,
                            dict(method=method, fidelity=fidelity, f_dr=f_dr, time_limit=time_limit, mip_gap=mip_gap,
                                 perpetual=perpetual, one_mode_per_step=one_mode_per_step, orbits=orbits, judge=judge,
-                                plot=plot))
+                                plot=plot, start=start, state_max_age=state_max_age, freeze=freeze), day)
     if as_json:
         print(dumps(summ, allow_nan=False))
     else:
@@ -299,6 +344,10 @@ def compare(
     orbits: int = typer.Option(2, "--orbits", help="rolling: orbits planned ahead [count]", min=1),
     judge: str = typer.Option("step", "--judge", help="replay that judges every plan: step | fine (1 s, geometry recomputed)"),
     as_json: bool = typer.Option(False, "--json", help="print {schema_version, instance, rows: [...]}"),
+    start: Optional[str] = typer.Option(None, "--start", help=START_HELP),
+    state: Optional[str] = typer.Option(None, "--state", help=STATE_HELP),
+    state_max_age: Optional[str] = typer.Option(None, "--state-max-age", help=STATE_AGE_HELP),
+    tle_file: Optional[str] = typer.Option(None, "--tle-file", help=TLE_FILE_HELP),
 ) -> None:
     """Every baseline (greedy, energy-aware, rolling) beside the LP bound and the MILP,
     from the heuristics' start and as the repeatable (cyclic) plan."""
@@ -309,11 +358,13 @@ def compare(
     from swarmsched.solvers.compare import compare_plans
     horizon_s = _check_options(None, fidelity, horizon, step, f_dr, time_limit, mip_gap, judge=judge)
     with phase("geometry, power and the problem's arrays"):
-        built = _load(instance, horizon_s, step, f_dr, fidelity)
+        day = _load_day(instance, horizon, step, f_dr, fidelity, start, state, state_max_age, tle_file)
+        built = day.built
     with phase("every baseline and the optimum: build, solve and replay"):
         rows = compare_plans(built.problem, fidelity, time_limit_s=time_limit, mip_gap=mip_gap, orbits=orbits)
     with phase("replays and summaries"):
         doc = _compare_json(instance, built, rows, judge)
+        doc["assumptions"] = _assumed({"judge": judge}, day, "per row")["assumptions"]
     if as_json:
         print(dumps(doc, allow_nan=False))
         return
@@ -340,6 +391,9 @@ def compare(
     for r in rows:
         if r.schedule.reason:
             con.print(escape(f"{r.name}: {r.schedule.status}: {r.schedule.reason}"))
+    from swarmsched.ops.assumptions import assumption_lines
+    for line in assumption_lines(doc["assumptions"]):
+        con.print(escape(f"assumed: {line}"))
 
 
 @app.command()

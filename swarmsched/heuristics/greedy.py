@@ -245,7 +245,8 @@ class Greedy:
         key = (i, k)
         if key not in self.chosen:   # decided when data first wait during the pass
             rate, pbits = self.pass_rate(i, k)
-            setup = float(p.setup_energy_j[s, k])
+            paid = bool(self.passes.start[i] == 0 and p.setup_paid[s, g, k])   # set up before the horizon
+            setup = 0.0 if paid else float(p.setup_energy_j[s, k])
             worth = self.policy is None or self.policy.worth(s, t, g, k)
             if pbits > 0 and (self.D[s] > 0 or self.R[s] > 0) and worth:
                 before = st.extra_j
@@ -253,8 +254,8 @@ class Greedy:
                 low, end = st.totals()
                 if low >= st.floor_j - 1e-9 and end >= st.reserve_j - 1e-9:
                     self.chosen[key] = rate
-                    self.setup_left[key] = float(p.setup_time_s[s, k])
-                    if setup > 0 or p.setup_time_s[s, k] > 0 or p.rates_bps[k]:
+                    self.setup_left[key] = 0.0 if paid else float(p.setup_time_s[s, k])
+                    if not paid and (setup > 0 or p.setup_time_s[s, k] > 0 or p.rates_bps[k]):
                         self.used[s, t, g, k] = True
                 else:
                     st.extra_j = before

@@ -177,6 +177,8 @@ def _transmit_time(p, schedule, duty, exclusive, rec):
         for i in range(len(passes)):
             s, g, a, b = passes.satellite[i], passes.station[i], passes.start[i], passes.stop[i]
             for k in range(p.n_radios):
+                if a == 0 and p.setup_paid[s, g, k]:
+                    continue        # set up before the horizon: its set-up time is behind it
                 sent = tx[s, a:b, g, k].sum()
                 room = p.visible[s, a:b, g].sum() - p.setup_time_s[s, k] / p.step_s
                 if sent > 1e-9 and sent > room + 1e-6:

@@ -77,6 +77,7 @@ class ScheduleProblem:
     collect_value: np.ndarray | None = None    # (S,M) utility per bit collected in mode m
     onboard_value: np.ndarray = 0.0            # (S,) utility per processed bit added on board
     onboard_raw_value: np.ndarray = 0.0        # (S,) utility per raw bit added on board
+    setup_paid: np.ndarray | None = None       # (S,G,K) bool: the pass in view at step 0 was set up before it
     shannon_bandwidth_hz: np.ndarray | None = None  # (S,K) [Hz] for the conic link
     shannon_snr_per_w: np.ndarray | None = None     # (S,T,G,K) c [Hz/W]: SNR = c P / B
     satellite_names: list[str] = field(default_factory=list)
@@ -138,6 +139,7 @@ class ScheduleProblem:
         arr("setup_energy_j", (S, K), default=0.0)
         arr("setup_time_s", (S, K), default=0.0)
         arr("min_pass_s", (S, K), default=0.0)
+        arr("setup_paid", (S, G, K), bool, default=False)
         arr("eta", (S, T, G), default=1.0)
         if self.collect_bps is not None and np.ndim(self.collect_bps) == 3:
             arr("collect_bps", (S, T, M))
@@ -342,6 +344,8 @@ class ScheduleProblem:
         if self.start_utc is not None:
             from datetime import timedelta
             values["start_utc"] = self.start_utc + timedelta(seconds=start * self.step_s)
+        if start > 0:   # a pass in view at the window's start was not set up before it unless told
+            values["setup_paid"] = np.zeros_like(self.setup_paid)
         values.update(changes)
         return ScheduleProblem(**values)
 

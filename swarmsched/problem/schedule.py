@@ -106,3 +106,28 @@ class Schedule:
         return cls(duty=duty, tx_time=z4, bits=z4.copy(), processed_bits=np.zeros((S, T)),
                    collected_bits=np.zeros((S, T)), pass_used=np.zeros((S, T, G, K), bool),
                    method=method, status=status, reason=reason, objective_bits=0.0, **kw)
+
+    #: Decision arrays written by :meth:`to_npz_bytes` (None ones are left out).
+    _ARRAYS = ("duty", "tx_time", "bits", "processed_bits", "collected_bits", "pass_used", "tx_energy_j",
+               "mode_processed_bits", "mode_collected_bits", "initial_energy_j", "initial_raw_bits",
+               "initial_downlink_bits")
+    _TEXTS = ("method", "status", "link", "fidelity", "reason", "perpetual")
+
+    def to_npz_bytes(self) -> bytes:
+        """The decisions as a NumPy ``.npz`` archive (bytes; ``schedule.npz`` of ``solve --out``),
+        re-loadable with :meth:`from_npz` to replay, keep or compare a plan."""
+        import io
+        arrays = {k: np.asarray(getattr(self, k)) for k in self._ARRAYS if getattr(self, k) is not None}
+        arrays.update({k: np.array(str(getattr(self, k))) for k in self._TEXTS})
+        buf = io.BytesIO()
+        np.savez_compressed(buf, **arrays)
+        return buf.getvalue()
+
+    @classmethod
+    def from_npz(cls, path) -> "Schedule":
+        """The schedule written by :meth:`to_npz_bytes`."""
+        with np.load(path, allow_pickle=False) as z:
+            values = {k: z[k] for k in cls._ARRAYS if k in z.files}
+            values.update({k: str(z[k]) for k in cls._TEXTS if k in z.files})
+        values["pass_used"] = np.asarray(values["pass_used"], bool)
+        return cls(**values)

@@ -242,7 +242,27 @@ def modes_figure(built, schedule, trace):
 def plan_figures(built, schedule, trace) -> dict:
     """``{file name: matplotlib Figure}`` for :data:`FIGURE_NAMES` (the caller closes them)."""
     makers = (energy_figure, data_figure, rates_figure, modes_figure)
-    return {name: make(built, schedule, trace) for name, make in zip(FIGURE_NAMES, makers)}
+    figs = {name: make(built, schedule, trace) for name, make in zip(FIGURE_NAMES, makers)}
+    frozen = int(schedule.info.get("frozen_steps", 0) or 0)
+    if frozen:
+        for fig in figs.values():
+            _mark_frozen(fig, built, frozen)
+    return figs
+
+
+def _mark_frozen(fig, built, steps: int) -> None:
+    """Hatch the frozen span (the kept plan's commands) on every axis of ``fig``."""
+    from datetime import timedelta
+
+    import matplotlib.dates as mdates
+    start = built.times_utc[0]
+    end = start + timedelta(seconds=steps * built.problem.step_s)
+    for i, ax in enumerate(fig.axes):
+        lo, hi = mdates.date2num(start), mdates.date2num(end)
+        if ax.get_xlim()[1] < lo - 1:       # an axis not on the clock (hours from the start)
+            lo, hi = 0.0, steps * built.problem.step_s / 3600.0
+        ax.axvspan(lo, hi, facecolor="none", edgecolor="0.72", hatch="//", linewidth=0,
+                   label="frozen (kept commands)" if i == 0 else None, zorder=0.5)
 
 
 def write_figures(out_dir: str | Path, built, schedule, trace) -> list[str]:

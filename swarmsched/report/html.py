@@ -110,6 +110,18 @@ def _compare_section(compare_rows: list[dict] | None) -> str:
     return f"<h2>Plans compared</h2>{table_html(compare_rows, cols, left=tuple(k for k in keys if k in ('plan', 'status')))}"
 
 
+def _assumptions_section(summ: dict) -> str:
+    """What the plan assumed (element-set ages, start state, frozen span, rule, judge);
+    a warning stands out."""
+    a = summ.get("assumptions")
+    if not a:
+        return ""
+    from swarmsched.ops.assumptions import assumption_lines
+    items = "".join((f"<li><strong>{_esc(x)}</strong></li>" if x.startswith("WARNING") or "PAST THE" in x
+                     else f"<li>{_esc(x)}</li>") for x in assumption_lines(a))
+    return f"<h2>What this plan assumed</h2><ul class='notes'>{items}</ul>"
+
+
 def _figures_section(built, schedule, trace) -> str:
     from swarmsched.report.figures import plan_figures
     titles = {"modes.png": "Modes flown (UTC), eclipses and passes shaded",
@@ -215,7 +227,7 @@ def report_html(built, schedule, trace, summ: dict, pass_rows: list[dict], timel
             f"<meta name='viewport' content='width=device-width, initial-scale=1'>"
             f"<title>{_esc(title)}</title><style>{_CSS}</style></head><body>"
             f"<h1>{_esc(title)}</h1><p class='sub'>swarmsched {__version__}, generated {when}</p>"
-            f"{_summary_section(summ, trace, pass_rows)}{_compare_section(compare_rows)}"
+            f"{_summary_section(summ, trace, pass_rows)}{_assumptions_section(summ)}{_compare_section(compare_rows)}"
             f"{_figures_section(built, schedule, trace)}{_passes_section(pass_rows)}"
             f"{_timeline_section(timeline_rows)}<h2>Notes and assumptions</h2><ul class='notes'>{notes}</ul>"
             "</body></html>\n")

@@ -286,6 +286,8 @@ def _decode(p: ScheduleProblem, model: LinearModel, ix: Index, xv: np.ndarray) -
     if "y" in model.blocks:
         y_s, y_t0, y_g, y_k, _, _ = ix.y_info
         on = model.value(xv, "y") > 0.5
+        if ix.y_paid is not None:   # a pass set up before the horizon is not set up again
+            on &= ~ix.y_paid
         used[y_s[on], y_t0[on], y_g[on], y_k[on]] = True
     mode_proc = np.zeros(S * T * M)
     mode_col = np.zeros(S * T * M)

@@ -87,6 +87,7 @@ class Index:
     bits_coef: np.ndarray   # Mbit per unit w
     y_info: tuple | None = None     # per y: (satellite, first step, station, radio, pass, rate option)
     v_info: tuple | None = None     # per v: (shared step x station key, satellite)
+    y_paid: np.ndarray | None = None    # per y: its pass was set up before the horizon
     exclusive: bool = False
     bits_ub_mbit: float = 1.0
 
@@ -318,7 +319,9 @@ def add_passes(m: LinearModel, ix: Index) -> None:
         y_s = passes.satellite[y_pass]
         ix.y_info = (y_s, passes.start[y_pass], passes.station[y_pass], y_k, y_pass, ykeys % n_opt)
         # set-up time: the first setup_time_s of a used pass carry nothing
-        st_frac = p.setup_time_s[y_s, y_k] / p.step_s
+        paid = (passes.start[y_pass] == 0) & p.setup_paid[y_s, passes.station[y_pass], y_k]
+        st_frac = np.where(paid, 0.0, p.setup_time_s[y_s, y_k] / p.step_s)
+        ix.y_paid = paid
         has_t = np.flatnonzero(st_frac > 0)
         if has_t.size:
             view = np.array([p.visible[passes.satellite[i], passes.start[i]:passes.stop[i], passes.station[i]].sum()
@@ -422,6 +425,8 @@ def add_energy(m: LinearModel, ix: Index, perpetual: str, end_energy_j=None) -> 
     if "y" in m.blocks:
         y_s, y_t0, _, y_k, _, _ = ix.y_info
         setup = p.setup_energy_j[y_s, y_k] / KJ / p.discharge_efficiency[y_s]
+        if ix.y_paid is not None:   # a pass set up before the horizon pays nothing again
+            setup = np.where(ix.y_paid, 0.0, setup)
         extra.append((m.blocks["y"], _csr(y_s * T + y_t0, np.arange(m.blocks["y"].size), -setup,
                                           (ST, m.blocks["y"].size))))
     if "en" in m.blocks:

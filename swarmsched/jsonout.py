@@ -19,6 +19,24 @@ def versioned(document: dict[str, Any]) -> dict[str, Any]:
     return {"schema_version": SCHEMA_VERSION, **{k: v for k, v in document.items() if k != "schema_version"}}
 
 
+def strict(value: Any) -> Any:
+    """``value`` as strict JSON values: NaN and infinities become null (a reader outside
+    Python cannot parse them), NumPy scalars and arrays plain numbers and lists, tuples lists."""
+    import math
+
+    if isinstance(value, dict):
+        return {str(k): strict(v) for k, v in value.items()}
+    if isinstance(value, (list, tuple)):
+        return [strict(v) for v in value]
+    if hasattr(value, "tolist") and not isinstance(value, (str, bytes)):   # NumPy scalar or array
+        return strict(value.tolist())
+    if isinstance(value, float) and not math.isfinite(value):
+        return None
+    return value
+
+
 def dumps(document: dict[str, Any], **kwargs: Any) -> str:
-    """The JSON text of a versioned document (``json.dumps`` keywords)."""
-    return json.dumps(versioned(document), **kwargs)
+    """The strict JSON text of a versioned document (``json.dumps`` keywords; never NaN or
+    Infinity: :func:`strict`)."""
+    kwargs["allow_nan"] = False
+    return json.dumps(strict(versioned(document)), **kwargs)

@@ -58,7 +58,10 @@ def conops_cmd(
     days: Optional[float] = typer.Option(None, "--days", help="horizon [days] (default: the scenario's)"),
     method: str = typer.Option("milp", "--method", help="milp | greedy | fixed"),
     sequence: Optional[str] = typer.Option(None, "--sequence", help="timelines repeated by --method fixed, comma-separated"),
-    out: Optional[str] = typer.Option(None, "--out", help="directory for conops.md, conops.csv, conops.json"),
+    out: Optional[str] = typer.Option(None, "--out", help="folder for conops.md, conops.csv, conops.json (created; one that holds files needs --force)"),
+    force: bool = typer.Option(False, "--force", help="replace an --out folder that already holds files"),
+    start: Optional[str] = typer.Option(None, "--start", help="start of the plan, UTC (default: the scenario's start_utc)"),
+    tle_file: Optional[str] = typer.Option(None, "--tle-file", help="TLE / 3LE or OMM file replacing every orbit of the scenario"),
     json_out: bool = typer.Option(False, "--json", help="print JSON"),
     time_limit: float = typer.Option(120.0, "--time-limit", help="MILP time limit [s]"),
 ) -> int:
@@ -70,28 +73,35 @@ def conops_cmd(
     from swarmsched.files import write_atomic
     from swarmsched.scenario import load_scenario
 
-    if out is not None and not Path(out).is_dir():
-        raise InputError.one("--out", "directory", out, "an existing directory")
+    from swarmsched.files import check_output_dir, run_folder
+    from swarmsched.ops.inputs import load_plan_scenario, parse_utc
+    if out is not None:
+        check_output_dir("--out", out, force)
     seq = [x.strip() for x in sequence.split(",") if x.strip()] if sequence else None
-    cp, result = conops(load_scenario(instance), days=days, method=method, sequence=seq, time_limit_s=time_limit)
+    scenario = load_plan_scenario(instance, start_utc=parse_utc(start) if start else None, element_file=tle_file)
+    cp, result = conops(scenario, days=days, method=method, sequence=seq, time_limit_s=time_limit)
     if not result.figures:
         print(dumps({"method": method, "status": result.status, "reason": result.reason})
               if json_out else f"{method}: {result.status}: {result.reason}")
-        return 1
+        raise typer.Exit(code=1)
     rows = orbit_rows(cp, result)
     totals = summary_rows(rows)
     md, data = to_markdown(rows, totals), _plan_json(cp, result, rows, totals)
     if out is not None:
-        write_atomic(Path(out) / "conops.md", md)
-        write_atomic(Path(out) / "conops.csv", to_csv(rows, totals))
-        write_atomic(Path(out) / "conops.json", json.dumps(data, indent=2, default=str))
+        with run_folder(Path(out), force) as tmp:
+            write_atomic(tmp / "conops.md", md)
+            write_atomic(tmp / "conops.csv", to_csv(rows, totals))
+            write_atomic(tmp / "conops.json", dumps(data, indent=2, default=str) + "\n")
     if json_out:
-        print(json.dumps(data, indent=2, default=str))
+        print(dumps(data, indent=2, default=str))
     else:
         f = result.figures
         print(f"{method}: {result.status}; utility {f['utility'] / 1e6:.2f} value-Mbit, "
               f"science {sum(f['science_bits']) / 1e6:.1f} Mbit, downlinked {sum(f['downlinked_bits']) / 1e6:.1f} Mbit, "
               f"min SoC {100 * min(f['min_soc']):.1f} %, {f['violations']} replay violations "
               f"(build {result.build_seconds:.1f} s, solve {result.solve_seconds:.1f} s)")
+        if result.reason:
+            print(f"reason: {result.reason}")
         print(md)
-    return 0 if result.status != "violates" else 1
+    if result.status == "violates":
+        raise typer.Exit(code=1)

@@ -592,6 +592,12 @@ def evaluate(cp: ConopsProblem, result: PlanResult) -> PlanResult:
     }
     if trace.violations and result.status in ("optimal", "heuristic", "time_limit"):
         result.status = "violates"
+        counts = {}
+        for v in trace.violations:
+            counts[v.kind] = counts.get(v.kind, 0) + 1
+        said = ", ".join(f"{k} x{n}" for k, n in sorted(counts.items()))
+        result.reason = (f"the replay finds {len(trace.violations)} violation(s) by rule: {said}"
+                         + (f"; {result.reason}" if result.reason else ""))
     return result
 
 

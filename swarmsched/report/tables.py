@@ -236,4 +236,5 @@ def rows_to_csv(rows: list[dict]) -> str:
 
 
 def dumps(obj) -> str:
-    return json.dumps(obj, indent=2, allow_nan=False)
+    from swarmsched.jsonout import strict
+    return json.dumps(strict(obj), indent=2, allow_nan=False)

@@ -77,7 +77,8 @@ class MonteCarloResult:
     traces: list = field(default_factory=list)
 
     def to_json(self) -> str:
-        return json.dumps(self.summary, indent=2, sort_keys=True)
+        from swarmsched.jsonout import strict
+        return json.dumps(strict(self.summary), indent=2, sort_keys=True, allow_nan=False)
 
 
 def _metrics(result: Mapping[str, Any], run: int) -> dict:

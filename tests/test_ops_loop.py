@@ -1,0 +1,215 @@
+"""The daily operations loop: plan from a telemetry state, keep a frozen span of a previous
+plan, compare a plan with telemetry, and what a plan assumed (through ``swarmsched.cli.main``)."""
+from __future__ import annotations
+
+import csv
+import hashlib
+import json
+from datetime import datetime, timedelta, timezone
+from pathlib import Path
+
+import jsonschema
+import numpy as np
+import pytest
+
+from swarmsched.cli import main
+from swarmsched.judge.simulate import simulate
+from swarmsched.problem.problem import ScheduleProblem
+from swarmsched.problem.schedule import Schedule
+from swarmsched.solvers.methods import solve
+
+ROOT = Path(__file__).resolve().parents[1]
+CUBE = str(ROOT / "instances" / "cubesat-3u-day.yaml")
+TLE = ROOT / "instances" / "three-sats.tle"
+
+
+def _strict(text: str):
+    def refuse(name):
+        raise ValueError(f"non-strict JSON constant {name}")
+    return json.loads(text, parse_constant=refuse)
+
+
+def _run(argv, capsys):
+    code = main([str(a) for a in argv])
+    out = capsys.readouterr()
+    return code, out.out, out.err
+
+
+@pytest.fixture(scope="module")
+def day1(tmp_path_factory):
+    """A 24 h MILP plan of the 3U CubeSat (the plan the frozen span is kept from)."""
+    d = tmp_path_factory.mktemp("loop") / "day1"
+    assert main(["solve", CUBE, "--method", "milp", "--out", str(d)]) == 0
+    return d
+
+
+def test_solve_starts_at_the_state(tmp_path, capsys):
+    state = tmp_path / "s.csv"
+    state.write_text("satellite,utc,soc,raw_bits,processed_bits\n"
+                     "CUBE-1,2025-03-20T04:30:00Z,0.81,5e7,1e8\n"
+                     "CUBE-1,2025-03-20T05:40:00Z,0.62,2e7,3e7\n"      # the latest at or before the start
+                     "CUBE-1,2025-03-20T06:30:00Z,0.10,0,0\n")         # after the start: not used
+    out = tmp_path / "p"
+    code, _, err = _run(["solve", CUBE, "--start", "2025-03-20T06:00:00Z", "--horizon", "12h", "--state", state,
+                         "--out", out], capsys)
+    assert code == 0, err
+    summ = _strict((out / "summary.json").read_text())
+    assert summ["per_satellite"]["CUBE-1"]["initial_soc"] == pytest.approx(0.62, abs=1e-9)
+    assert summ["data"]["onboard_start_bits"] == pytest.approx(5e7, rel=1e-9)
+    assert summ["violations"] == 0
+    with open(out / "schedule.csv") as f:
+        rows = list(csv.DictReader(f))
+    assert rows[0]["time_utc"] == "2025-03-20T06:00:00Z" and len(rows) == 12 * 60
+    sha = hashlib.sha256(state.read_bytes()).hexdigest()
+    assert summ["identity"]["inputs"]["state"] == {str(state): sha}
+    assert summ["identity"]["inputs"]["start_utc"] == "2025-03-20T06:00:00Z"
+    st = summ["assumptions"]["start_state"]
+    assert st["source"] == "telemetry" and st["satellites"]["CUBE-1"]["row"] == 2
+    assert st["satellites"]["CUBE-1"]["age_s"] == pytest.approx(20 * 60)
+
+
+@pytest.mark.parametrize("rows, field", [
+    ("CUBE-1,2025-03-19T20:00:00Z,0.8\n", "row 1: utc"),                 # 10 h old, limit 6 h
+    ("CUBE-1,2025-03-20T05:00:00Z,1.3\n", "row 1: soc"),                 # SoC outside [0, 1]
+    ("CUBE-2,2025-03-20T05:00:00Z,0.8\n", "satellite"),                  # CUBE-1 missing
+    ("CUBE-1,yesterday,0.8\n", "row 1: utc"),                            # malformed
+    ("CUBE-1,2025-03-20T05:00:00Z,\n", "row 1: soc"),
+])
+def test_a_bad_state_is_one_line_and_exit_2(tmp_path, capsys, rows, field):
+    state = tmp_path / "s.csv"
+    state.write_text("satellite,utc,soc\n" + rows)
+    out = tmp_path / "p"
+    code, _, err = _run(["solve", CUBE, "--start", "2025-03-20T06:00:00Z", "--horizon", "1h", "--state", state,
+                         "--out", out], capsys)
+    assert code == 2
+    lines = err.strip().splitlines()
+    assert len(lines) == 1 and str(state) in lines[0] and field in lines[0] and "expected" in lines[0]
+    assert not out.exists()
+
+
+def test_json_records_state_and_age_option(tmp_path, capsys):
+    state = tmp_path / "s.json"
+    state.write_text(json.dumps([{"satellite": "CUBE-1", "utc": "2025-03-19T20:00:00Z", "soc": 0.7}]))
+    code, out, err = _run(["solve", CUBE, "--start", "2025-03-20T06:00:00Z", "--horizon", "2h", "--state", state,
+                           "--state-max-age", "12h", "--json"], capsys)
+    assert code == 0, err
+    assert _strict(out)["initial_soc"] == pytest.approx(0.7)
+
+
+def test_keep_flies_the_frozen_commands_unchanged(day1, tmp_path, capsys):
+    out = tmp_path / "day2"
+    code, _, err = _run(["solve", CUBE, "--method", "milp", "--start", "2025-03-20T06:00:00Z", "--horizon", "12h",
+                         "--keep", day1, "--freeze", "3h", "--out", out], capsys)
+    assert code == 0, err
+    lo, hi = "2025-03-20T06:00:00.000Z", "2025-03-20T09:00:00.000Z"
+    read = lambda d: list(csv.DictReader(open(d / "commands.csv")))
+    key = lambda r: (r["satellite"], r["start_utc"], r["end_utc"], r["mode"], r["attitude"], r["radios"])
+    before = [r for r in read(day1) if r["start_utc"] >= lo and r["end_utc"] < hi]
+    after = [r for r in read(out) if r["start_utc"] >= lo and r["end_utc"] < hi]
+    # the first command kept began before the start; in the new plan it begins at the start
+    assert [key(r) for r in before] == [key(r) for r in after[1:]]
+    assert len(before) >= 3
+    for a, b in zip(before, after[1:]):
+        assert float(a["bits"]) == pytest.approx(float(b["bits"]), abs=1.0)
+    first_day1 = [r for r in read(day1) if r["start_utc"] < lo < r["end_utc"]]
+    assert after[0]["mode"] == first_day1[0]["mode"]
+    summ = _strict((out / "summary.json").read_text())
+    assert summ["violations"] == 0
+    # no seam: the new plan starts at day 1's predicted SoC at 06:00 (its timeline)
+    t1 = [r for r in csv.DictReader(open(day1 / "schedule.csv")) if r["time_utc"] == "2025-03-20T05:59:00Z"][0]
+    assert summ["initial_soc"] == pytest.approx(float(t1["soc"]), abs=1e-6)
+    assert summ["assumptions"]["frozen"]["steps"] == 180
+    assert "frozen span" in (out / "report.html").read_text()
+
+
+def test_a_pass_set_up_before_the_horizon_pays_no_set_up_again():
+    """Tiny hand-solved case: 4 steps of 60 s in view, 1 W idle + 2 W transmitter, no sun,
+    1000 bit/s.  A fresh pass spends 30 s setting up (no data) and 50 J: it sends 210 s of
+    data and ends at 1e4 - 240 - 2 x 210 - 50 J; a pass set up before the horizon sends all
+    240 s and ends at 1e4 - 3 x 240 J."""
+    kw = dict(step_s=60.0, setup_energy_j=50.0, capacity_j=1e4, initial_j=1e4, downlink_initial_bits=1e9,
+              setup_time_s=np.array([[30.0]]))
+    fresh = ScheduleProblem.tiny(np.zeros(4), np.ones(4), **kw)
+    paid = fresh.copy(setup_paid=np.ones((1, 1, 1), bool))
+    ends, bits = [], []
+    for p in (fresh, paid):
+        sched = solve(p, "milp", perpetual="off")
+        trace = simulate(p, sched)
+        assert not trace.violations
+        ends.append(float(trace.energy_j[0, -1]))
+        bits.append(trace.downlinked_bits)
+    assert bits[0] == pytest.approx((4 * 60 - 30) * 1000.0, rel=1e-6)
+    assert bits[1] == pytest.approx(4 * 60 * 1000.0, rel=1e-6)
+    assert ends[0] == pytest.approx(1e4 - 240.0 - 2.0 * 210.0 - 50.0, abs=1e-3)
+    assert ends[1] == pytest.approx(1e4 - 3.0 * 240.0, abs=1e-3)
+    # the greedy heuristic honours the flag the same way
+    g = simulate(paid, solve(paid, "greedy"))
+    assert not g.violations and g.downlinked_bits == pytest.approx(4 * 60 * 1000.0, rel=1e-6)
+
+
+def test_replay_against_telemetry(day1, tmp_path, capsys):
+    same, low = tmp_path / "same.csv", tmp_path / "low.csv"
+    assert main(["replay", str(day1), "--export-telemetry", str(same)]) == 0
+    assert main(["replay", str(day1), "--export-telemetry", str(low), "--soc-offset", "-5"]) == 0
+    capsys.readouterr()
+    code, out, _ = _run(["replay", day1, "--telemetry", same, "--json"], capsys)
+    doc = _strict(out)
+    assert code == 0 and doc["within_threshold"]
+    v = doc["satellites"]["CUBE-1"]
+    assert v["rows"] == 145 and v["soc_points"]["max_abs"] < 1e-3 and v["processed_bits"]["max_abs"] < 1.0
+    jsonschema.validate(doc, json.loads((ROOT / "docs" / "json-schema" / "replay.json").read_text()))
+    # 5 points low: against the timeline.csv SoC the plan wrote (an independent record of the replay)
+    png = tmp_path / "r.png"
+    code, out, _ = _run(["replay", day1, "--telemetry", low, "--threshold", "4", "--plot", png, "--json"], capsys)
+    doc = _strict(out)
+    s = doc["satellites"]["CUBE-1"]["soc_points"]
+    assert code == 1 and not doc["within_threshold"]
+    assert s["max_abs"] == pytest.approx(5.0, abs=1e-3) and s["bias"] == pytest.approx(-5.0, abs=1e-3)
+    assert doc["satellites"]["CUBE-1"]["first_exceeds_utc"] == "2025-03-20T00:00:00Z"
+    assert png.stat().st_size > 10_000
+    assert _run(["replay", day1, "--telemetry", low, "--threshold", "6"], capsys)[0] == 0
+
+
+def test_replay_prediction_matches_the_written_timeline(day1, tmp_path):
+    """The replay interpolates the plan's trace: at step ends it equals schedule.csv's SoC."""
+    from swarmsched.ops.replay import compare_telemetry
+    rows = [r for r in csv.DictReader(open(day1 / "schedule.csv"))][::97]
+    tm = tmp_path / "t.csv"
+    start = datetime(2025, 3, 20, tzinfo=timezone.utc)
+    with open(tm, "w") as f:
+        f.write("satellite,utc,soc\n")
+        for r in rows:
+            end = start + timedelta(seconds=60 * (int(r["step"]) + 1))
+            f.write(f"CUBE-1,{end:%Y-%m-%dT%H:%M:%SZ},{float(r['soc']):.9f}\n")
+    doc, _ = compare_telemetry(day1, tm)
+    assert doc["satellites"]["CUBE-1"]["soc_points"]["max_abs"] < 1e-5
+
+
+def test_a_stale_element_set_travels_with_the_plan(tmp_path, capsys):
+    one = tmp_path / "one.tle"
+    one.write_text("".join(TLE.read_text().splitlines(keepends=True)[:3]))
+    out = tmp_path / "p"
+    code, text, err = _run(["solve", CUBE, "--tle-file", one, "--allow-stale", "--horizon", "2h", "--out", out], capsys)
+    assert code == 0, err
+    summ = _strict((out / "summary.json").read_text())
+    a = summ["assumptions"]
+    es = a["element_sets"][0]
+    # epoch 2024-03-19 12:00 (the file's comment) to 2025-03-20 00:00: 365.5 days (2024 is a leap year)
+    assert es["kind"] == "tle" and es["age_at_start_days"] == pytest.approx(365.5, abs=1e-6)
+    assert es["age_at_end_days"] == pytest.approx(365.5 + 2 / 24, abs=1e-6)
+    assert es["beyond_propagation_span"] and a["allow_stale"] and a["warnings"]
+    assert "PAST THE PROPAGATION SPAN" in (out / "report.html").read_text()
+    assert "WARNING" in text
+    assert summ["identity"]["inputs"]["element_file"] == {str(one): hashlib.sha256(one.read_bytes()).hexdigest()}
+    # without --allow-stale the same plan is refused at the new start
+    assert _run(["solve", CUBE, "--tle-file", one, "--horizon", "2h"], capsys)[0] == 2
+
+
+def test_conops_writes_strict_json_into_a_new_folder(tmp_path, capsys):
+    out = tmp_path / "new"
+    code, text, _ = _run(["conops", CUBE, "--days", "0.25", "--out", out, "--method", "greedy"], capsys)
+    for name in ("conops.json", "conops.md", "conops.csv"):
+        assert (out / name).is_file()
+    doc = _strict((out / "conops.json").read_text())
+    if doc["figures"]["violations"]:
+        assert code == 1 and "by rule:" in doc["reason"] and "reason:" in text

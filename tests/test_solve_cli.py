@@ -16,7 +16,7 @@ RAX = str(ROOT / "instances" / "rax-1day.yaml")
 
 from swarmsched.report.tables import SUMMARY_KEYS as _KEYS
 
-SUMMARY_KEYS = set(_KEYS)
+SUMMARY_KEYS = set(_KEYS) | {"assumptions"}   # the command adds what the plan assumed
 
 
 def _run(capsys, *args):
@@ -116,7 +116,7 @@ def test_compare_json(capsys):
     res = {r["plan"]: r for r in doc["rows"]}
     assert set(res) == {"greedy", "energy-aware", "rolling", "lp", "milp", "lp_cyclic", "milp_cyclic"}
     for v in res.values():
-        assert SUMMARY_KEYS <= set(v) and v["kind"] in ("heuristic", "optimal", "bound") and v["assumption"]
+        assert set(_KEYS) <= set(v) and v["kind"] in ("heuristic", "optimal", "bound") and v["assumption"]
         assert v["violations"] == 0
     g, l, m = (res[k]["downlinked_bits"] for k in ("greedy", "lp", "milp"))
     best = max(res[k]["downlinked_bits"] for k in ("greedy", "energy-aware", "rolling"))

@@ -22,6 +22,7 @@ def replay(
     every: str = typer.Option("10m", "--every", help="--export-telemetry: sample interval (90s, 10m)"),
     soc_offset: float = typer.Option(0.0, "--soc-offset", help="--export-telemetry: SoC moved by this [points]"),
     soc_drift: float = typer.Option(0.0, "--soc-drift", help="--export-telemetry: and by this per day from the start [points/day]"),
+    span: Optional[str] = typer.Option(None, "--span", help="--export-telemetry: only the plan's first span (1d; default: all of it)"),
 ) -> None:
     """Compare a plan's predicted SoC and buffers with telemetry: max, RMS, bias, first excess."""
     from swarmsched.cli.solve import _console, parse_duration
@@ -29,7 +30,8 @@ def replay(
     if export_telemetry is not None:
         from swarmsched.files import check_output_path
         check_output_path("--export-telemetry", export_telemetry)
-        n = rp.export_telemetry(plan_dir, export_telemetry, parse_duration(every, "--every"), soc_offset, soc_drift)
+        n = rp.export_telemetry(plan_dir, export_telemetry, parse_duration(every, "--every"), soc_offset, soc_drift,
+                                parse_duration(span, "--span") if span else None)
         print(f"written: {export_telemetry} ({n} rows; SoC {soc_offset:+g} points {soc_drift:+g} points/day "
               "from the plan's replay)")
         return

@@ -129,15 +129,15 @@ def replay_figure(doc: dict, series: dict, path) -> None:
 
 
 def export_telemetry(plan_dir, path, every_s: float = 600.0, soc_offset_points: float = 0.0,
-                     soc_drift_points_per_day: float = 0.0) -> int:
-    """Write the plan's predicted SoC and buffers as a telemetry CSV every ``every_s`` [s],
-    the SoC moved by ``soc_offset_points + soc_drift_points_per_day x days from the start``
-    (clipped to [0, 1]); returns the number of rows."""
+                     soc_drift_points_per_day: float = 0.0, span_s: float | None = None) -> int:
+    """Write the plan's predicted SoC and buffers as a telemetry CSV every ``every_s`` [s]
+    over its first ``span_s`` (None: the whole plan), the SoC moved by ``soc_offset_points +
+    soc_drift_points_per_day x days from the start`` (clipped to [0, 1]); returns the rows."""
     from swarmsched.files import write_atomic
     from swarmsched.geometry.timegrid import iso_utc
     plan = load_previous(plan_dir, option="PLAN_DIR")
     p, trace = plan.problem, plan.trace
-    t = np.arange(0.0, p.horizon_s + 1e-9, float(every_s))
+    t = np.arange(0.0, min(p.horizon_s, span_s or p.horizon_s) + 1e-9, float(every_s))
     buf = io.StringIO()
     w = csv.writer(buf, lineterminator="\n")
     w.writerow(["satellite", "utc", "soc", "raw_bits", "processed_bits"])

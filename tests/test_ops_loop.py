@@ -205,11 +205,23 @@ def test_a_stale_element_set_travels_with_the_plan(tmp_path, capsys):
     assert _run(["solve", CUBE, "--tle-file", one, "--horizon", "2h"], capsys)[0] == 2
 
 
-def test_conops_writes_strict_json_into_a_new_folder(tmp_path, capsys):
+def test_conops_on_a_model_without_science_keys(tmp_path, capsys):
+    """cubesat-3u has no science keys: utility is the bits brought down, the plan replays
+    without a violation, and every file is strict JSON in a folder --out creates."""
     out = tmp_path / "new"
-    code, text, _ = _run(["conops", CUBE, "--days", "0.25", "--out", out, "--method", "greedy"], capsys)
-    for name in ("conops.json", "conops.md", "conops.csv"):
-        assert (out / name).is_file()
-    doc = _strict((out / "conops.json").read_text())
-    if doc["figures"]["violations"]:
-        assert code == 1 and "by rule:" in doc["reason"] and "reason:" in text
+    code, text, err = _run(["conops", CUBE, "--days", "1", "--out", out, "--json"], capsys)
+    assert code == 0, err
+    doc = _strict(text)
+    f = doc["figures"]
+    assert f["violations"] == 0 and f["utility"] > 0
+    assert f["utility"] == pytest.approx(sum(f["downlinked_bits"]), rel=1e-9)
+    assert _strict((out / "conops.json").read_text())["figures"]["utility"] == f["utility"]
+    assert {p.name for p in out.iterdir()} == {"conops.json", "conops.md", "conops.csv"}
+
+
+def test_budget_real_orbit_verdict_is_about_power(capsys):
+    code, text, _ = _run(["budget", CUBE, "--orbit", "real", "--timelines", "nominal"], capsys)
+    assert code == 0
+    assert "verdict: POWER-POSITIVE" in text and "data rules: none broken" in text
+    from swarmsched.conops.planner import POWER_RULES
+    assert set(POWER_RULES) == {"battery_below_min", "battery_empty", "perpetuity_energy"}

@@ -454,13 +454,20 @@ def _real_budget(instance, timelines_opt, spacecraft, days, json_out, xlsx) -> N
     if json_out:
         print(dumps({"orbit": "real", "status": result.status, "figures": f,
                      "power_positive": positive, "orbits": rows, "totals": totals}, indent=2, default=str))
+        if not positive or f["data_rules_broken"]:
+            raise typer.Exit(code=1)
         return
     print(to_markdown(rows, totals))
+    power, data = f["power_rules_broken"], f["data_rules_broken"]
     print(f"verdict: {'POWER-POSITIVE' if positive else 'NOT power-positive'} on the real orbit "
-          f"(replay: min SoC {100 * min(f['min_soc']):.1f} %, end SoC {100 * f['end_soc'][0]:.1f} %, "
-          f"{f['violations']} violations)")
+          f"(replay: min SoC {100 * min(f['min_soc']):.1f} %, end SoC {100 * f['end_soc'][0]:.1f} %"
+          + (f"; power rules broken: {', '.join(power)}" if power else "") + ")")
+    print(f"data rules: {'none broken' if not data else 'broken: ' + ', '.join(data)} "
+          f"({f['violations']} replay violations in all)")
     if xlsx:
         print(f"wrote {xlsx}")
+    if not positive or data:
+        raise typer.Exit(code=1)
 
 
 def _worst_case(c, s, tls, timelines_opt, json_out, orbit_min, eclipse_min, pass_min, pass_offset_min,

@@ -62,6 +62,9 @@ def conops_cmd(
     force: bool = typer.Option(False, "--force", help="replace an --out folder that already holds files"),
     start: Optional[str] = typer.Option(None, "--start", help="start of the plan, UTC (default: the scenario's start_utc)"),
     tle_file: Optional[str] = typer.Option(None, "--tle-file", help="TLE / 3LE or OMM file replacing every orbit of the scenario"),
+    horizon: Optional[str] = typer.Option(None, "--horizon", help="horizon (12h, 1d; instead of --days)"),
+    state: Optional[str] = typer.Option(None, "--state", help="telemetry CSV / JSON records: the latest row per satellite at or before --start is the start state"),
+    state_max_age: Optional[str] = typer.Option(None, "--state-max-age", help="largest age of the state at --start (default 6h)"),
     json_out: bool = typer.Option(False, "--json", help="print JSON"),
     time_limit: float = typer.Option(120.0, "--time-limit", help="MILP time limit [s]"),
 ) -> int:
@@ -78,8 +81,20 @@ def conops_cmd(
     if out is not None:
         check_output_dir("--out", out, force)
     seq = [x.strip() for x in sequence.split(",") if x.strip()] if sequence else None
-    scenario = load_plan_scenario(instance, start_utc=parse_utc(start) if start else None, element_file=tle_file)
-    cp, result = conops(scenario, days=days, method=method, sequence=seq, time_limit_s=time_limit)
+    from swarmsched.cli.solve import parse_duration
+    from swarmsched.ops.state import STATE_MAX_AGE_S, start_state
+    if horizon is not None and days is not None:
+        raise InputError.one("--horizon", "horizon", horizon, "--horizon or --days, not both")
+    if horizon is not None:
+        days = parse_duration(horizon) / 86400.0
+    scenario = load_plan_scenario(instance, start_utc=parse_utc(start) if start else None, element_file=tle_file,
+                                  horizon_s=days * 86400.0 if days is not None and days > 0 else None)
+    state0 = None
+    if state is not None:
+        max_age = parse_duration(state_max_age, "--state-max-age") if state_max_age else STATE_MAX_AGE_S
+        state0 = start_state(state, [sc.name for sc in scenario.spacecraft], scenario.start_utc, max_age)
+    cp, result = conops(scenario, days=days, method=method, sequence=seq, time_limit_s=time_limit,
+                        start_state=state0)
     if not result.figures:
         print(dumps({"method": method, "status": result.status, "reason": result.reason})
               if json_out else f"{method}: {result.status}: {result.reason}")
@@ -87,6 +102,10 @@ def conops_cmd(
     rows = orbit_rows(cp, result)
     totals = summary_rows(rows)
     md, data = to_markdown(rows, totals), _plan_json(cp, result, rows, totals)
+    from swarmsched.ops.assumptions import assumption_lines, plan_assumptions
+    data["assumptions"] = plan_assumptions(scenario, perpetual="from-start" if state0 is not None else "cyclic",
+                                           judge="step (actualized)", state=state0)
+    data["notes"] = list(cp.notes)
     if out is not None:
         with run_folder(Path(out), force) as tmp:
             write_atomic(tmp / "conops.md", md)
@@ -102,6 +121,8 @@ def conops_cmd(
               f"(build {result.build_seconds:.1f} s, solve {result.solve_seconds:.1f} s)")
         if result.reason:
             print(f"reason: {result.reason}")
+        for line in list(cp.notes) + assumption_lines(data["assumptions"]):
+            print(f"assumed: {line}")
         print(md)
     if result.status == "violates":
         raise typer.Exit(code=1)

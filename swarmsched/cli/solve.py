@@ -193,7 +193,8 @@ def _print_summary(summ: dict, schedule, trace, built, out_dir=None) -> None:
         for line in assumption_lines(summ["assumptions"]):
             con.print(escape(f"assumed: {line}"))
     if out_dir is not None:
-        con.print(f"written: {out_dir}/ (schedule.csv, passes.csv, timeline.csv, summary.json, problem.npz)")
+        con.print(f"written: {out_dir}/ (schedule.csv, passes.csv, timeline.csv, summary.json, problem.npz, "
+                  "schedule.npz, commands.csv, passes.ics, report.html)")
 
 
 def _write_outputs(out: Path, built, schedule, trace, summ, plot: bool, force: bool = False,

@@ -401,6 +401,8 @@ def plan_milp(cp: ConopsProblem, tc: TimelineConstants, rules=None, *, time_limi
     for (s, o), col in V.e.items():
         lo[col] = KJ * (p.battery_min_j[s] + soc_margin * p.battery_capacity_j[s])
         hi[col] = KJ * p.battery_capacity_j[s]
+        if o == 0 and cp.fixed_start:     # a measured start is not a decision
+            lo[col] = hi[col] = KJ * p.battery_initial_j[s]
     for col in V.y.values():
         hi[col] = np.inf
     for (s, o), col in V.b.items():
@@ -616,7 +618,7 @@ def best_single(cp: ConopsProblem, tc: TimelineConstants) -> PlanResult:
 
 
 def conops(scenario, *, days: float | None = None, method: str = "milp", sequence: list[str] | None = None,
-           time_limit_s: float = 120.0):
+           time_limit_s: float = 120.0, start_state=None):
     """Plan a scenario's ConOps and replay it: ``(ConopsProblem, PlanResult)``.
 
     Parameters
@@ -624,6 +626,8 @@ def conops(scenario, *, days: float | None = None, method: str = "milp", sequenc
     scenario : Scenario
     days : horizon [days] (default the scenario's)
     method : ``milp`` | ``greedy`` | ``fixed`` (``fixed`` repeats ``sequence``)
+    start_state : :class:`~swarmsched.ops.state.StartState` from telemetry (None: the
+        scenario's start; the MILP then chooses its start energy, cyclic)
     """
     from swarmsched.conops.realorbit import conops_problem
 
@@ -632,6 +636,10 @@ def conops(scenario, *, days: float | None = None, method: str = "milp", sequenc
     if method == "fixed" and not sequence:
         raise InputError.one("--sequence", "sequence", sequence, "timeline names, comma-separated (with --method fixed)")
     cp = conops_problem(scenario, days=days)
+    if start_state is not None:
+        from swarmsched.ops.state import apply_state
+        cp.problem = cp.built.problem = apply_state(cp.problem, start_state)
+        cp.fixed_start = True
     model = scenario.spacecraft[0].model
     rules = check_rules(model, list(cp.timelines), file=str(model.path or "model"))
     if method == "fixed":
@@ -675,8 +683,18 @@ def real_budget(scenario, sequence: list[str], *, spacecraft: str | None = None,
     cp = conops_problem(timed)
     plan = [[seq[o % len(seq)] for o in range(len(cp.orbits[0]))]]
     result = evaluate(cp, PlanResult("fixed", "heuristic", plan, problem=cp.problem))
-    # power-positive on the real orbit: the replay serves every load and ends at least as full
+    # power-positive on the real orbit: no power rule broken (the battery floor) and the replay
+    # ends at least as full; the data rules (buffers, links, collection) are a verdict of their own
     start_soc = float(cp.problem.battery_initial_j[0] / cp.problem.battery_capacity_j[0])
-    result.figures["power_positive"] = (result.figures["violations"] == 0
-                                        and result.figures["end_soc"][0] >= start_soc - 1e-9)
+    kinds = result.figures["violation_kinds"]
+    power = [k for k in kinds if k in POWER_RULES]
+    data = [k for k in kinds if k not in POWER_RULES]
+    result.figures["power_rules_broken"] = power
+    result.figures["data_rules_broken"] = data
+    result.figures["power_positive"] = not power and result.figures["end_soc"][0] >= start_soc - 1e-9
     return cp, result
+
+
+#: Replay rules about power (the battery floor, an empty battery, ending below the start);
+#: every other rule of the replay is about data (buffers, links, rates, collection).
+POWER_RULES = ("battery_below_min", "battery_empty", "perpetuity_energy")

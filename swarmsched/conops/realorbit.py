@@ -219,6 +219,7 @@ class ConopsProblem:
     placements: dict = field(default_factory=dict)
     rate_cap_bps: np.ndarray | None = None     # caches of the problem's link arrays
     top_rate_bps: np.ndarray | None = None
+    fixed_start: bool = False                  # the start energy is given (telemetry), not chosen
 
     @property
     def start_utc(self):
@@ -287,13 +288,22 @@ def conops_problem(scenario, *, days: float | None = None, file: str | None = No
         _check_science(sc.model)
     science = np.zeros((p.n_sat, T, p.n_modes))
     value = np.zeros((p.n_sat, p.n_modes))
+    notes = []
     for s, sc in enumerate(entries):
         for m, (rate, v, when) in enumerate(mode_science(sc.model, sc.model.data.collection_rate_bps)):
             gate = sunlit[s] if when == "dayside" else zone[s] if when == "target" else 1.0
             science[s, :, m] = rate * gate
             value[s, m] = v
+            mode = sc.model.modes[m]
+            if mode.collects and getattr(mode, "science", None) is None and rate > 0:
+                # a duty-cycle budget: the mode measures whenever its segment flies, and the
+                # replay's problem says so too (solve's plans gate it by the targets)
+                p.collect_bps[s, :, m] = rate
+                if scenario.targets:
+                    notes.append(f"{sc.name}: {mode.name} measures {rate / 1e3:g} kbit/s whenever its timeline segment "
+                                 "flies (a ConOps duty-cycle budget; solve gates it by the scenario's targets)")
     return ConopsProblem(built, p, tl_sets[0], orbits, science, value, sunlit,
-                         build_seconds=time.perf_counter() - t0)
+                         build_seconds=time.perf_counter() - t0, notes=notes)
 
 
 # ----------------------------------------------------------------------------- placement
@@ -448,7 +458,31 @@ def assemble(cp: ConopsProblem, plan: list[list], *, strict: bool = True):
             for g, k in pl.links:
                 keyed = duty[s, a:b] @ p.mode_radio[s, :, k].astype(float)
                 tx[s, a:b, g, k] = np.minimum(keyed, p.visible[s, a:b, g])
-    return duty, tx
+    return duty, _after_setup(p, tx)
+
+
+def _after_setup(p, tx: np.ndarray) -> np.ndarray:
+    """``tx`` without the first ``setup_time_s`` of each pass it uses (the radio's set-up at
+    AOS carries no data, seed 002's set-up time): the transmit time is taken from the pass's
+    earliest steps until the set-up time is covered."""
+    if not np.any(p.setup_time_s > 0):
+        return tx
+    from swarmsched.problem.problem import find_passes
+    tx = tx.copy()
+    passes = find_passes(p.visible)
+    for i in range(len(passes)):
+        s, g, a, b = int(passes.satellite[i]), int(passes.station[i]), int(passes.start[i]), int(passes.stop[i])
+        for k in np.flatnonzero(tx[s, a:b, g].sum(axis=0) > 0):
+            left = float(p.setup_time_s[s, k]) / p.step_s        # [share of a step]
+            if a == 0 and p.setup_paid[s, g, k]:
+                continue
+            for t in range(a, b):
+                if left <= 1e-12:
+                    break
+                blocked = min(left, float(p.visible[s, t, g]))
+                tx[s, t, g, k] = min(tx[s, t, g, k], float(p.visible[s, t, g]) - blocked)
+                left -= blocked
+    return tx
 
 
 def fixed_schedule(cp: ConopsProblem, plan: list[list], method: str = "fixed", *, strict: bool = True):
@@ -464,15 +498,41 @@ def fixed_schedule(cp: ConopsProblem, plan: list[list], method: str = "fixed", *
 
     p = cp.problem
     duty, tx = assemble(cp, plan, strict=strict)
-    # the measured science is collected in each mode's slice and goes straight to the
-    # downlink buffer (no processing stage for in-situ science)
+    # the measured science is collected in each mode's slice; in-situ science goes straight to
+    # the downlink buffer, a model with a processing stage processes it in its processing slices
     mode_collected = duty * cp.science_bps * p.step_s
+    mode_processed = _processing(p, duty, mode_collected)
     collected = mode_collected.sum(axis=2)
-    bits = _downlink_bits(p, tx, collected)
-    return Schedule(duty=duty, tx_time=tx, bits=bits, processed_bits=np.zeros_like(collected),
+    processed = mode_processed.sum(axis=2)
+    inflow = np.where(p.collect_to_downlink[:, None], collected, processed)
+    bits = _downlink_bits(p, tx, inflow)
+    return Schedule(duty=duty, tx_time=tx, bits=bits, processed_bits=processed,
                     collected_bits=collected, mode_collected_bits=mode_collected,
-                    mode_processed_bits=np.zeros_like(mode_collected), pass_used=_pass_starts(tx), method=method,
+                    mode_processed_bits=mode_processed, pass_used=_pass_starts(tx), method=method,
                     status="heuristic", fidelity=FIDELITY)
+
+
+def _processing(p, duty: np.ndarray, mode_collected: np.ndarray) -> np.ndarray:
+    """Bits processed per mode slice (S, T, M): each processing slice takes what its rate
+    allows of the raw buffer (the step's collection included), oldest first; zero for
+    satellites without a processing stage."""
+    S, T, M = duty.shape
+    out = np.zeros((S, T, M))
+    cap = p.processing_bps[:, None, None] * p.step_s * duty * p.mode_processes[:, None, :]   # (S, T, M)
+    for s in range(S):
+        if p.collect_to_downlink[s] or not cap[s].any():
+            continue
+        raw = float(p.raw_initial_bits[s])
+        col = mode_collected[s].sum(axis=1)
+        for t in range(T):
+            raw = min(raw + col[t], float(p.raw_capacity_bits[s]))
+            want = cap[s, t].sum()
+            if want <= 0 or raw <= 0:
+                continue
+            take = min(raw, want)
+            out[s, t] = cap[s, t] * (take / want)
+            raw -= take
+    return out
 
 
 def _downlink_bits(p, tx: np.ndarray, processed: np.ndarray) -> np.ndarray:

@@ -48,7 +48,10 @@ def _run_json(argv: list[str]) -> dict:
     out = io.StringIO()
     with contextlib.redirect_stdout(out):
         assert main(argv) == 0
-    return json.loads(out.getvalue())
+
+    def refuse(constant):      # NaN / Infinity: no JSON parser outside Python reads them
+        raise ValueError(f"{argv[0]} --json writes {constant}")
+    return json.loads(out.getvalue(), parse_constant=refuse)
 
 
 @pytest.mark.parametrize("name, argv", RUNS, ids=[f"{n}-{k}" for k, (n, _) in enumerate(RUNS)])

@@ -225,3 +225,36 @@ def test_budget_real_orbit_verdict_is_about_power(capsys):
     assert "verdict: POWER-POSITIVE" in text and "data rules: none broken" in text
     from swarmsched.conops.planner import POWER_RULES
     assert set(POWER_RULES) == {"battery_below_min", "battery_empty", "perpetuity_energy"}
+
+
+def test_json_writers_are_strict():
+    from swarmsched.jsonout import dumps
+    text = dumps({"a": float("nan"), "b": [float("inf"), np.float64(2.5)], "c": np.array([1.0, np.nan])})
+    assert _strict(text) == {"schema_version": _strict(text)["schema_version"], "a": None, "b": [None, 2.5],
+                             "c": [1.0, None]}
+
+
+def test_compare_and_conops_take_the_state(tmp_path, capsys):
+    state = tmp_path / "s.csv"
+    state.write_text("satellite,utc,soc\nCUBE-1,2025-03-20T05:50:00Z,0.55\n")
+    code, out, err = _run(["compare", CUBE, "--start", "2025-03-20T06:00:00Z", "--horizon", "3h", "--state", state,
+                           "--json"], capsys)
+    assert code == 0, err
+    doc = _strict(out)
+    assert doc["assumptions"]["start_state"]["source"] == "telemetry"
+    assert all(r["initial_soc"] == pytest.approx(0.55) for r in doc["rows"] if r["status"] != "infeasible")
+    code, out, err = _run(["conops", CUBE, "--start", "2025-03-20T06:00:00Z", "--horizon", "12h", "--state", state,
+                           "--json"], capsys)
+    assert code == 0, err
+    doc = _strict(out)
+    assert doc["figures"]["violations"] == 0 and doc["assumptions"]["perpetuity"]["rule"] == "from-start"
+    # the measured start is the replay's start (orbit 0 starts at the state's SoC)
+    assert doc["orbits"][0]["min_soc_pct"] == pytest.approx(55.0, abs=1.0)
+
+
+def test_keep_refuses_a_start_off_the_kept_grid(day1, tmp_path, capsys):
+    code, _, err = _run(["solve", CUBE, "--start", "2025-03-20T06:00:30Z", "--horizon", "1h", "--keep", day1,
+                         "--freeze", "1h"], capsys)
+    assert code == 2 and "step start of the kept plan" in err
+    code, _, err = _run(["solve", CUBE, "--horizon", "1h", "--keep", day1], capsys)
+    assert code == 2 and "--freeze" in err

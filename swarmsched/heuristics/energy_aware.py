@@ -93,6 +93,8 @@ class _EnergyAwarePolicy:
         """(S, T, G, K): the link support of the good passes only."""
         g = self.g
         idx = g.passes.index                                    # (S, T, G)
+        if not len(g.passes):                                   # no pass in the horizon
+            return np.zeros(idx.shape + (g.p.n_radios,), bool)
         good = np.where(idx[..., None] >= 0, self.good[np.maximum(idx, 0)], False)
         return good
 

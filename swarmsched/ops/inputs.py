@@ -1,10 +1,11 @@
 """The scenario a daily plan flies: another start, horizon or element-set file, without
 editing the scenario file.
 
-``--start`` moves ``start_utc``, ``--horizon`` replaces ``duration_s`` and ``--tle-file`` /
-an OMM file replaces every spacecraft's orbit by the record of that file picked by the
-orbit's ``satellite`` key, or else by the spacecraft's name (a file of one satellite needs
-neither).  The scenario is then loaded as usual, so the element-set age limit
+``--start`` moves ``start_utc``, ``--horizon`` replaces ``duration_s`` and ``--tle-file``
+(a TLE / 3LE file, or a CelesTrak OMM file ending in .json, .csv or .xml, read by
+:mod:`swarmsched.scenario.sources`) replaces every spacecraft's orbit by the record of that
+file picked by the orbit's ``satellite`` key, or else by the spacecraft's name (a file of one
+satellite needs neither).  The scenario is then loaded as usual, so the element-set age limit
 (:data:`~swarmsched.scenario.orbit_spec.ELEMENT_SET_MAX_AGE_DAYS`) is checked at the new start.
 """
 from __future__ import annotations
@@ -14,7 +15,7 @@ from datetime import datetime, timezone
 from pathlib import Path
 
 from swarmsched.errors import InputError
-from swarmsched.scenario.sources import OMM_SUFFIXES
+from swarmsched.scenario.sources import OMM_SUFFIXES, read_omm_records, read_text_file, read_tle_text
 
 __all__ = ["parse_utc", "load_plan_scenario", "UTC_HELP"]
 
@@ -31,10 +32,23 @@ def parse_utc(text, option: str = "--start") -> datetime:
     return when.replace(tzinfo=timezone.utc) if when.tzinfo is None else when.astimezone(timezone.utc)
 
 
-def _orbit_from(orbit: dict, name: str, element_file: Path, several: bool) -> dict:
+def _record_count(element_file: Path) -> int:
+    """How many satellites the element-set file holds (0 when it cannot be read: the loader
+    then reports the file's problem)."""
+    text, problems = read_text_file(str(element_file), element_file)
+    if problems:
+        return 0
+    kind = OMM_SUFFIXES.get(element_file.suffix.lower())
+    records, _ = read_omm_records(str(element_file), text, kind) if kind else read_tle_text(str(element_file), text)
+    return len(records)
+
+
+def _orbit_from(orbit, name: str, element_file: Path, one_record: bool) -> dict:
+    """The orbit entry taking ``name``'s element set from ``element_file``: by the orbit's own
+    ``satellite`` key, else by the spacecraft's name unless the file holds one satellite."""
     key = "omm_file" if element_file.suffix.lower() in OMM_SUFFIXES else "tle_file"
     wanted = orbit.get("satellite") if isinstance(orbit, dict) else None
-    if wanted is None and several:
+    if wanted is None and not one_record:
         wanted = name
     return {key: str(element_file.resolve()), **({"satellite": wanted} if wanted is not None else {})}
 
@@ -69,7 +83,8 @@ def load_plan_scenario(instance: str, *, start_utc: datetime | None = None, hori
             raise InputError.one("--tle-file", "element-set file", element_file,
                                  "an existing TLE / 3LE file, or a CelesTrak OMM file (.json, .csv, .xml)")
         entries = raw.get("spacecraft") if isinstance(raw.get("spacecraft"), list) else []
-        raw["spacecraft"] = [dict(e, orbit=_orbit_from(e.get("orbit"), e.get("name"), target, len(entries) > 1))
+        one = _record_count(target) == 1
+        raw["spacecraft"] = [dict(e, orbit=_orbit_from(e.get("orbit"), e.get("name"), target, one))
                              if isinstance(e, dict) else e for e in entries]
     from swarmsched.scenario.orbit_spec import StaleElementsWarning
     scenario, problems = problems_of_scenario(path, raw, allow_stale=allow_stale)

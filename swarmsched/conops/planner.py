@@ -23,8 +23,8 @@ timeline picks exactly one timeline, so these are linear in ``z``:
 * ``E[s,o+1] <= E[s,o] + sum_l z G_l(n)``, ``E[s,o+1] <= C + sum_l z (G_l(n) - max G_l)``,
   ``E[s,o] + sum_l z min G_l >= F``; a timeline whose drawdown exceeds ``C - F`` is not
   offered; ``F <= E <= C``;
-* cyclic perpetuity ``E[s,O] >= E[s,0]`` (the start energy is a decision; the replay starts
-  there);
+* cyclic perpetuity ``E[s,O] >= E[s,0]`` (the start energy is a decision unless the scenario's
+  ``initial_soc`` or a telemetry state gives it; the replay starts there);
 * passes: only the timelines an orbit allows; station exclusivity: at every step and
   station, at most one (satellite, orbit, timeline) transmitting;
 * data: ``y[s,o]``, the value brought down in orbit ``o``, is at most the chosen pass's
@@ -401,7 +401,7 @@ def plan_milp(cp: ConopsProblem, tc: TimelineConstants, rules=None, *, time_limi
     for (s, o), col in V.e.items():
         lo[col] = KJ * (p.battery_min_j[s] + soc_margin * p.battery_capacity_j[s])
         hi[col] = KJ * p.battery_capacity_j[s]
-        if o == 0 and cp.fixed_start:     # a measured start is not a decision
+        if o == 0 and (cp.fixed_start or p.fix_initial_energy[s]):   # a given start is not a decision
             lo[col] = hi[col] = KJ * p.battery_initial_j[s]
     for col in V.y.values():
         hi[col] = np.inf

@@ -107,7 +107,7 @@ def assumption_lines(a: dict) -> list[str]:
     if a["frozen"]:
         f = a["frozen"]
         lines.append(f"frozen span: {f['start_utc']} to {f['end_utc']} ({f['steps']} steps) flies the commands of "
-                     f"{f['from']} unchanged")
+                     f"{f['from']} unchanged (hatched in the report's figures)")
     lines.append(f"perpetuity: {a['perpetuity']['rule']} ({a['perpetuity']['meaning']}); judge: {a['judge']} replay")
     lines += [f"WARNING: {w}" for w in a["warnings"]]
     return lines

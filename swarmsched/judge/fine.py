@@ -341,6 +341,8 @@ def _setup_blocked(p, s: int, vis, step_s: float):
         v = vis[a:b, :, g].reshape(-1) * step_s
         before = np.concatenate([[0.0], np.cumsum(v)[:-1]])
         for k in np.flatnonzero(p.setup_time_s[s] > 0):
+            if a == 0 and p.setup_paid[s, g, k]:
+                continue            # set up before the horizon
             out[a:b, :, g, k] = (np.clip(p.setup_time_s[s, k] - before, 0.0, v) / step_s).reshape(b - a, n)
     return out
 

@@ -190,6 +190,8 @@ def _transmit_time(p, schedule, duty, exclusive, rec):
         for i in range(len(passes)):
             s, g, a, b = passes.satellite[i], passes.station[i], passes.start[i], passes.stop[i]
             for k in np.flatnonzero(p.setup_time_s[s] > 0):
+                if a == 0 and p.setup_paid[s, g, k]:
+                    continue        # set up before the horizon: its set-up time is behind it
                 sent = tx[s, a:b, g, k]
                 if sent.sum() <= 1e-9:
                     continue

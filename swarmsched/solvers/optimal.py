@@ -328,6 +328,7 @@ def _decode(p: ScheduleProblem, model: LinearModel, ix: Index, xv: np.ndarray) -
     if ix.y_vars is not None:
         yv = ix.y_vars
         on = model.value(xv, "y") > 0.5
+        on &= ~yv.paid              # a pass set up before the horizon is not set up again
         used[yv.satellite[on], yv.first_step[on], yv.station[on], yv.radio[on]] = True
     mode_proc = np.zeros(S * T * M)
     mode_col = np.zeros(S * T * M)

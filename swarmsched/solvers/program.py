@@ -73,7 +73,8 @@ class PassVars:
 
     ``satellite, first_step, station, radio`` (n,) int; ``pass_id`` (n,) the pass in
     :attr:`ScheduleProblem.link_passes`; ``rate_option`` (n,) the index into
-    ``rates_bps[radio]`` (0 for a continuous rate)."""
+    ``rates_bps[radio]`` (0 for a continuous rate); ``paid`` (n,) bool, the pass was set up
+    before the horizon (``ScheduleProblem.setup_paid``: no set-up energy or time again)."""
 
     satellite: np.ndarray
     first_step: np.ndarray
@@ -81,6 +82,7 @@ class PassVars:
     radio: np.ndarray
     pass_id: np.ndarray
     rate_option: np.ndarray
+    paid: np.ndarray
 
     @property
     def size(self) -> int:
@@ -399,8 +401,11 @@ def add_passes(m: LinearModel, ix: Index) -> tuple[PassVars | None, OwnerVars | 
         prs, prinv = np.unique(pr, return_inverse=True)
         m.add_rows("one_rate_per_pass", [(y, _csr(prinv, np.arange(ny), 1.0, (prs.size, ny)))], hi=1.0)
         y_pass, y_k = pr // K, pr % K
-        y_vars = PassVars(satellite=passes.satellite[y_pass], first_step=passes.start[y_pass],
-                          station=passes.station[y_pass], radio=y_k, pass_id=y_pass, rate_option=ykeys % n_opt)
+        y_s = passes.satellite[y_pass]
+        # a pass in view at step 0 that was set up before the horizon pays nothing again
+        paid = (passes.start[y_pass] == 0) & p.setup_paid[y_s, passes.station[y_pass], y_k]
+        y_vars = PassVars(satellite=y_s, first_step=passes.start[y_pass], station=passes.station[y_pass],
+                          radio=y_k, pass_id=y_pass, rate_option=ykeys % n_opt, paid=paid)
     multi = ix.support.any(axis=3).sum(axis=0) >= 2 if ix.exclusive else None
     if multi is not None:
         G = p.n_stations
@@ -493,7 +498,7 @@ def add_energy(m: LinearModel, ix: Index, perpetual: str, end_energy_j=None) -> 
     extra = []      # battery draws outside the mode slices: set-up, conic transmit energy
     if ix.y_vars is not None:
         yv = ix.y_vars
-        setup = p.setup_energy_j[yv.satellite, yv.radio] / KJ / p.discharge_efficiency[yv.satellite]
+        setup = np.where(yv.paid, 0.0, p.setup_energy_j[yv.satellite, yv.radio] / KJ / p.discharge_efficiency[yv.satellite])
         extra.append((m.blocks["y"], _csr(yv.satellite * T + yv.first_step, np.arange(m.blocks["y"].size), -setup,
                                           (ST, m.blocks["y"].size))))
     if "en" in m.blocks:

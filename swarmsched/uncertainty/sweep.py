@@ -540,7 +540,8 @@ def evaluate_case(scenario_path: str, method: str = "greedy", fidelity: str = "t
     elif end_energy == "free":
         schedule = solve(problem, method, fidelity=fidelity, perpetual="off")
     else:
-        g = simulate(problem, solve(problem, "greedy", fidelity=fidelity))
+        # greedy's end energy as the planners count it (ScheduleProblem.planning_view)
+        g = simulate(problem.planning_view(), solve(problem, "greedy", fidelity=fidelity))
         schedule = solve(problem, method, fidelity=fidelity, perpetual="off", end_energy_j=g.final_energy_j)
     trace = simulate(problem, schedule)
     row = trace_metrics(trace, schedule)

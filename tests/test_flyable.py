@@ -165,11 +165,12 @@ def test_cirbe_holds_at_one_second(cirbe):
 
 def test_fine_judge_lists_shortfall_and_perpetuity(cirbe):
     b, s = cirbe
-    # twice the bits, and the transmitter keyed all day from a full battery under the rule
-    # that the day ends with its start energy
+    # twice the bits, and the transmitter keyed over the last five hours from a full battery
+    # under the rule that the day ends with its start energy
     p = b.problem
-    duty = np.zeros_like(s.duty)
-    duty[0, :, p.mode_names.index("downlink")] = 1.0
+    duty = s.duty.copy()
+    duty[0, -300:] = 0.0
+    duty[0, -300:, p.mode_names.index("downlink")] = 1.0
     greedy_claims = replace(s, bits=s.bits * 2.0, duty=duty, info=dict(s.info), violations=[],
                             perpetual="from-start", initial_energy_j=p.battery_capacity_j.copy())
     ft = fine_judge(b, greedy_claims)

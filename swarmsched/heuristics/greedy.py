@@ -30,8 +30,11 @@ greedy plan is feasible for the MILP (its MIP start).
 
 Energy follows the one energy law (:mod:`swarmsched.power.battery`): each activity is
 a time slice of its step; the heuristic sizes an activity by its slices' stored-energy
-change (a charging slice at eta_c, a consuming one at 1/eta_d).  It knows nothing of
-perpetuity: it starts from the problem's initial state.
+change (a charging slice at eta_c, a consuming one at 1/eta_d).  :func:`greedy` knows
+nothing of perpetuity: it starts from the problem's initial state.  :func:`greedy_keeping`
+is the same heuristic under a perpetuity rule (seed 002 Eq. 12): its reserve ends at the
+energy the rule asks the horizon to end with, and under ``cyclic`` it chooses a start it can
+come back to.
 """
 from __future__ import annotations
 
@@ -41,11 +44,11 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from swarmsched.problem.fidelity import at_fidelity, is_exclusive
-from swarmsched.problem.infeasibility import idle_reserve_j, infeasibility_reason
+from swarmsched.problem.infeasibility import idle_reserve_j, infeasibility_reason, max_energy_trajectory
 from swarmsched.problem.problem import ScheduleProblem, find_passes, link_support
 from swarmsched.problem.schedule import Schedule
 
-__all__ = ["greedy", "Greedy", "keying_extra_w", "downlink_energy_ahead_j"]
+__all__ = ["greedy", "greedy_keeping", "Greedy", "keying_extra_w", "downlink_energy_ahead_j"]
 
 _EPS = 1e-12
 
@@ -181,7 +184,7 @@ class Greedy:
     (:mod:`swarmsched.heuristics.energy_aware`).
     """
 
-    def __init__(self, problem: ScheduleProblem, fidelity: str = "topological", policy=None):
+    def __init__(self, problem: ScheduleProblem, fidelity: str = "topological", policy=None, end_energy_j=None):
         p = at_fidelity(problem, fidelity)
         self.p, self.fidelity, self.policy = p, fidelity, None
         S, T, M, G, K = p.n_sat, p.n_steps, p.n_modes, p.n_stations, p.n_radios
@@ -196,7 +199,7 @@ class Greedy:
         self.best_keying = np.stack([best_modes(p, p.mode_radio[:, :, k]) for k in range(K)], axis=-1) \
             if K else np.zeros((S, T, 0), int)
         self.best_processing = best_modes(p, p.mode_processes)
-        self.reserve = idle_reserve_j(p)
+        self.reserve = idle_reserve_j(p, end_energy_j)
         self.ahead_j = downlink_energy_ahead_j(p, self.support)
         if policy is not None:
             self.set_policy(policy)
@@ -412,3 +415,68 @@ class Greedy:
 def greedy(problem: ScheduleProblem, *, fidelity: str = "topological") -> Schedule:
     """The greedy plan of seed 002 Sec. IV-A (see the module docstring)."""
     return Greedy(problem, fidelity).run()
+
+
+#: Bisection steps of :func:`cyclic_start_energy_j` (2^-40 of the battery's range).
+_START_BISECTIONS = 40
+
+
+def cyclic_start_energy_j(p: ScheduleProblem) -> np.ndarray:
+    """(S,) [J]: the start energy of a cyclic plan: the problem's, or, where doing nothing
+    from it cannot end the horizon with as much (or where it is below what keeps the floor),
+    the highest start from which doing nothing keeps the floor and ends with at least it.
+
+    Doing nothing from ``E`` ends with ``f(E)``, nondecreasing in ``E`` with slope at most 1
+    (the energy law clips at capacity), so ``f(E) - E`` is nonincreasing and the starts that
+    come back are an interval; its top is found by bisection.
+    """
+    lo = np.maximum(idle_reserve_j(p)[:, 0], p.battery_min_j)
+    hi = np.minimum(np.maximum(p.battery_initial_j.astype(float), lo), p.battery_capacity_j)
+
+    def comes_back(e):
+        energy, lowest, _ = max_energy_trajectory(p, e)
+        tol = 1e-9 * p.battery_capacity_j + 1e-6
+        return (energy[:, -1] >= e - tol) & (lowest.min(axis=1) >= p.battery_min_j - tol)
+
+    ok_hi = comes_back(hi)
+    good, bad = lo.copy(), hi.copy()
+    for _ in range(_START_BISECTIONS):
+        mid = 0.5 * (good + bad)
+        ok = comes_back(mid)
+        good, bad = np.where(ok, mid, good), np.where(ok, bad, mid)
+    return np.where(ok_hi, hi, good)
+
+
+def greedy_keeping(problem: ScheduleProblem, *, fidelity: str = "topological", perpetual: str = "off",
+                   end_energy_j=None) -> Schedule:
+    """The greedy plan under a perpetuity rule (seed 002 Eq. 12), a plan the MILP of that rule
+    accepts.
+
+    * ``off``: :func:`greedy`, ending with at least ``end_energy_j`` when given;
+    * ``from-start``: from the problem's start, ending with at least its start energy;
+    * ``cyclic``: from a start it chooses (:func:`cyclic_start_energy_j`; the problem's buffers
+      where it fixes them, else empty ones, which any end holds), ending with at least it.
+
+    Parameters
+    ----------
+    end_energy_j : (S,) or scalar [J], energy the horizon must end with on top of the rule
+    """
+    p = at_fidelity(problem, fidelity)
+    e0, r0, d0 = p.battery_initial_j.astype(float), p.raw_initial_bits.astype(float), \
+        p.downlink_initial_bits.astype(float)
+    if perpetual == "cyclic":
+        e0 = np.where(p.fix_initial_energy, e0, cyclic_start_energy_j(p))
+        r0 = np.where(p.fix_initial_buffers, r0, 0.0)
+        d0 = np.where(p.fix_initial_buffers, d0, 0.0)
+    end = np.full(p.n_sat, -np.inf) if end_energy_j is None else \
+        np.broadcast_to(np.asarray(end_energy_j, float), (p.n_sat,))
+    if perpetual in ("cyclic", "from-start"):
+        end = np.maximum(end, e0)
+    end = np.minimum(end, p.battery_capacity_j)
+    start = p.copy(battery_initial_j=e0, raw_initial_bits=r0, downlink_initial_bits=d0)
+    # the problem is at its fidelity already: the maximum model is not applied twice
+    sched = Greedy(start, "topological" if fidelity == "maximum" else fidelity, end_energy_j=end).run()
+    sched.fidelity, sched.perpetual = fidelity, perpetual
+    sched.initial_energy_j, sched.initial_raw_bits, sched.initial_downlink_bits = e0, r0, d0
+    sched.info["rule"] += f"; under the perpetuity rule {perpetual}"
+    return sched

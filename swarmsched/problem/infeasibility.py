@@ -42,16 +42,19 @@ def max_energy_trajectory(problem: ScheduleProblem, initial_j=None):
     return rep.energy_j, rep.lowest_j, best
 
 
-def idle_reserve_j(problem: ScheduleProblem) -> np.ndarray:
+def idle_reserve_j(problem: ScheduleProblem, end_j=None) -> np.ndarray:
     """(S, T+1) [J]: the least energy at each step boundary from which doing nothing (the
     best-net mode for the whole step) keeps the battery at or above its floor, inside steps
-    included, to the end of the horizon (may exceed the capacity: then nothing does)."""
+    included, to the end of the horizon, and ends it with at least ``end_j`` ((S,) or
+    scalar [J], default the floor); may exceed the capacity: then nothing does."""
     p = problem
     draw, gain, _ = _best_changes(p)
     change = draw + gain
     S, T = draw.shape
     out = np.empty((S, T + 1))
     need = np.array(p.battery_min_j, float)
+    if end_j is not None:
+        need = np.maximum(need, np.broadcast_to(np.asarray(end_j, float), (S,)))
     out[:, T] = need
     for t in range(T - 1, -1, -1):
         need = np.maximum(p.battery_min_j - draw[:, t], need - change[:, t])

@@ -17,7 +17,7 @@ import warnings
 
 import numpy as np
 
-from swarmsched.heuristics.greedy import greedy
+from swarmsched.heuristics.greedy import greedy_keeping
 from swarmsched.judge.simulate import simulate
 from swarmsched.judge.status import map_status
 from swarmsched.problem.fidelity import at_fidelity, is_exclusive
@@ -103,17 +103,24 @@ def solve_optimal(problem: ScheduleProblem, method: str = "milp", *, fidelity: s
     if reason is not None:
         return Schedule.idle(p, method, "infeasible", reason=reason, fidelity=fidelity, perpetual=perpetual,
                              build_seconds=time.perf_counter() - t0)
-    if method == "milp" and start is None and station_price is None:
-        start = greedy(problem, fidelity=fidelity)
+    fallback = None
+    if method == "milp" and station_price is None:
+        # the MIP start, and under a time limit the plan returned when the solver is stopped
+        # before it does better: a heuristic that keeps the rule
+        if start is None or (time_limit_s is not None and not _keeps(problem, start, perpetual, end_energy_j)):
+            fallback = greedy_keeping(problem, fidelity=fidelity, perpetual=perpetual, end_energy_j=end_energy_j)
+        else:
+            fallback = start
+        start = fallback if start is None else start
     budget = None if time_limit_s is None else float(time_limit_s) * (1 - _REPLAY_SHARE)
-    if budget is not None and method == "milp" and start is not None and time.perf_counter() - t0 >= budget:
-        return _out_of_time(start, method, fidelity, time.perf_counter() - t0, "its start plan took the budget")
+    if budget is not None and fallback is not None and time.perf_counter() - t0 >= budget:
+        return _out_of_time(fallback, method, fidelity, time.perf_counter() - t0, "its start plan took the budget")
     model, ix = build_program(p, method, exclusive=is_exclusive(fidelity), perpetual=perpetual,
                               end_energy_j=end_energy_j, one_mode_per_step=one_mode_per_step,
                               station_price=station_price)
     build_s = time.perf_counter() - t0
-    if budget is not None and method == "milp" and start is not None and build_s >= budget:
-        return _out_of_time(start, method, fidelity, build_s, "the program's build took the budget")
+    if budget is not None and fallback is not None and build_s >= budget:
+        return _out_of_time(fallback, method, fidelity, build_s, "the program's build took the budget")
     left = None if budget is None else max(budget - build_s, 1e-3)
     if method == "conic" or backend == "cvxpy":
         res = _solve_cvxpy(model, method, left, mip_gap, verbose, ix.bits_ub_mbit)
@@ -122,22 +129,48 @@ def solve_optimal(problem: ScheduleProblem, method: str = "milp", *, fidelity: s
         # a time limit the start is kept aside instead and returned if the solver does worse
         res = solve_highs(model, time_limit_s=left, mip_gap=mip_gap, verbose=verbose,
                           start=_mip_start(model, ix, start) if method == "milp" and left is None else None)
-    sched = _schedule_from(p, model, ix, res, method, fidelity, perpetual, build_s, start)
-    if method == "milp" and res.status == "time_limit" and start is not None and start.has_plan \
+    sched = _schedule_from(p, model, ix, res, method, fidelity, perpetual, build_s, fallback)
+    if method == "milp" and res.status == "time_limit" and fallback is not None and fallback.has_plan \
             and sched.method == method and sched.info.get("plan_from") is None:
-        if simulate(problem, start).utility > simulate(problem, sched).utility:
+        if simulate(problem, fallback).utility > simulate(problem, sched).utility:
             bound = sched.bound_bits
-            sched = start.copy_as(method, "time_limit", reason=(
-                f"time limit: the MILP's incumbent is below its start plan ({start.method}): the start plan, "
-                "with the solver's bound"), fidelity=fidelity, build_seconds=build_s, solve_seconds=res.seconds)
+            sched = fallback.copy_as(method, "time_limit", reason=(
+                f"time limit: the MILP's incumbent is below its start plan ({fallback.method}, perpetuity "
+                f"{perpetual}): the start plan, with the solver's bound"), fidelity=fidelity,
+                build_seconds=build_s, solve_seconds=res.seconds)
             sched.bound_bits = bound
+    if method == "milp" and res.status == "time_limit":
+        sched.mip_gap = _gap(problem, sched)
     return sched
 
 
+def _keeps(problem: ScheduleProblem, plan: Schedule, perpetual: str, end_energy_j) -> bool:
+    """``plan`` replays without a violation under the perpetuity rule ``perpetual`` and ends
+    with at least ``end_energy_j``."""
+    from dataclasses import replace
+    if not plan.has_plan:
+        return False
+    tr = simulate(problem, replace(plan, perpetual=perpetual))
+    need = -np.inf if end_energy_j is None else np.asarray(end_energy_j, float)
+    tol = 1e-6 * tr.capacity_j + 1e-2
+    return not tr.violations and bool(np.all(tr.final_energy_j >= need - tol))
+
+
+def _gap(problem: ScheduleProblem, plan: Schedule) -> float | None:
+    """Relative gap of a time-limited plan: (bound - replayed bits) / bound, where the bound is
+    in downlinked bits (:func:`_bound_bits`)."""
+    if plan.bound_bits is None or plan.bound_bits <= 0:
+        return None
+    got = simulate(problem, plan).downlinked_bits
+    return float(max(plan.bound_bits - got, 0.0) / plan.bound_bits)
+
+
 def _out_of_time(start: Schedule, method: str, fidelity: str, seconds: float, why: str) -> Schedule:
-    """The start plan, returned when the time limit runs out before the solver starts."""
+    """The start plan (it keeps the perpetuity rule), returned when the time limit runs out
+    before the solver starts."""
     return start.copy_as(method, "time_limit", reason=(
-        f"time limit: {why} ({seconds:.1f} s); the start plan ({start.method}), no bound"),
+        f"time limit: {why} ({seconds:.1f} s); the start plan ({start.method}, perpetuity "
+        f"{start.perpetual}), no bound"),
         fidelity=fidelity, build_seconds=seconds, solve_seconds=0.0, bound_bits=None, mip_gap=None)
 
 
@@ -319,7 +352,7 @@ def _schedule_from(p, model, ix, res: HighsResult, method, fidelity, perpetual, 
     bound_bits = _bound_bits(res, model, ix)
     if res.x is None:
         if res.status == "time_limit" and start is not None and start.has_plan:
-            keep = {k: v for k, v in common.items() if k != "perpetual"}   # the start's own rule
+            keep = {k: v for k, v in common.items() if k != "perpetual"}   # the start keeps the rule
             kept = start.copy_as(method, "time_limit", reason=(
                 f"time limit before the MILP improved on its start ({start.method}): the start plan, "
                 "with the solver's bound"), **keep)

@@ -38,6 +38,9 @@ def rolling_horizon(problem: ScheduleProblem, *, fidelity: str = "topological", 
     fly = max(1, int(round(period / p.step_s)))
     span = max(fly, int(round(orbits * period / p.step_s)))
     inner = "milp" if p.has_pass_decisions else "lp"
+    # the windows cut the problem already at its fidelity: the maximum model's averages and its
+    # large battery hold over the whole horizon, not over each window
+    window_fidelity = "topological" if fidelity == "maximum" else fidelity
     out = Schedule.idle(p, "rolling", "heuristic", fidelity=fidelity)
     out.mode_processed_bits = np.zeros((S, T, M))
     out.mode_collected_bits = np.zeros((S, T, M))
@@ -46,13 +49,13 @@ def rolling_horizon(problem: ScheduleProblem, *, fidelity: str = "topological", 
     windows = 0
     for a in range(0, T, fly):
         b = min(T, a + span)
-        sub = problem.window(a, b, battery_initial_j=E, raw_initial_bits=R, downlink_initial_bits=D,
-                             onboard_value=np.maximum(problem.onboard_value, ROLLING_ONBOARD_VALUE),
-                             onboard_raw_value=np.maximum(problem.onboard_raw_value, ROLLING_RAW_VALUE))
-        sched = solve_optimal(sub, inner, fidelity=fidelity, perpetual="off", mip_gap=mip_gap,
-                      end_energy_j=reserve[:, b] if b < T else None)
+        sub = p.window(a, b, battery_initial_j=E, raw_initial_bits=R, downlink_initial_bits=D,
+                     onboard_value=np.maximum(p.onboard_value, ROLLING_ONBOARD_VALUE),
+                     onboard_raw_value=np.maximum(p.onboard_raw_value, ROLLING_RAW_VALUE))
+        sched = solve_optimal(sub, inner, fidelity=window_fidelity, perpetual="off", mip_gap=mip_gap,
+                              end_energy_j=reserve[:, b] if b < T else None)
         if not sched.has_plan:
-            sched = Greedy(sub, fidelity).run()
+            sched = Greedy(sub, window_fidelity).run()
         n = min(fly, b - a)
         tr = simulate(sub, sched)
         for name in ("duty", "tx_time", "bits", "pass_used"):

@@ -468,6 +468,22 @@ def greedy_keeping(problem: ScheduleProblem, *, fidelity: str = "topological", p
         e0 = np.where(p.fix_initial_energy, e0, cyclic_start_energy_j(p))
         r0 = np.where(p.fix_initial_buffers, r0, 0.0)
         d0 = np.where(p.fix_initial_buffers, d0, 0.0)
+    sched = _greedy_from(p, fidelity, perpetual, end_energy_j, e0, r0, d0)
+    if perpetual == "cyclic" and not sched.bits.any() and not np.all(p.fix_initial_energy):
+        # a full start that must come back full leaves nothing to spend: start as low as the
+        # floor allows instead (doing nothing from there keeps the floor)
+        low = np.where(p.fix_initial_energy, e0, np.minimum(np.maximum(idle_reserve_j(p)[:, 0], p.battery_min_j), e0))
+        other = _greedy_from(p, fidelity, perpetual, end_energy_j, low, r0, d0)
+        if other.bits.sum() > 0:
+            sched, e0 = other, low
+    sched.fidelity, sched.perpetual = fidelity, perpetual
+    sched.initial_energy_j, sched.initial_raw_bits, sched.initial_downlink_bits = e0, r0, d0
+    sched.info["rule"] += f"; under the perpetuity rule {perpetual}"
+    return sched
+
+
+def _greedy_from(p, fidelity, perpetual, end_energy_j, e0, r0, d0) -> Schedule:
+    """:func:`greedy` from the start ``(e0, r0, d0)``, ending with what the rule asks."""
     end = np.full(p.n_sat, -np.inf) if end_energy_j is None else \
         np.broadcast_to(np.asarray(end_energy_j, float), (p.n_sat,))
     if perpetual in ("cyclic", "from-start"):
@@ -475,8 +491,4 @@ def greedy_keeping(problem: ScheduleProblem, *, fidelity: str = "topological", p
     end = np.minimum(end, p.battery_capacity_j)
     start = p.copy(battery_initial_j=e0, raw_initial_bits=r0, downlink_initial_bits=d0)
     # the problem is at its fidelity already: the maximum model is not applied twice
-    sched = Greedy(start, "topological" if fidelity == "maximum" else fidelity, end_energy_j=end).run()
-    sched.fidelity, sched.perpetual = fidelity, perpetual
-    sched.initial_energy_j, sched.initial_raw_bits, sched.initial_downlink_bits = e0, r0, d0
-    sched.info["rule"] += f"; under the perpetuity rule {perpetual}"
-    return sched
+    return Greedy(start, "topological" if fidelity == "maximum" else fidelity, end_energy_j=end).run()

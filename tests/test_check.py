@@ -1,0 +1,156 @@
+"""``swarmsched check PLAN_DIR``: a command file re-checked at 1 s without the optimiser, and the
+time-limited MILP and the maximum fidelity that the same plans go through."""
+from __future__ import annotations
+
+import csv
+import io
+import json
+import shutil
+from datetime import datetime, timedelta, timezone
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from swarmsched.cli import main
+
+ROOT = Path(__file__).resolve().parents[1]
+RAX = str(ROOT / "instances" / "rax-1day.yaml")
+
+
+def _utc(text):
+    fmt = "%Y-%m-%dT%H:%M:%S.%fZ" if "." in text else "%Y-%m-%dT%H:%M:%SZ"
+    return datetime.strptime(text, fmt).replace(tzinfo=timezone.utc)
+
+
+def _ms(when):
+    return when.strftime("%Y-%m-%dT%H:%M:%S.") + f"{when.microsecond // 1000:03d}Z"
+
+
+@pytest.fixture(scope="module")
+def plan(tmp_path_factory):
+    """A 6 h MILP plan of RAX (rates 9600 and 115200 bit/s, no set-up) written by solve."""
+    out = tmp_path_factory.mktemp("check") / "plan"
+    assert main(["solve", RAX, "--method", "milp", "--horizon", "6h", "--out", str(out)]) == 0
+    return out
+
+
+def _copy(plan, tmp_path):
+    dst = tmp_path / "plan"
+    shutil.copytree(plan, dst)
+    return dst
+
+
+def _rows(folder):
+    with (folder / "commands.csv").open(newline="") as fh:
+        return list(csv.DictReader(fh))
+
+
+def _write(folder, rows):
+    buf = io.StringIO()
+    w = csv.DictWriter(buf, fieldnames=list(rows[0]), lineterminator="\n")
+    w.writeheader()
+    w.writerows(rows)
+    (folder / "commands.csv").write_text(buf.getvalue())
+
+
+def _check_json(capsys, folder):
+    code = main(["check", str(folder), "--json"])
+    return code, json.loads(capsys.readouterr().out)
+
+
+def test_check_passes_what_solve_wrote(plan, capsys):
+    code, doc = _check_json(capsys, plan)
+    assert code == 0 and doc["flyable"] and doc["violations"] == []
+    assert doc["commands"] == len(_rows(plan)) and doc["step_s"] == 1.0
+    # the battery replayed at 1 s stays on the floor the model gives (80.191 % of capacity)
+    b = doc["battery"]["RAX"]
+    assert b["floor_soc"] == pytest.approx(0.80191) and b["min_soc"] >= b["floor_soc"] - 1e-6
+
+
+def test_check_names_a_command_moved_before_aos(plan, tmp_path, capsys):
+    folder = _copy(plan, tmp_path)
+    rows = _rows(folder)
+    i = next(j for j, r in enumerate(rows) if float(r["tx_s"]) > 10)
+    r = rows[i]
+    with (folder / "passes.csv").open(newline="") as fh:
+        aos = max(_utc(p["aos_utc"]) for p in csv.DictReader(fh)
+                  if p["station"] == r["stations"] and _utc(p["aos_utc"]) <= _utc(r["start_utc"]) + timedelta(seconds=1))
+    # the whole command now ends 5 s before AOS: none of its transmit time is in view
+    end = aos - timedelta(seconds=5)
+    r["end_utc"], r["start_utc"] = _ms(end), _ms(end - timedelta(seconds=float(r["duration_s"])))
+    _write(folder, rows)
+    code, doc = _check_json(capsys, folder)
+    assert code == 1 and not doc["flyable"]
+    mine = [v for v in doc["violations"] if v["line"] == i + 2]
+    view = next(v for v in mine if v["rule"] == "outside_view")
+    assert view["amount"] == pytest.approx(float(r["tx_s"]), abs=0.2)
+    assert any(v["rule"] == "commands_overlap" or v["rule"] == "commands_gap" for v in doc["violations"])
+
+
+def test_check_names_a_raised_rate(plan, tmp_path, capsys):
+    folder = _copy(plan, tmp_path)
+    rows = _rows(folder)
+    i = next(j for j, r in enumerate(rows) if float(r["rate_bps"]) == pytest.approx(115200.0))
+    rows[i]["rate_bps"] = "230400.0"
+    rows[i]["bits"] = str(2 * float(rows[i]["bits"]))
+    _write(folder, rows)
+    code = main(["check", str(folder)])
+    out = capsys.readouterr().out
+    assert code == 1
+    assert f"line {i + 2}: rate_not_listed: 230400 bit/s; listed: 115200 bit/s" in out
+
+
+def test_check_bad_input_is_one_line_and_exit_2(plan, tmp_path, capsys):
+    folder = _copy(plan, tmp_path)
+    rows = _rows(folder)
+    rows[3]["start_utc"] = "yesterday"
+    _write(folder, rows)
+    assert main(["check", str(folder)]) == 2
+    err = capsys.readouterr().err.strip()
+    assert "commands.csv: line 5: start_utc: got 'yesterday'; expected ISO 8601 UTC" in err
+    assert len(err.splitlines()) == 1
+    assert main(["check", str(tmp_path / "missing")]) == 2
+    (folder / "commands.csv").unlink()
+    assert main(["check", str(folder)]) == 2
+    assert "commands.csv" in capsys.readouterr().err
+
+
+def test_time_limited_milp_keeps_the_cyclic_rule():
+    """A limit too short for the solver returns the greedy plan under the rule: a cyclic plan
+    that ends with at least its start energy and replays without a violation."""
+    from swarmsched.problem.build import build
+    from swarmsched.scenario import load_scenario
+    from swarmsched.solvers.compare import plan as plan_and_judge
+    built = build(load_scenario(RAX), horizon_s=12 * 3600.0)
+    sched, trace = plan_and_judge(built.problem, "milp", perpetual="cyclic", time_limit_s=1e-3)
+    assert sched.status == "time_limit" and sched.perpetual == "cyclic"
+    assert trace.violations == []
+    assert trace.downlinked_bits > 0
+    assert np.all(trace.energy_j[:, -1] >= trace.energy_j[:, 0] - 1e-6)
+
+
+def test_compare_at_maximum_fidelity(capsys):
+    """The maximum model (always in view, mean power, large battery) in every row: the LP,
+    ending with at least the heuristics' lowest end energy, carries at least each of them."""
+    code = main(["compare", RAX, "--fidelity", "maximum", "--horizon", "6h", "--json"])
+    assert code == 0
+    rows = {r["plan"]: r for r in json.loads(capsys.readouterr().out)["rows"]}
+    for h in ("greedy", "energy-aware", "rolling"):
+        assert rows[h]["fidelity"] == "maximum"
+        assert rows["lp"]["downlinked_bits"] >= rows[h]["downlinked_bits"] - 1.0
+        assert rows["milp"]["downlinked_bits"] >= rows[h]["downlinked_bits"] - 1.0
+    assert main(["solve", RAX, "--method", "rolling", "--fidelity", "maximum", "--horizon", "6h"]) == 0
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("instance, limit_s", [("swarmex-sci.yaml", 10.0), ("qb50-1day.yaml", 6.0)])
+def test_time_limit_cases(instance, limit_s, capsys):
+    import time
+    t0 = time.perf_counter()
+    code = main(["solve", str(ROOT / "instances" / instance), "--method", "milp", "--time-limit", str(limit_s), "--json"])
+    wall = time.perf_counter() - t0
+    doc = json.loads(capsys.readouterr().out)
+    assert code == 0 and doc["status"] == "time_limit" and doc["perpetual"] == "cyclic"
+    assert doc["violations"] == 0 and doc["downlinked_bits"] > 0
+    assert doc["solve_seconds"] + doc["build_seconds"] <= 1.1 * limit_s + 2.0 or wall < 1.1 * limit_s + 2.0

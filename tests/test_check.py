@@ -59,6 +59,12 @@ def _check_json(capsys, folder):
     return code, json.loads(capsys.readouterr().out)
 
 
+def test_check_reads_the_columns_solve_writes():
+    from swarmsched.judge.check import COMMAND_COLUMNS
+    from swarmsched.report.commands import COMMAND_COLUMNS as WRITTEN
+    assert COMMAND_COLUMNS == WRITTEN
+
+
 def test_check_passes_what_solve_wrote(plan, capsys):
     code, doc = _check_json(capsys, plan)
     assert code == 0 and doc["flyable"] and doc["violations"] == []

@@ -58,11 +58,13 @@ from swarmsched.errors import InputError
 from swarmsched.geometry.access import EVENT_TOL_S
 from swarmsched.power.battery import replay_energy, slice_changes_j
 from swarmsched.problem.fidelity import at_fidelity, is_exclusive
-from swarmsched.report.commands import COMMAND_COLUMNS
 
 __all__ = ["check_plan", "check_commands", "read_commands", "CheckResult", "RULES", "TIME_TOL_S",
            "RATE_REL_TOL", "CHECK_STEP_S"]
 
+#: Columns of ``commands.csv`` (those :mod:`swarmsched.report.commands` writes).
+COMMAND_COLUMNS = ("satellite", "start_utc", "end_utc", "duration_s", "mode", "attitude", "radios",
+                   "stations", "tx_s", "rate_bps", "bits")
 #: Grid of the check [s].
 CHECK_STEP_S = 1.0
 #: Time tolerance [s]: the millisecond of the file plus both edges of a refined window.
@@ -149,7 +151,7 @@ def _number(file, line, name, text) -> float:
 
 
 def read_commands(path: Path, start_utc: datetime) -> list[Command]:
-    """The commands of ``path`` (columns :data:`~swarmsched.report.commands.COMMAND_COLUMNS`);
+    """The commands of ``path`` (columns :data:`COMMAND_COLUMNS`);
     InputError at the first malformed line."""
     file = str(path)
     try:

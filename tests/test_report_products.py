@@ -191,7 +191,8 @@ def test_passes_ics_one_event_per_used_pass(out_dir):
     assert len(events) == len(used) > 0
     for station in {r["station"] for r in used}:
         mine = sorted(e.decoded("dtstart") for e in events if str(e["location"]) == station)
-        aos = sorted(datetime.strptime(r["aos_utc"], "%Y-%m-%dT%H:%M:%SZ").replace(tzinfo=timezone.utc)
+        aos = sorted(datetime.strptime(r["aos_utc"], "%Y-%m-%dT%H:%M:%S.%fZ").replace(tzinfo=timezone.utc,
+                                                                                      microsecond=0)
                      for r in used if r["station"] == station)
         assert mine == aos
     assert len({str(e["uid"]) for e in events}) == len(events)

@@ -45,6 +45,15 @@ def iso_utc(when: datetime) -> str:
     return when.strftime(ISO_UTC_FORMAT)
 
 
+def iso_utc_ms(when: datetime) -> str:
+    """``2009-05-28T01:02:03.456Z`` (rounded to the millisecond): the times of a plan's
+    products (``commands.csv``, ``passes.csv``; ``passes.ics`` from the same values)."""
+    when = as_utc(when)
+    ms = int(round(when.microsecond / 1000.0))
+    when = when.replace(microsecond=0) + timedelta(milliseconds=ms)
+    return when.strftime(ISO_UTC_FORMAT[:-1]) + f".{when.microsecond // 1000:03d}Z"
+
+
 def iso_utc_many(start_utc: datetime, t_s: np.ndarray) -> np.ndarray:
     """:func:`iso_utc` of ``start_utc + t_s`` for many offsets [s], vectorised (object array)."""
     import pandas as pd

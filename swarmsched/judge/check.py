@@ -59,7 +59,7 @@ from swarmsched.geometry.access import EVENT_TOL_S
 from swarmsched.power.battery import replay_energy, slice_changes_j
 from swarmsched.problem.fidelity import at_fidelity, is_exclusive
 
-__all__ = ["check_plan", "check_commands", "read_commands", "CheckResult", "RULES", "TIME_TOL_S",
+__all__ = ["check_plan", "check_commands", "check_built_plan", "verdict_text", "read_commands", "parse_commands", "CheckResult", "RULES", "TIME_TOL_S",
            "RATE_REL_TOL", "CHECK_STEP_S"]
 
 #: Columns of ``commands.csv`` (those :mod:`swarmsched.report.commands` writes).
@@ -158,6 +158,11 @@ def read_commands(path: Path, start_utc: datetime) -> list[Command]:
         text = path.read_text(encoding="utf-8")
     except (OSError, UnicodeDecodeError) as error:
         raise InputError.one(file, "", str(error), "a readable UTF-8 CSV file (commands.csv)") from None
+    return parse_commands(text, file, start_utc)
+
+
+def parse_commands(text: str, file: str, start_utc: datetime) -> list[Command]:
+    """The commands of the CSV ``text`` of ``file`` (see :func:`read_commands`)."""
     rows = list(csv.reader(text.splitlines()))
     if not rows or tuple(rows[0]) != COMMAND_COLUMNS:
         raise InputError.one(file, "line 1: header", ",".join(rows[0]) if rows else "",
@@ -622,3 +627,34 @@ def _planned_processing(path: Path) -> dict | None:
     except (KeyError, ValueError, OSError):
         return None
     return {k: np.array(v) for k, v in out.items()}
+
+
+def check_built_plan(built, schedule, trace, command_csv: str) -> CheckResult | None:
+    """The check of a plan's ``commands.csv`` text as ``solve --out`` writes it (its start state
+    and processing from the plan's replay); None when the 1 s work is above the fine replay's
+    limit (:data:`~swarmsched.judge.fine.MAX_FINE_SAMPLES`: run ``swarmsched check`` on the folder)."""
+    from swarmsched.judge.fine import MAX_FINE_SAMPLES, fine_work_samples
+    if fine_work_samples(built, CHECK_STEP_S) > MAX_FINE_SAMPLES:
+        return None
+    p = built.problem
+    start = built.times_utc[0]
+    commands = parse_commands(command_csv, "commands.csv", start)
+    soc = {n: float(trace.energy_j[s, 0] / p.battery_capacity_j[s]) for s, n in enumerate(p.satellite_names)}
+    processed = {n: np.asarray(schedule.processed_bits, float)[s] for s, n in enumerate(p.satellite_names)}
+    return check_commands(commands, built.scenario, horizon_s=p.horizon_s, fidelity=schedule.fidelity,
+                          f_dr=built.f_dr_override, initial_soc=soc, processed_bits=processed,
+                          scenario_path=str(getattr(built.scenario, "name", "")), start_utc=start)
+
+
+def verdict_text(result: CheckResult | None) -> str:
+    """One sentence: the check's verdict on a plan's commands."""
+    if result is None:
+        return ("flyable: not checked here (the 1 s check of this horizon is above the fine replay's work "
+                "limit); run `swarmsched check` on the plan folder")
+    if result.flyable:
+        return f"flyable: swarmsched check finds every one of the {result.commands} commands within the rules at 1 s"
+    first = result.violations[0]
+    kinds = sorted({v["rule"] for v in result.violations})
+    where = f"line {first['line']}" if first["line"] is not None else str(first["satellite"])
+    return (f"NOT flyable: swarmsched check finds {len(result.violations)} violation(s) at 1 s "
+            f"({', '.join(kinds)}); first commands.csv {where}: {first['rule']}: {first['detail']}")

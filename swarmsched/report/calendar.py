@@ -14,8 +14,13 @@ from datetime import datetime, timezone
 __all__ = ["passes_calendar"]
 
 
-def _utc(text: str) -> datetime:
-    return datetime.strptime(text, "%Y-%m-%dT%H:%M:%SZ").replace(tzinfo=timezone.utc)
+def _utc(text: str, up: bool = False) -> datetime:
+    """A ``passes.csv`` time (to the millisecond) as a calendar time (RFC 5545 DATE-TIME has
+    whole seconds): AOS rounded down, LOS up (``up``), so the event holds the whole pass."""
+    from datetime import timedelta
+    when = datetime.strptime(text, "%Y-%m-%dT%H:%M:%S.%fZ").replace(tzinfo=timezone.utc)
+    whole = when.replace(microsecond=0)
+    return whole + timedelta(seconds=1) if up and whole < when else whole
 
 
 def _description(row: dict) -> str:
@@ -55,7 +60,7 @@ def passes_calendar(pass_rows: list[dict], plan_name: str, stamp_utc: datetime |
         ev.add("uid", f"{row['satellite']}-{row['station']}-{aos:%Y%m%dT%H%M%SZ}@swarmsched")
         ev.add("dtstamp", stamp)
         ev.add("dtstart", aos)
-        ev.add("dtend", _utc(row["los_utc"]))
+        ev.add("dtend", _utc(row["los_utc"], up=True))
         ev.add("summary", f"{row['satellite']} -> {row['station']}: {row['bits'] / 1e6:.2f} Mbit ({row['radio']})")
         ev.add("location", row["station"])
         ev.add("description", _description(row))

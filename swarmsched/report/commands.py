@@ -229,10 +229,11 @@ def command_rows(built, schedule, trace) -> list[dict]:
 
 
 def _iso_ms(start, t_s: float) -> str:
-    """ISO 8601 UTC with milliseconds and Z."""
+    """ISO 8601 UTC with milliseconds and Z (:func:`~swarmsched.geometry.timegrid.iso_utc_ms`)."""
     from datetime import timedelta
-    when = start + timedelta(seconds=t_s)
-    return when.strftime("%Y-%m-%dT%H:%M:%S.") + f"{when.microsecond // 1000:03d}Z"
+
+    from swarmsched.geometry.timegrid import iso_utc_ms
+    return iso_utc_ms(start + timedelta(seconds=t_s))
 
 
 def _utc_s(text: str, start) -> float:

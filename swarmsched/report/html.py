@@ -152,18 +152,16 @@ def _timeline_section(timeline_rows: list[dict]) -> str:
             f"<div class='scroll'>{table_html(rows, cols, left=('satellite', 'start_utc'))}</div>")
 
 
-def _outside_view_note(built, command_rows: list[dict] | None) -> str:
-    from swarmsched.report.commands import commands_outside_view
-    bad = commands_outside_view(built, command_rows or [])
-    if not bad:
+def _flyable_note(check, checked: bool) -> str:
+    """The flyable verdict of ``swarmsched check`` (:mod:`swarmsched.judge.check`)."""
+    if not checked:
         return ""
-    first = bad[0]
-    return (f"not flyable as planned: {len(bad)} downlink command(s) transmit longer than the station is in view "
-            f"during the command (the plan's radios claim the same view), first {first['satellite']} "
-            f"{first['mode']} at {first['start_utc']}")
+    from swarmsched.judge.check import verdict_text
+    return verdict_text(check)
 
 
-def plan_notes(built, schedule, trace, summ: dict, command_rows: list[dict] | None = None) -> list[str]:
+def plan_notes(built, schedule, trace, summ: dict, command_rows: list[dict] | None = None,
+               check=None) -> list[str]:
     """Every note and assumption that qualifies the plan's figures, one sentence each."""
     sc = built.scenario
     p = built.problem
@@ -182,7 +180,7 @@ def plan_notes(built, schedule, trace, summ: dict, command_rows: list[dict] | No
         if k in info:
             notes.append(f"{k}: {info[k]}")
     notes.append(COMMAND_ORDER_NOTE)
-    notes.append(_outside_view_note(built, command_rows))
+    notes.append(_flyable_note(check, bool(command_rows)))
     kinds: dict[str, int] = {}
     for v in trace.violations:
         kinds[v.kind] = kinds.get(v.kind, 0) + 1
@@ -193,7 +191,7 @@ def plan_notes(built, schedule, trace, summ: dict, command_rows: list[dict] | No
 
 def report_html(built, schedule, trace, summ: dict, pass_rows: list[dict], timeline_rows: list[dict],
                 compare_rows: list[dict] | None = None, generated_utc: datetime | None = None,
-                command_rows: list[dict] | None = None) -> str:
+                command_rows: list[dict] | None = None, check=None) -> str:
     """The whole page (see the module docstring).
 
     Parameters
@@ -204,17 +202,21 @@ def report_html(built, schedule, trace, summ: dict, pass_rows: list[dict], timel
         :func:`~swarmsched.report.tables.timeline_rows` of the plan
     compare_rows : optional rows of a comparison of plans (one dict per plan, shown as given)
     generated_utc : the time printed in the header (now when None)
-    command_rows : :func:`~swarmsched.report.commands.command_rows` of the plan, to note the
-        commands that are not flyable as planned
+    command_rows : :func:`~swarmsched.report.commands.command_rows` of the plan
+    check : :func:`swarmsched.judge.check.check_built_plan` of those commands: the flyable verdict
+        (None with command rows: not checked, the horizon is too long for the 1 s check)
     """
     when = (generated_utc or datetime.now(timezone.utc)).strftime("%Y-%m-%d %H:%M UTC")
     title = f"{summ['instance']}: {summ['method']} / {summ['fidelity']}"
-    notes = "".join(f"<li>{_esc(n)}</li>" for n in plan_notes(built, schedule, trace, summ, command_rows))
+    notes = "".join(f"<li>{_esc(n)}</li>" for n in plan_notes(built, schedule, trace, summ, command_rows, check))
+    verdict = _flyable_note(check, bool(command_rows))
+    css = "sub" if check is None else ("ok" if check.flyable else "bad")
+    verdict_html = f"<p class='{css}'>{_esc(verdict)}</p>" if verdict else ""
     from swarmsched import __version__
     return (f"<!DOCTYPE html><html lang='en'><head><meta charset='utf-8'>"
             f"<meta name='viewport' content='width=device-width, initial-scale=1'>"
             f"<title>{_esc(title)}</title><style>{_CSS}</style></head><body>"
-            f"<h1>{_esc(title)}</h1><p class='sub'>swarmsched {__version__}, generated {when}</p>"
+            f"<h1>{_esc(title)}</h1><p class='sub'>swarmsched {__version__}, generated {when}</p>{verdict_html}"
             f"{_summary_section(summ, trace, pass_rows)}{_compare_section(compare_rows)}"
             f"{_figures_section(built, schedule, trace)}{_passes_section(pass_rows)}"
             f"{_timeline_section(timeline_rows)}<h2>Notes and assumptions</h2><ul class='notes'>{notes}</ul>"

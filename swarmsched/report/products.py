@@ -6,7 +6,8 @@
 * ``commands.csv``: per satellite, the commands in flyable order (UTC start and end, mode,
   attitude, radios keyed, stations, rate, bits; :mod:`swarmsched.report.commands`);
 * ``passes.ics``: one calendar event per used pass (RFC 5545; :mod:`swarmsched.report.calendar`);
-* ``report.html``: the self-contained report (:mod:`swarmsched.report.html`).
+* ``report.html``: the self-contained report (:mod:`swarmsched.report.html`), with the
+  flyable verdict of ``swarmsched check`` on the commands (:mod:`swarmsched.judge.check`).
 
 Each file is written atomically (:func:`swarmsched.files.write_atomic`).
 """
@@ -39,12 +40,15 @@ def write_plan_products(out_dir: str | Path, built, schedule, trace, summ: dict,
 
     out = Path(out_dir)
     out.mkdir(parents=True, exist_ok=True)
+    from swarmsched.judge.check import check_built_plan
     passes = pass_rows(built, schedule, trace)
     commands = command_rows(built, schedule, trace)
-    texts = {"commands.csv": rows_to_csv(commands),
+    command_csv = rows_to_csv(commands)
+    check = check_built_plan(built, schedule, trace, command_csv) if commands else None
+    texts = {"commands.csv": command_csv,
              "passes.ics": passes_calendar(passes, f"{summ['instance']} {summ['method']}"),
              "report.html": report_html(built, schedule, trace, summ, passes, timeline_rows(built, schedule, trace),
-                                        compare_rows, command_rows=commands)}
+                                        compare_rows, command_rows=commands, check=check)}
     paths = []
     for name, text in texts.items():
         write_atomic(out / name, text)

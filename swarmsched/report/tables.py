@@ -29,6 +29,11 @@ def _iso(dt) -> str:
     return iso_utc(dt)
 
 
+def _iso_ms(dt) -> str:
+    from swarmsched.geometry.timegrid import iso_utc_ms
+    return iso_utc_ms(dt)
+
+
 def _seen(built, schedule):
     """The problem as the schedule's fidelity sees it (the maximum model averages power)."""
     from swarmsched.problem.fidelity import at_fidelity
@@ -173,10 +178,10 @@ def pass_rows(built, schedule, trace) -> list[dict]:
         t_on = float(tx_s.sum())
         look = window_look_angles(built.geometry, w)
         margin = pass_margin_db(p, s, g, slice(k0, k1), trace.bits[s, :, g, :], tx[s, :, g, :], fixed[g])
-        rows.append({"satellite": w.satellite, "station": w.station, "aos_utc": _iso(w.aos_utc),
-                     "los_utc": _iso(w.los_utc), "duration_s": float(w.duration_s),
+        rows.append({"satellite": w.satellite, "station": w.station, "aos_utc": _iso_ms(w.aos_utc),
+                     "los_utc": _iso_ms(w.los_utc), "duration_s": float(w.duration_s),
                      "aos_azimuth_deg": look.aos_azimuth_deg, "aos_elevation_deg": look.aos_elevation_deg,
-                     "max_utc": _iso(look.max_utc), "max_azimuth_deg": look.max_azimuth_deg,
+                     "max_utc": _iso_ms(look.max_utc), "max_azimuth_deg": look.max_azimuth_deg,
                      "max_elevation_deg": float(w.max_elevation_deg),
                      "los_azimuth_deg": look.los_azimuth_deg, "los_elevation_deg": look.los_elevation_deg,
                      "used": used,

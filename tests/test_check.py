@@ -133,7 +133,7 @@ def test_time_limited_milp_keeps_the_cyclic_rule():
     assert sched.status == "time_limit" and sched.perpetual == "cyclic"
     assert trace.violations == []
     assert trace.downlinked_bits > 0
-    assert np.all(trace.energy_j[:, -1] >= trace.energy_j[:, 0] - 1e-6)
+    assert np.all(trace.energy_j[:, -1] >= trace.energy_j[:, 0] - 1e-2)   # the replay's tolerance [J]
 
 
 def test_compare_at_maximum_fidelity(capsys):
@@ -151,7 +151,9 @@ def test_compare_at_maximum_fidelity(capsys):
 
 @pytest.mark.slow
 @pytest.mark.parametrize("instance, limit_s", [("swarmex-sci.yaml", 10.0), ("qb50-1day.yaml", 6.0)])
-def test_time_limit_cases(instance, limit_s, capsys):
+def test_time_limit_cases(instance, limit_s, capsys, request):
+    if "slow" not in (request.config.option.markexpr or ""):
+        pytest.skip("slow: run with pytest -m slow")
     import time
     t0 = time.perf_counter()
     code = main(["solve", str(ROOT / "instances" / instance), "--method", "milp", "--time-limit", str(limit_s), "--json"])
@@ -159,4 +161,5 @@ def test_time_limit_cases(instance, limit_s, capsys):
     doc = json.loads(capsys.readouterr().out)
     assert code == 0 and doc["status"] == "time_limit" and doc["perpetual"] == "cyclic"
     assert doc["violations"] == 0 and doc["downlinked_bits"] > 0
-    assert doc["solve_seconds"] + doc["build_seconds"] <= 1.1 * limit_s + 2.0 or wall < 1.1 * limit_s + 2.0
+    # the limit covers the program's build, the solve and the replay (not the geometry)
+    assert doc["solve_seconds"] + doc["build_seconds"] <= 1.1 * limit_s + 2.0

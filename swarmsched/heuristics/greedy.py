@@ -38,6 +38,7 @@ come back to.
 """
 from __future__ import annotations
 
+import copy
 import time
 from dataclasses import dataclass, field
 
@@ -392,9 +393,17 @@ class Greedy:
             self.duty[s, t, m] += f
         self.E[s] = st.end_j()
 
-    def run(self) -> Schedule:
+    def run(self, deadline: float | None = None) -> Schedule:
+        """The plan; past ``deadline`` (a ``time.perf_counter()`` value) the remaining steps
+        idle in the best-net mode, which the reserve the heuristic keeps allows (the plan still
+        ends with what it must)."""
         t0 = time.perf_counter()
         for t in range(self.p.n_steps):
+            if deadline is not None and time.perf_counter() > deadline:
+                rest = self.best_idle[:, t:]
+                self.duty[:, t:] = 0.0
+                np.put_along_axis(self.duty[:, t:], rest[..., None], 1.0, axis=2)
+                break
             for s in range(self.p.n_sat):
                 self.step(s, t)
         p = self.p
@@ -448,47 +457,47 @@ def cyclic_start_energy_j(p: ScheduleProblem) -> np.ndarray:
 
 
 def greedy_keeping(problem: ScheduleProblem, *, fidelity: str = "topological", perpetual: str = "off",
-                   end_energy_j=None) -> Schedule:
+                   end_energy_j=None, deadline: float | None = None) -> Schedule:
     """The greedy plan under a perpetuity rule (seed 002 Eq. 12), a plan the MILP of that rule
     accepts.
 
     * ``off``: :func:`greedy`, ending with at least ``end_energy_j`` when given;
     * ``from-start``: from the problem's start, ending with at least its start energy;
-    * ``cyclic``: from a start it chooses (:func:`cyclic_start_energy_j`; the problem's buffers
-      where it fixes them, else empty ones, which any end holds), ending with at least it.
+    * ``cyclic``: from a start it chooses (the least energy from which doing nothing keeps the
+      floor, at most :func:`cyclic_start_energy_j`; the problem's buffers where it fixes them,
+      else empty ones, which any end holds), ending with at least it.
 
     Parameters
     ----------
     end_energy_j : (S,) or scalar [J], energy the horizon must end with on top of the rule
+    deadline : ``time.perf_counter()`` value past which the plan idles (:meth:`Greedy.run`)
     """
-    p = at_fidelity(problem, fidelity)
+    # the maximum model changes the start state; the other fidelities only the link (Greedy applies them)
+    p = at_fidelity(problem, fidelity) if fidelity == "maximum" else problem
     e0, r0, d0 = p.battery_initial_j.astype(float), p.raw_initial_bits.astype(float), \
         p.downlink_initial_bits.astype(float)
     if perpetual == "cyclic":
-        e0 = np.where(p.fix_initial_energy, e0, cyclic_start_energy_j(p))
+        # the lowest start that keeps the floor leaves the most energy to spend and come back to
+        # (a full start that must come back full leaves nothing)
+        low = np.minimum(np.maximum(idle_reserve_j(p)[:, 0], p.battery_min_j), cyclic_start_energy_j(p))
+        e0 = np.where(p.fix_initial_energy, e0, low)
         r0 = np.where(p.fix_initial_buffers, r0, 0.0)
         d0 = np.where(p.fix_initial_buffers, d0, 0.0)
-    sched = _greedy_from(p, fidelity, perpetual, end_energy_j, e0, r0, d0)
-    if perpetual == "cyclic" and not sched.bits.any() and not np.all(p.fix_initial_energy):
-        # a full start that must come back full leaves nothing to spend: start as low as the
-        # floor allows instead (doing nothing from there keeps the floor)
-        low = np.where(p.fix_initial_energy, e0, np.minimum(np.maximum(idle_reserve_j(p)[:, 0], p.battery_min_j), e0))
-        other = _greedy_from(p, fidelity, perpetual, end_energy_j, low, r0, d0)
-        if other.bits.sum() > 0:
-            sched, e0 = other, low
+    sched = _greedy_from(p, fidelity, perpetual, end_energy_j, e0, r0, d0, deadline)
     sched.fidelity, sched.perpetual = fidelity, perpetual
     sched.initial_energy_j, sched.initial_raw_bits, sched.initial_downlink_bits = e0, r0, d0
     sched.info["rule"] += f"; under the perpetuity rule {perpetual}"
     return sched
 
 
-def _greedy_from(p, fidelity, perpetual, end_energy_j, e0, r0, d0) -> Schedule:
+def _greedy_from(p, fidelity, perpetual, end_energy_j, e0, r0, d0, deadline=None) -> Schedule:
     """:func:`greedy` from the start ``(e0, r0, d0)``, ending with what the rule asks."""
     end = np.full(p.n_sat, -np.inf) if end_energy_j is None else \
         np.broadcast_to(np.asarray(end_energy_j, float), (p.n_sat,))
     if perpetual in ("cyclic", "from-start"):
         end = np.maximum(end, e0)
     end = np.minimum(end, p.battery_capacity_j)
-    start = p.copy(battery_initial_j=e0, raw_initial_bits=r0, downlink_initial_bits=d0)
-    # the problem is at its fidelity already: the maximum model is not applied twice
-    return Greedy(start, "topological" if fidelity == "maximum" else fidelity, end_energy_j=end).run()
+    start = copy.copy(p)      # the arrays are shared, only the start state is new
+    start.battery_initial_j, start.raw_initial_bits, start.downlink_initial_bits = e0, r0, d0
+    # a maximum-model problem is at its fidelity already: the model is not applied twice
+    return Greedy(start, "topological" if fidelity == "maximum" else fidelity, end_energy_j=end).run(deadline)

@@ -14,6 +14,8 @@
 """
 from __future__ import annotations
 
+import copy
+
 import numpy as np
 
 from swarmsched.problem.problem import ScheduleProblem
@@ -80,5 +82,8 @@ def at_fidelity(problem: ScheduleProblem, fidelity: str) -> ScheduleProblem:
     if fidelity == "topological":
         if np.all(problem.eta == 1.0):
             return problem
-        return problem.copy(eta=np.ones_like(problem.eta))
+        # the other arrays are shared, not copied (nothing writes into a problem's arrays)
+        out = copy.copy(problem)
+        out.eta = np.ones_like(problem.eta)
+        return out
     return problem

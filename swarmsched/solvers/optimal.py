@@ -54,6 +54,13 @@ CONIC_ATTEMPTS = (
 _TIME_OPTION = {"CLARABEL": "time_limit", "SCS": "time_limit_secs"}
 #: Clock budget [s] of the SCS last resort when the caller gives no time limit.
 SCS_DEFAULT_TIME_S = 60.0
+#: Share of a time limit the start heuristic may take (past it, its plan idles to the end).
+_HEURISTIC_SHARE = 0.6
+#: Seconds the start heuristic may take on top of its share (within the 2 s a limit allows).
+_HEURISTIC_GRACE_S = 1.0
+#: Share of a time limit that must be left after the start heuristic to build and run the
+#: solver at all (below it the heuristic's plan is returned).
+_SOLVER_SHARE = 0.3
 #: Share of a time limit kept for decoding and the replay after the solver stops.
 _REPLAY_SHARE = 0.05
 
@@ -108,13 +115,17 @@ def solve_optimal(problem: ScheduleProblem, method: str = "milp", *, fidelity: s
         # the MIP start, and under a time limit the plan returned when the solver is stopped
         # before it does better: a heuristic that keeps the rule
         if start is None or (time_limit_s is not None and not _keeps(problem, start, perpetual, end_energy_j)):
-            fallback = greedy_keeping(problem, fidelity=fidelity, perpetual=perpetual, end_energy_j=end_energy_j)
+            deadline = None if time_limit_s is None else \
+                t0 + _HEURISTIC_SHARE * float(time_limit_s) + _HEURISTIC_GRACE_S
+            fallback = greedy_keeping(problem, fidelity=fidelity, perpetual=perpetual, end_energy_j=end_energy_j,
+                                      deadline=deadline)
         else:
             fallback = start
         start = fallback if start is None else start
     budget = None if time_limit_s is None else float(time_limit_s) * (1 - _REPLAY_SHARE)
-    if budget is not None and fallback is not None and time.perf_counter() - t0 >= budget:
-        return _out_of_time(fallback, method, fidelity, time.perf_counter() - t0, "its start plan took the budget")
+    if budget is not None and fallback is not None and time.perf_counter() - t0 >= budget - _SOLVER_SHARE * time_limit_s:
+        return _out_of_time(fallback, method, fidelity, time.perf_counter() - t0,
+                            "its start plan left too little of the budget for the solver")
     model, ix = build_program(p, method, exclusive=is_exclusive(fidelity), perpetual=perpetual,
                               end_energy_j=end_energy_j, one_mode_per_step=one_mode_per_step,
                               station_price=station_price)

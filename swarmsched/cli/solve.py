@@ -153,6 +153,9 @@ def _print_summary(summ: dict, schedule, trace, built, out_dir=None) -> None:
                          f"{_pct(step['final_soc'])} %, {step['violations']} violation(s); fine minus step: "
                          f"{(fine['downlinked_bits'] - step['downlinked_bits']) / 1e6:+.3f} Mbit, min SoC "
                          f"{100 * (min(fine['min_soc']) - step['min_soc']):+.2f} points"))
+    for note in summ["notes"]:
+        if note.startswith("link law:"):
+            con.print(escape(note))
     con.print(f"violations in the replay: {summ['violations']}; build {summ['build_seconds']:.2f} s, "
               f"solve {summ['solve_seconds']:.2f} s")
     for v in summ["violation_list"][:10]:

@@ -173,6 +173,7 @@ def plan_notes(built, schedule, trace, summ: dict, command_rows: list[dict] | No
         notes.append(f"{e.name}: model {e.model.name} ({e.model_path}), initial SoC {100 * e.soc0:.1f} %")
     notes.append("data-rate factor per radio: " + ", ".join(f"{k} {v:g}" for k, v in built.f_dr.items()))
     notes += list(built.notes)
+    notes += [n for n in summ.get("notes", []) if n.startswith("link law:")]
     if schedule.reason:
         notes.append(f"solver: {schedule.reason}")
     info = getattr(schedule, "info", {}) or {}

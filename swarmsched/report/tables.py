@@ -24,6 +24,12 @@ SUMMARY_KEYS = ("schema_version", "instance", "method", "fidelity", "perpetual",
                 "min_soc", "final_soc", "violations", "violation_list", "build_seconds", "solve_seconds", "notes")
 
 
+#: The note a plan of the Shannon link (``conic``) carries: a different link law, not a bound.
+SHANNON_NOTE = ("link law: Shannon (B log2(1 + c P / B), transmit power a decision; fixed-rate stations get the "
+                "curve through their operating point): a different link law from the linear link of lp and milp, "
+                "not a bound on them")
+
+
 def _iso(dt) -> str:
     from swarmsched.geometry.timegrid import iso_utc
     return iso_utc(dt)
@@ -88,7 +94,7 @@ def summary(instance: str, built, schedule, trace, *, judge: str = "step", fine=
         "violation_list": list(schedule.violations),
         "build_seconds": float(built.build_seconds + schedule.build_seconds),
         "solve_seconds": float(schedule.solve_seconds),
-        "notes": list(built.notes),
+        "notes": list(built.notes) + ([SHANNON_NOTE] if getattr(schedule, "link", "linear") == "shannon" else []),
     }
     if fine is not None:
         # the fine replay (1 s, geometry recomputed) is the judge: its figures are the

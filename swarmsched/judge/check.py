@@ -250,6 +250,8 @@ class _Fine:
 
     problem: object
     windows: list          # (station, aos_s, los_s)
+    cap_bps: np.ndarray    # (N, G, K) link cap at each second, link efficiency included [bit/s]
+    reach: np.ndarray      # (G, K) bool: the station can receive the radio at some second
 
 
 def _fine_satellites(scenario, horizon_s: float, fidelity: str, f_dr) -> dict:
@@ -262,7 +264,8 @@ def _fine_satellites(scenario, horizon_s: float, fidelity: str, f_dr) -> dict:
         wins = [(w.station, (w.aos_utc - start).total_seconds(), (w.los_utc - start).total_seconds())
                 for w in fb.windows]
         pf = at_fidelity(fb.problem, "topological" if fidelity == "maximum" else fidelity)
-        out[fb.problem.satellite_names[0]] = _Fine(pf, wins)
+        cap = pf.rate_cap_bps(with_eta=True)[0]
+        out[fb.problem.satellite_names[0]] = _Fine(pf, wins, cap, (pf.alpha_bpj[0] > 0).any(axis=0))
     return out
 
 
@@ -274,7 +277,8 @@ def _bad(c: Command | None, rule: str, detail: str, amount: float | None = None,
             "amount": None if amount is None else float(amount), "unit": unit}
 
 
-def _sequence(cmds: list[Command], horizon_s: float, start_utc) -> list[dict]:
+def _sequence(cmds: list[Command], horizon_s: float) -> list[dict]:
+    """commands_overlap / commands_gap / command_after_horizon of one satellite."""
     out = []
     t = 0.0
     for c in sorted(cmds, key=lambda c: (c.start_s, c.end_s)):
@@ -319,7 +323,7 @@ def _rate_rules(c: Command, p, k_list: list[int], fine: _Fine) -> list[dict]:
                             c.rate_bps, "bit/s"))
         return out
     a, b = int(math.floor(max(c.start_s, 0.0))), int(math.ceil(c.end_s))
-    cap = p.rate_cap_bps(with_eta=True)[0, a:b]                       # (n, G, K)
+    cap = fine.cap_bps[a:b]                                           # (n, G, K)
     g_list = [p.station_names.index(g) for g in c.stations]
     best = float(cap[:, g_list][:, :, k_list].sum(axis=2).max(initial=0.0)) if g_list and cap.size else 0.0
     if c.rate_bps > best * (1 + RATE_REL_TOL) + 1.0:
@@ -362,7 +366,7 @@ def _view_rules(c: Command, p, k_list, fine: _Fine, starts: dict, horizon_s: flo
             continue
         in_view += max(0.0, min(c.end_s, los) - max(c.start_s, aos))
         g_i = p.station_names.index(g)
-        ks = [k for k in k_list if p.rate_cap_bps(with_eta=False)[0, :, g_i, k].any()] or k_list
+        ks = [k for k in k_list if fine.reach[g_i, k]] or k_list
         setup = max(float(p.setup_time_s[0, k]) for k in ks)
         key = min(starts.get((k, i), max(aos, c.start_s)) for k in ks)
         a, b = max(c.start_s, aos, key + setup), min(c.end_s, los)
@@ -473,7 +477,7 @@ def _processing_j(p, x: np.ndarray, raw0: float, planned_bits=None) -> np.ndarra
     return done * p.processing_j_per_bit[0]
 
 
-def _battery(cmds: list[Command], p, fine: _Fine, starts: dict, e0_j: float, start_utc,
+def _battery(cmds: list[Command], p, starts: dict, e0_j: float, start_utc,
              planned_bits=None) -> tuple[list, dict]:
     """battery_below_min of one satellite: its commands' energy replayed at 1 s."""
     from swarmsched.geometry.timegrid import iso_utc
@@ -514,11 +518,11 @@ def _battery(cmds: list[Command], p, fine: _Fine, starts: dict, e0_j: float, sta
     return out, figures
 
 
-def _satellite_rules(cmds: list[Command], fine: _Fine, horizon_s: float, start_utc) -> tuple[list, list, dict]:
+def _satellite_rules(cmds: list[Command], fine: _Fine, horizon_s: float) -> tuple[list, list, dict]:
     """Every rule of one satellite but the battery and the receivers; its station jobs and
     used passes."""
     p = fine.problem
-    out = _sequence(cmds, horizon_s, start_utc)
+    out = _sequence(cmds, horizon_s)
     starts = _pass_starts([c for c in cmds if _keyed(c, p)], p, fine)
     used = {}
     jobs = []
@@ -527,7 +531,7 @@ def _satellite_rules(cmds: list[Command], fine: _Fine, horizon_s: float, start_u
         if c.tx_s <= 1e-3 and c.bits <= ABS_TOL_BITS:
             continue
         g_list = [p.station_names.index(g) for g in c.stations]
-        receivable = [k for k in k_list if g_list and (p.alpha_bpj[0][:, g_list, k] > 0).any()]
+        receivable = [k for k in k_list if g_list and fine.reach[g_list, k].any()]
         if not receivable or not c.stations:
             out.append(_bad(c, "radio_not_keyed", f"mode {c.mode} keys {'+'.join(c.radios) or 'no radio'}; "
                             f"stations {'+'.join(c.stations) or 'none'}", c.tx_s, "s"))
@@ -573,11 +577,11 @@ def check_commands(commands: list[Command], scenario, *, horizon_s: float, fidel
             violations.append(_bad(None, "commands_gap", "no command for this satellite", horizon_s, "s",
                                    satellite=name))
             continue
-        bad, sat_jobs, used = _satellite_rules(mine, f, horizon_s, start)
+        bad, sat_jobs, used = _satellite_rules(mine, f, horizon_s)
         p = f.problem
         soc = (initial_soc or {}).get(name)
         e0 = float(p.battery_initial_j[0]) if soc is None else float(soc) * float(p.battery_capacity_j[0])
-        bat, figures[name] = _battery(mine, p, f, used, e0, start, (processed_bits or {}).get(name))
+        bat, figures[name] = _battery(mine, p, used, e0, start, (processed_bits or {}).get(name))
         violations += bad + bat
         jobs += sat_jobs
     violations += _receiver_rules(jobs, is_exclusive(fidelity))

@@ -31,6 +31,7 @@ RUNS = [
     ("solve", ["solve", FLEET, "--method", "greedy", "--json"]),
     ("compare", ["compare", FLEET, "--step", "120", "--json"]),
     ("bound", ["bound", RAX, "--json"]),
+    ("check", ["check", "PLAN_DIR", "--json"]),
     ("drag", ["drag", SWARMEX, "--json"]),
     ("conops", ["conops", SWARMEX, "--days", "1", "--method", "greedy", "--json"]),
     ("montecarlo", ["montecarlo", FLEET, "--runs", "3", "--json"]),
@@ -51,8 +52,18 @@ def _run_json(argv: list[str]) -> dict:
     return json.loads(out.getvalue())
 
 
+@pytest.fixture(scope="module")
+def plan_dir(tmp_path_factory):
+    """A plan folder written by ``solve --out`` (what ``check`` reads)."""
+    out = tmp_path_factory.mktemp("schema") / "plan"
+    assert main(["solve", RAX, "--method", "milp", "--horizon", "6h", "--out", str(out)]) == 0
+    return str(out)
+
+
 @pytest.mark.parametrize("name, argv", RUNS, ids=[f"{n}-{k}" for k, (n, _) in enumerate(RUNS)])
-def test_json_output_matches_its_schema(name, argv):
+def test_json_output_matches_its_schema(name, argv, request):
+    if "PLAN_DIR" in argv:
+        argv = [request.getfixturevalue("plan_dir") if a == "PLAN_DIR" else a for a in argv]
     document = _run_json(argv)
     assert document["schema_version"] == SCHEMA_VERSION
     schema = _schema(name)

@@ -636,7 +636,8 @@ def _planned_processing(path: Path) -> dict | None:
 def check_built_plan(built, schedule, trace, command_csv: str) -> CheckResult | None:
     """The check of a plan's ``commands.csv`` text as ``solve --out`` writes it (its start state
     and processing from the plan's replay); None when the 1 s work is above the fine replay's
-    limit (:data:`~swarmsched.judge.fine.MAX_FINE_SAMPLES`: run ``swarmsched check`` on the folder)."""
+    limit (:data:`~swarmsched.judge.fine.MAX_FINE_SAMPLES`) or the 1 s geometry above the
+    build's memory or time limit."""
     from swarmsched.judge.fine import MAX_FINE_SAMPLES, fine_work_samples
     if fine_work_samples(built, CHECK_STEP_S) > MAX_FINE_SAMPLES:
         return None
@@ -645,16 +646,19 @@ def check_built_plan(built, schedule, trace, command_csv: str) -> CheckResult | 
     commands = parse_commands(command_csv, "commands.csv", start)
     soc = {n: float(trace.energy_j[s, 0] / p.battery_capacity_j[s]) for s, n in enumerate(p.satellite_names)}
     processed = {n: np.asarray(schedule.processed_bits, float)[s] for s, n in enumerate(p.satellite_names)}
-    return check_commands(commands, built.scenario, horizon_s=p.horizon_s, fidelity=schedule.fidelity,
-                          f_dr=built.f_dr_override, initial_soc=soc, processed_bits=processed,
-                          scenario_path=str(getattr(built.scenario, "name", "")), start_utc=start)
+    try:
+        return check_commands(commands, built.scenario, horizon_s=p.horizon_s, fidelity=schedule.fidelity,
+                              f_dr=built.f_dr_override, initial_soc=soc, processed_bits=processed,
+                              scenario_path=str(getattr(built.scenario, "name", "")), start_utc=start)
+    except InputError:
+        return None     # the 1 s geometry is above the build's memory or time limit
 
 
 def verdict_text(result: CheckResult | None) -> str:
     """One sentence: the check's verdict on a plan's commands."""
     if result is None:
-        return ("flyable: not checked here (the 1 s check of this horizon is above the fine replay's work "
-                "limit); run `swarmsched check` on the plan folder")
+        return ("flyable: not checked (the 1 s geometry of this horizon and these stations is above the "
+                "work or memory limit of a 1 s build)")
     if result.flyable:
         return f"flyable: swarmsched check finds every one of the {result.commands} commands within the rules at 1 s"
     first = result.violations[0]

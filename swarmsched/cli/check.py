@@ -22,7 +22,9 @@ def check(
 
     from swarmsched.cli.solve import _console
     from swarmsched.judge.check import check_plan
-    result = check_plan(plan_dir, scenario=scenario)
+    from swarmsched.ops.inputs import load_plan_scenario
+    result = check_plan(plan_dir, scenario=scenario,
+                        loader=lambda path, **kw: load_plan_scenario(path, allow_stale=True, **kw))
     doc = result.as_dict()
     if as_json:
         print(dumps(doc, allow_nan=False))

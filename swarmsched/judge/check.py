@@ -590,9 +590,13 @@ def check_commands(commands: list[Command], scenario, *, horizon_s: float, fidel
                        commands=len(commands), violations=violations, battery=figures)
 
 
-def check_plan(plan_dir: str | Path, *, scenario: str | None = None) -> CheckResult:
+def check_plan(plan_dir: str | Path, *, scenario: str | None = None, loader=None) -> CheckResult:
     """Check the ``commands.csv`` of a plan folder against the scenario its ``summary.json``
-    names (or ``scenario``), at 1 s.  InputError for a missing or malformed input."""
+    names (or ``scenario``), at 1 s.  InputError for a missing or malformed input.
+
+    ``loader(path, start_utc=, horizon_s=, element_file=)`` builds the scenario as the plan saw
+    it (its ``--start`` and ``--tle-file`` options, recorded in ``summary.json``); default
+    :func:`swarmsched.scenario.load_scenario`, which knows neither."""
     from swarmsched.scenario import load_scenario
 
     folder = Path(plan_dir)
@@ -603,11 +607,17 @@ def check_plan(plan_dir: str | Path, *, scenario: str | None = None) -> CheckRes
         raise InputError.one(str(path), "", "missing", "the commands.csv that `swarmsched solve --out` writes")
     summ = _plan_summary(folder)
     scen_path = _scenario_path(folder, summ, scenario)
-    sc = load_scenario(str(scen_path))
     ident = summ.get("identity") or {}
+    options = ident.get("options") or {}
+    if loader is not None and (options.get("start") or options.get("tle_file")):
+        from swarmsched.geometry.timegrid import as_utc
+        sc = loader(str(scen_path), start_utc=as_utc(options["start"]) if options.get("start") else None,
+                    horizon_s=ident.get("horizon_s"), element_file=options.get("tle_file"))
+    else:
+        sc = load_scenario(str(scen_path))
     horizon_s = float(ident.get("horizon_s") or sc.duration_s)
     fidelity = str(summ.get("fidelity") or "topological")
-    f_dr = (ident.get("options") or {}).get("f_dr")
+    f_dr = options.get("f_dr")
     from swarmsched.geometry.timegrid import as_utc
     start = as_utc(sc.start_utc)
     commands = read_commands(path, start)

@@ -163,3 +163,19 @@ def test_time_limit_cases(instance, limit_s, capsys, request):
     assert doc["violations"] == 0 and doc["downlinked_bits"] > 0
     # the limit covers the program's build, the solve and the replay (not the geometry)
     assert doc["solve_seconds"] + doc["build_seconds"] <= 1.1 * limit_s + 2.0
+
+
+def test_check_rebuilds_the_plan_at_its_own_start(tmp_path, capsys):
+    """A plan made with --start is checked on the geometry of that start: its commands pass,
+    and the same commands against the scenario's own start do not (the passes are elsewhere)."""
+    out = tmp_path / "later"
+    assert main(["solve", RAX, "--method", "milp", "--start", "2009-05-28T03:00:00Z", "--horizon", "6h",
+                 "--out", str(out)]) == 0
+    capsys.readouterr()
+    code, doc = _check_json(capsys, out)
+    assert code == 0 and doc["flyable"]
+    summary = json.loads((out / "summary.json").read_text())
+    summary["identity"]["options"]["start"] = None
+    (out / "summary.json").write_text(json.dumps(summary))
+    code, doc = _check_json(capsys, out)
+    assert code == 1 and any(v["rule"] == "outside_view" for v in doc["violations"])

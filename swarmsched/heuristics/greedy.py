@@ -399,11 +399,13 @@ class Greedy:
         idle in the best-net mode, which the reserve the heuristic keeps allows (the plan still
         ends with what it must)."""
         t0 = time.perf_counter()
+        cut = None
         for t in range(self.p.n_steps):
             if deadline is not None and time.perf_counter() > deadline:
                 rest = self.best_idle[:, t:]
                 self.duty[:, t:] = 0.0
                 np.put_along_axis(self.duty[:, t:], rest[..., None], 1.0, axis=2)
+                cut = t
                 break
             for s in range(self.p.n_sat):
                 self.step(s, t)
@@ -416,7 +418,7 @@ class Greedy:
                         mode_collected_bits=self.col, pass_used=self.used, method=name,
                         objective_bits=float(self.bits.sum()), bound_bits=None, mip_gap=None,
                         solve_seconds=time.perf_counter() - t0, fidelity=self.fidelity, perpetual="off",
-                        info={"rule": getattr(self.policy, "rule", None) or (
+                        info={"cut_at_step": cut, "rule": getattr(self.policy, "rule", None) or (
                             "seed 002 Sec. IV-A: downlink at every opportunity down to the reserve the "
                             "coming eclipse needs; collect with what the step has left; process "
                             "continuously while raw data wait")})

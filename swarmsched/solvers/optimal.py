@@ -147,12 +147,19 @@ def solve_optimal(problem: ScheduleProblem, method: str = "milp", *, fidelity: s
             bound = sched.bound_bits
             sched = fallback.copy_as(method, "time_limit", reason=(
                 f"time limit: the MILP's incumbent is below its start plan ({fallback.method}, perpetuity "
-                f"{perpetual}): the start plan, with the solver's bound"), fidelity=fidelity,
+                f"{perpetual}): the start plan, {_bound_words(sched.bound_bits)}"), fidelity=fidelity,
                 build_seconds=build_s, solve_seconds=res.seconds)
             sched.bound_bits = bound
     if method == "milp" and res.status == "time_limit":
         sched.mip_gap = _gap(problem, sched)
+        if sched.info.get("cut_at_step") is not None and not np.any(sched.bits):
+            return _out_of_time(sched, method, fidelity, time.perf_counter() - t0, "the solver found nothing better")
     return sched
+
+
+def _bound_words(bound_bits) -> str:
+    return ("with the solver's bound" if bound_bits is not None else
+            "no bound (the solver had not finished its root relaxation)")
 
 
 def _keeps(problem: ScheduleProblem, plan: Schedule, perpetual: str, end_energy_j) -> bool:
@@ -178,7 +185,14 @@ def _gap(problem: ScheduleProblem, plan: Schedule) -> float | None:
 
 def _out_of_time(start: Schedule, method: str, fidelity: str, seconds: float, why: str) -> Schedule:
     """The start plan (it keeps the perpetuity rule), returned when the time limit runs out
-    before the solver starts."""
+    before the solver starts; no plan (status ``error``) when the limit cut the start
+    heuristic before it brought anything down."""
+    cut = start.info.get("cut_at_step")
+    if cut is not None and not np.any(start.bits):
+        return start.copy_as(method, "error", reason=(
+            f"time limit: {why} ({seconds:.1f} s), and the start heuristic was cut at step {cut} of "
+            f"{start.duty.shape[1]} before it brought any data down: no plan (give a longer --time-limit)"),
+            fidelity=fidelity, build_seconds=seconds, solve_seconds=0.0, bound_bits=None, mip_gap=None)
     return start.copy_as(method, "time_limit", reason=(
         f"time limit: {why} ({seconds:.1f} s); the start plan ({start.method}, perpetuity "
         f"{start.perpetual}), no bound"),
@@ -367,8 +381,8 @@ def _schedule_from(p, model, ix, res: HighsResult, method, fidelity, perpetual, 
         if res.status == "time_limit" and start is not None and start.has_plan:
             keep = {k: v for k, v in common.items() if k != "perpetual"}   # the start keeps the rule
             kept = start.copy_as(method, "time_limit", reason=(
-                f"time limit before the MILP improved on its start ({start.method}): the start plan, "
-                "with the solver's bound"), **keep)
+                f"time limit before the MILP improved on its start ({start.method}, perpetuity "
+                f"{start.perpetual}): the start plan, {_bound_words(bound_bits)}"), **keep)
             kept.bound_bits = bound_bits
             return kept
         reason = res.detail or f"solver status {res.status}"

@@ -29,9 +29,10 @@ def _ms(when):
 
 @pytest.fixture(scope="module")
 def plan(tmp_path_factory):
-    """A 6 h MILP plan of RAX (rates 9600 and 115200 bit/s, no set-up) written by solve."""
+    """A 6 h MILP plan of RAX (rates 9600 and 115200 bit/s, no set-up) written by solve: the
+    steady state, which starts with data on board, so that the first passes carry data."""
     out = tmp_path_factory.mktemp("check") / "plan"
-    assert main(["solve", RAX, "--method", "milp", "--horizon", "6h", "--out", str(out)]) == 0
+    assert main(["solve", RAX, "--method", "milp", "--horizon", "6h", "--perpetual", "cyclic", "--out", str(out)]) == 0
     return out
 
 

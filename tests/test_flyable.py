@@ -128,9 +128,15 @@ def test_default_solve_writes_only_listed_rates_and_setup_after_aos(tmp_path, cu
     assert sending
     for c in sending:
         assert any(abs(float(c["rate_bps"]) - r_) <= 1e-6 * r_ for r_ in rates)
-        start = when(c["start_utc"])
-        aos = [when(x["aos_utc"]) for x in passes if when(x["aos_utc"]) <= start <= when(x["los_utc"])]
-        assert aos and (start - aos[0]).total_seconds() >= radio.setup_time_s - 1e-3
+        # the transmit time fits in the command after AOS + the set-up time (keyed, no data)
+        start, end = when(c["start_utc"]), when(c["end_utc"])
+        aos = [when(x["aos_utc"]) for x in passes if when(x["aos_utc"]) - timedelta(seconds=1) <= start <= when(x["los_utc"])]
+        assert aos
+        after = (end - max(start, aos[0] + timedelta(seconds=radio.setup_time_s))).total_seconds()
+        assert after >= float(c["tx_s"]) - 1e-3
+    # and the plan checker, which re-reads commands.csv at 1 s, finds it flyable
+    r = CliRunner().invoke(app, ["check", str(out)])
+    assert r.exit_code == 0, r.output
 
 
 def test_relaxation_writes_no_commands(tmp_path):

@@ -7,8 +7,9 @@ so each step is cut into time slices, one per mode with a non-zero duty, of leng
 1. consuming slices first (net power ``solar - load < 0`` in that step), then charging
    slices, each group in the model's mode order;
 2. in a step where the satellite transmits, the slices of the modes that key a radio are laid
-   over the view of the stations their radios send to in that step (a radio with a set-up time
-   from AOS + ``setup_time_s``: the set-up seconds carry no data): in order of the end of
+   over the view of the stations their radios send to in that step (a used pass's first keying
+   slice starts at AOS: the radio is keyed for its set-up, ``setup_time_s`` without data, then
+   transmits): in order of the end of
    that view (earliest first; a keying mode that sends nothing has the whole step), each from
    its view's start or right after the previous keying slice, whichever is later, but early
    enough that the keying slices still to come fit before the step ends.  The other slices
@@ -105,7 +106,21 @@ def order_step(duty: np.ndarray, net_w: np.ndarray, t0_s: float, step_s: float,
     return out
 
 
-def _step_views(built, problem, tx: np.ndarray, s: int) -> list[dict[int, tuple[float, float]]]:
+def _setup_steps(problem, schedule, s: int) -> np.ndarray:
+    """(T, G, K) bool: the steps that hold the set-up of a pass the plan uses (keyed, no data)."""
+    out = np.zeros((problem.n_steps, problem.n_stations, problem.n_radios), bool)
+    used = np.asarray(schedule.pass_used, bool)[s]
+    if not used.any():
+        return out
+    ps, share = problem.link_passes, problem.setup_share[s]
+    for i in np.flatnonzero(ps.satellite == s):
+        g, a, b = ps.station[i], ps.start[i], ps.stop[i]
+        for k in np.flatnonzero(used[a, g]):
+            out[a:b, g, k] = share[a:b, g, k] > 0
+    return out
+
+
+def _step_views(built, problem, tx: np.ndarray, s: int, setup=None) -> list[dict[int, tuple[float, float]]]:
     """Per step: keying mode -> the view inside the step of the stations its radios send to."""
     T, dt = problem.n_steps, problem.step_s
     start = built.times_utc[0]
@@ -113,6 +128,8 @@ def _step_views(built, problem, tx: np.ndarray, s: int) -> list[dict[int, tuple[
     windows = [w for w in built.windows if w.satellite == name]
     st_index = {n: g for g, n in enumerate(problem.station_names)}
     sending = tx[s] > 0                                              # (T, G, K)
+    if setup is not None:
+        sending = sending | setup
     keying = np.flatnonzero(problem.mode_radio[s].any(axis=1))
     out: list[dict] = [{} for _ in range(T)]
     for t in np.flatnonzero(sending.any(axis=(1, 2))):
@@ -121,11 +138,10 @@ def _step_views(built, problem, tx: np.ndarray, s: int) -> list[dict[int, tuple[
         for w in windows:
             aos = (w.aos_utc - start).total_seconds()
             b = min((w.los_utc - start).total_seconds(), t0 + dt)
+            a = max(aos, t0)
+            if b <= a:
+                continue
             for k in np.flatnonzero(sending[t, st_index[w.station]]):
-                # set-up: the radio's first setup_time_s after AOS carry no data
-                a = max(aos + float(problem.setup_time_s[s, k]), t0)
-                if b <= a:
-                    continue
                 lo, hi = radio_view.get(int(k), (a, b))
                 radio_view[int(k)] = (min(lo, a), max(hi, b))
         for m in keying:
@@ -141,7 +157,7 @@ def satellite_slices(built, problem, schedule, s: int) -> list[Slice]:
     duty = np.clip(schedule.duty[s], 0.0, None)
     net = problem.net_power_w[s]
     tx = np.minimum(np.clip(schedule.tx_time, 0, None), problem.visible[..., None])
-    views = _step_views(built, problem, tx, s)
+    views = _step_views(built, problem, tx, s, _setup_steps(problem, schedule, s))
     active = duty > DUTY_EPS
     single = np.where(active.sum(axis=1) == 1, np.argmax(active, axis=1), -1)
     out = []

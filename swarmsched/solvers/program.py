@@ -423,6 +423,50 @@ def add_passes(m: LinearModel, ix: Index) -> tuple[PassVars | None, OwnerVars | 
     return y_vars, v_vars
 
 
+def add_setup_keyed(m: LinearModel, ix: Index) -> None:
+    """MILP: a pass's set-up is flown keyed: in the steps that hold the set-up of a used pass
+    (:attr:`ScheduleProblem.setup_share`), the radio's modes are on for the set-up and the
+    transmit time together (``sum w + share y <= duty of the modes keying the radio``)."""
+    yv = ix.y_vars
+    if yv is None or "w" not in m.blocks:
+        return
+    p = ix.p
+    share = p.setup_share
+    passes = p.link_passes
+    keys: dict = {}
+    y_cols, y_rows, y_vals = [], [], []
+    for j in range(yv.size):
+        if yv.paid[j]:
+            continue
+        s, g, k, i = int(yv.satellite[j]), int(yv.station[j]), int(yv.radio[j]), int(yv.pass_id[j])
+        for t in range(int(passes.start[i]), int(passes.stop[i])):
+            if share[s, t, g, k] > 0:
+                r = keys.setdefault((s, t, k), len(keys))
+                y_cols.append(j)
+                y_rows.append(r)
+                y_vals.append(share[s, t, g, k])
+    if not keys:
+        return
+    n = len(keys)
+    w = m.blocks["w"]
+    T = p.n_steps
+    o_key = {}
+    for (s, t, k), r in keys.items():
+        o_key[(s * T + t) * p.n_radios + k] = r
+    o_code = ix.o_st * p.n_radios + ix.o_k
+    w_sel = np.array([o_key.get(int(c), -1) for c in o_code]) if o_code.size else np.zeros(0, int)
+    w_cols = np.flatnonzero(w_sel >= 0)
+    keyed = p.mode_radio[ix.x_s, ix.x_m]                             # (nx, K)
+    x_rows, x_cols = [], []
+    for (s, t, k), r in keys.items():
+        xi = np.flatnonzero((ix.x_st == s * T + t) & keyed[:, k])
+        x_rows += [r] * xi.size
+        x_cols += xi.tolist()
+    m.add_rows("setup_keyed", [(w, _csr(w_sel[w_cols], w_cols, 1.0, (n, w.size))),
+                               (m.blocks["y"], _csr(y_rows, y_cols, y_vals, (n, yv.size))),
+                               (m.blocks["x"], -_csr(x_rows, x_cols, 1.0, (n, ix.ax.size)))], hi=0.0)
+
+
 def add_shannon(m: LinearModel, ix: Index) -> None:
     """Conic: Mbit ``b <= eta B dt/ln2 * w ln(1 + kappa en / w)`` (Shannon, an
     exponential cone) and ``b <= eta * max rate * dt * w``; transmit energy ``en``."""
@@ -631,6 +675,7 @@ def build_program(p: ScheduleProblem, method: str, *, exclusive: bool, perpetual
     add_collection(m, ix)
     if milp:
         ix.y_vars, ix.v_vars = add_passes(m, ix)
+        add_setup_keyed(m, ix)
     if method == "conic":
         add_shannon(m, ix)
     add_energy(m, ix, perpetual, end_energy_j)

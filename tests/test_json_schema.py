@@ -36,6 +36,8 @@ RUNS = [
     ("conops", ["conops", SWARMEX, "--days", "1", "--method", "greedy", "--json"]),
     ("montecarlo", ["montecarlo", FLEET, "--runs", "3", "--json"]),
     ("montecarlo", ["montecarlo", FLEET, "--runs", "2", "--mean-efficiency", "0.5,0.9", "--json"]),
+    ("montecarlo", ["montecarlo", RAX, "--pass-loss", "0.2", "--plans", "milp,robust", "--runs", "5", "--json"]),
+    ("solve", ["solve", RAX, "--method", "milp", "--robust-passes", "2", "--json"]),
 ]
 
 

@@ -45,3 +45,25 @@ def phase(label: str):
     from rich.console import Console
     with Console(stderr=True).status(f"{label} ...", spinner="dots") as status:
         yield status
+
+
+def pass_loss_table(result: dict) -> str:
+    """The console table of ``montecarlo --plans``: per plan mean, P5, P50 [Mbit], the
+    guaranteed figure, the lowest SoC [%] and the mean data left on board [Mbit]."""
+    head = ("plan", "mean [Mbit]", "P5 [Mbit]", "P50 [Mbit]", "guaranteed [Mbit]", "min SoC [%]",
+            "on board [Mbit]", "clean runs")
+    rows = [head]
+    for name, r in result["plans"].items():
+        g = r.get("guaranteed") or {}
+        rows.append((name, f"{r['mean_bits'] / 1e6:.1f}", f"{r['p5_bits'] / 1e6:.1f}", f"{r['p50_bits'] / 1e6:.1f}",
+                     f"{g['guaranteed_bits'] / 1e6:.1f}" if g else "-", f"{100 * r['lowest_soc']:.2f}",
+                     f"{r['onboard_end_mean_bits'] / 1e6:.1f}", f"{100 * r['fraction_clean']:.0f} %"))
+    width = [max(len(row[i]) for row in rows) for i in range(len(head))]
+    lines = ["  ".join(c.rjust(w) if i else c.ljust(w) for i, (c, w) in enumerate(zip(row, width))) for row in rows]
+    lost = result["losses"]
+    lines.append(f"{result['runs']} runs, seed {result['seed']}; passes lost per run: mean {lost['mean']:.2f}, "
+                 f"P95 {lost['p95']:.0f}; guaranteed: the least any pattern of {result['budget']} lost passes delivers")
+    for name, pr in result.get("price", {}).items():
+        lines.append(f"price of robustness ({name} vs {pr['against']}): nominal {pr['nominal_mbit_given_up']:+.1f} Mbit "
+                     f"given up, mean kept {100 * pr['mean_kept']:.1f} %, P5 {pr['p5_mbit_gained']:+.1f} Mbit gained")
+    return "\n".join(lines)

@@ -21,6 +21,7 @@ import typer
 
 from swarmsched.cli.app import app
 from swarmsched.errors import InputError
+from swarmsched.comms.rainfade import CONFIDENCE_RANGE
 from swarmsched.jsonout import dumps
 
 _DURATION = re.compile(r"^\s*([0-9]*\.?[0-9]+(?:[eE][+-]?[0-9]+)?)\s*([smhd]?)\s*$")
@@ -83,7 +84,7 @@ def _check_options(method, fidelity, horizon, step, f_dr, time_limit, mip_gap, p
 JUDGES = ("step", "fine")
 
 
-def _load(instance: str, horizon_s, step, f_dr, fidelity="topological"):
+def _load(instance: str, horizon_s, step, f_dr, fidelity="topological", link_confidence=None):
     from swarmsched.problem.build import build
     from swarmsched.scenario import load_scenario
     if not Path(instance).is_file():
@@ -92,7 +93,7 @@ def _load(instance: str, horizon_s, step, f_dr, fidelity="topological"):
     dur = horizon_s if horizon_s is not None else float(sc.duration_s)
     if step is not None and step > dur:
         raise InputError.one("--step", "step", step, f"seconds in (0, horizon = {dur:g} s]")
-    return build(sc, fidelity=fidelity, horizon_s=horizon_s, step_s=step, f_dr=f_dr)
+    return build(sc, fidelity=fidelity, horizon_s=horizon_s, step_s=step, f_dr=f_dr, link_confidence=link_confidence)
 
 
 #: Help texts of the daily-loop options ``solve``, ``compare`` and ``conops`` share.
@@ -104,7 +105,7 @@ TLE_FILE_HELP = "TLE / 3LE or OMM (.json/.csv/.xml) file replacing every orbit o
 
 
 def _load_day(instance, horizon, step, f_dr, fidelity, start=None, state=None, state_max_age=None,
-              tle_file=None, keep=None, freeze=None):
+              tle_file=None, keep=None, freeze=None, link_confidence=None):
     """The day's problem (:func:`swarmsched.ops.day.prepare_day`) from the command-line options."""
     from swarmsched.ops.day import prepare_day
     from swarmsched.ops.inputs import parse_utc
@@ -113,7 +114,7 @@ def _load_day(instance, horizon, step, f_dr, fidelity, start=None, state=None, s
                        step_s=step, f_dr=f_dr, start_utc=parse_utc(start) if start else None, element_file=tle_file,
                        state_file=state, keep=keep, freeze_s=parse_duration(freeze, "--freeze") if freeze else None,
                        state_max_age_s=parse_duration(state_max_age, "--state-max-age") if state_max_age
-                       else STATE_MAX_AGE_S)
+                       else STATE_MAX_AGE_S, link_confidence=link_confidence)
 
 
 def _assumed(summ: dict, day, perpetual: str) -> dict:
@@ -172,7 +173,8 @@ def _print_summary(summ: dict, schedule, trace, built, out_dir=None) -> None:
     bound = summ["bound_bits"]
     con.print(f"downlinked ({summ['judge']} replay): {summ['downlinked_bits'] / 1e6:.3f} Mbit; utility "
               f"{summ['utility'] / 1e6:.3f} Mbit"
-              + (f"; solver bound {bound / 1e6:.3f} Mbit" if bound is not None else "")
+              + (f"; solver bound{' (on the guaranteed utility)' if summ.get('robust') else ''} {bound / 1e6:.3f} Mbit"
+                 if bound is not None else "")
               + (f"; MIP gap {summ['mip_gap']:.2e}" if summ["mip_gap"] is not None else ""))
     fine = summ.get("fine")
     if fine:
@@ -191,6 +193,17 @@ def _print_summary(summ: dict, schedule, trace, built, out_dir=None) -> None:
         con.print(escape(f"  {v['kind']}: {v['satellite']} {v['utc']}: {v['amount']:.6g} {v['unit']}"))
     if schedule.reason:
         con.print(escape(f"reason: {schedule.reason}"))
+    for fade in (summ.get("link_confidence") or {}).get("fades", []):
+        con.print(escape(f"link confidence {100 * summ['link_confidence']['confidence']:g} %: {fade['radio']} to "
+                         f"{fade['station']} holds {fade['fade_db_at_mask']:.2f} dB of rain fade at its mask, "
+                         f"{fade['fade_db_at_zenith']:.2f} dB at zenith (ITU-R P.618, exceeded "
+                         f"{fade['exceedance_percent']:.3g} % of the year)"))
+    rob = summ.get("robust")
+    if rob:
+        con.print(escape(f"if any {rob['budget']} pass(es) are lost: nominal {rob['nominal_bits'] / 1e6:.3f} Mbit, "
+                         f"guaranteed {rob['guaranteed_bits'] / 1e6:.3f} Mbit; {rob['patterns']} of "
+                         f"{rob['patterns_total']} loss patterns replayed, {rob['violating_patterns']} with a violation, "
+                         f"min SoC {_pct(rob['min_soc'])} %, at most {rob['max_onboard_end_bits'] / 1e6:.3f} Mbit on board at the end"))
     if summ.get("assumptions"):
         from swarmsched.ops.assumptions import assumption_lines
         for line in assumption_lines(summ["assumptions"]):
@@ -278,6 +291,8 @@ def solve(
     tle_file: Optional[str] = typer.Option(None, "--tle-file", help=TLE_FILE_HELP),
     keep: Optional[str] = typer.Option(None, "--keep", help="a solve --out folder whose commands fly unchanged over --freeze"),
     freeze: Optional[str] = typer.Option(None, "--freeze", help="span from --start kept from --keep (90m, 3h; whole steps)"),
+    robust_passes: int = typer.Option(0, "--robust-passes", help="lp/milp: plan for the most data guaranteed if any G passes are lost (a pass-loss budget) [count]; the summary gives nominal and guaranteed figures", min=0),
+    link_confidence: Optional[float] = typer.Option(None, "--link-confidence", help="each X/Ka-band link's rate closes with this probability [fraction] (ITU-R P.618 rain fade at 1 - confidence)"),
 ) -> None:
     """Plan an instance and replay the plan; every figure comes from the replay."""
     from swarmsched.ops.day import plan_day
@@ -288,13 +303,19 @@ def solve(
     if out is not None:
         from swarmsched.files import check_output_dir
         check_output_dir("--out", out, force)
+    if robust_passes and method not in ("lp", "milp"):
+        raise InputError.one("--robust-passes", "method", method, "--method lp or milp (the budget is a linear program's rows)")
+    if link_confidence is not None and not CONFIDENCE_RANGE[0] <= link_confidence <= CONFIDENCE_RANGE[1]:
+        raise InputError.one("--link-confidence", "", link_confidence,
+                             "a probability in [0.95, 0.99999] (ITU-R P.618 exceedances 0.001-5 %), e.g. 0.99")
     if one_mode_per_step and method != "milp":
         raise InputError.one("--one-mode-per-step", "method", method, "--method milp (binary duty cycles are a MILP)")
     if export is not None and (method not in ("lp", "milp") or Path(export).suffix.lower() not in (".mps", ".lp")):
         raise InputError.one("--export", "model file", export, "FILE.mps or FILE.lp with --method lp or milp")
     from swarmsched.cli.display import phase
     with phase("geometry, power and the problem's arrays"):
-        day = _load_day(instance, horizon, step, f_dr, fidelity, start, state, state_max_age, tle_file, keep, freeze)
+        day = _load_day(instance, horizon, step, f_dr, fidelity, start, state, state_max_age, tle_file, keep, freeze,
+                        link_confidence)
         built = day.built
     if export is not None:
         from swarmsched.solvers import export_model
@@ -306,17 +327,25 @@ def solve(
                                time_limit_s=_remaining(time_limit, t0), one_mode_per_step=one_mode_per_step,
                                **({"orbits": orbits} if method == "rolling" else {}),
                                **({"scheduler_address": scheduler, "workers": workers} if method == "decompose" else {}),
-                               **({"mip_gap": mip_gap} if mip_gap is not None else {}))
+                               **({"mip_gap": mip_gap} if mip_gap is not None else {}),
+                               **({"robust_passes": robust_passes} if robust_passes else {}))
     with phase("fine replay at 1 s"):
         fine = _fine(built, schedule, judge)
     summ = _assumed(summary(instance, built, schedule, trace, judge="fine" if fine else "step", fine=fine), day,
                     schedule.perpetual)
+    if robust_passes and schedule.has_plan:
+        from swarmsched.uncertainty.passloss import guaranteed
+        with phase(f"replays through the loss patterns of {robust_passes} lost passes"):
+            summ["robust"] = guaranteed(built.problem, schedule, robust_passes)
+    if link_confidence is not None:
+        summ["link_confidence"] = {k: v for k, v in built.link_margin.items() if k != "fade_db"}
     if out is not None:
         with phase("report: tables, products and figures"):
                 _write_outputs(Path(out), built, schedule, trace, summ, plot, force,
                            dict(method=method, fidelity=fidelity, f_dr=f_dr, time_limit=time_limit, mip_gap=mip_gap,
                                 perpetual=perpetual, one_mode_per_step=one_mode_per_step, orbits=orbits, judge=judge,
-                                plot=plot, start=start, state_max_age=state_max_age, freeze=freeze), day)
+                                plot=plot, start=start, state_max_age=state_max_age, freeze=freeze, robust_passes=robust_passes,
+                                link_confidence=link_confidence), day)
     if as_json:
         print(dumps(summ, allow_nan=False))
     else:

@@ -211,8 +211,12 @@ def montecarlo(
     out: Optional[str] = typer.Option(None, "--out", help="CSV table, one row per mean efficiency; finished runs are journalled beside it and resumed"),
     plot: Optional[str] = typer.Option(None, "--plot", help="Fig. 8-style energy and data over the horizon per mean (mean over runs, P5-P95 band) in FILE; histogram and CDF in FILE-hist"),
     restart: bool = typer.Option(False, "--restart", help="start afresh: remove an earlier --out table and its journals instead of resuming"),
+    pass_loss: Optional[float] = typer.Option(None, "--pass-loss", help="lose each pass with this probability [fraction] instead of drawing link efficiencies (with --plans; default there: 1 - each station's availability)"),
+    plans: Optional[str] = typer.Option(None, "--plans", help="fly these plans through the same drawn pass losses, comma-separated: milp, lp, greedy, ..., robust (the MILP with --robust-passes)"),
+    robust_passes: int = typer.Option(2, "--robust-passes", help="pass-loss budget G of the robust plans [count]", min=0),
+    availability: Optional[str] = typer.Option(None, "--availability", help="with --plans: CSV of per-pass availability (station, utc inside the pass, availability); other passes keep their station's"),
 ) -> None:
-    """Replay a plan under random link efficiency; distribution of data, min SoC, perpetuity."""
+    """Replay a plan under random link efficiency (or lost passes, --plans); distribution of data, min SoC, perpetuity."""
     from swarmsched.judge.simulate import simulate
     from swarmsched.problem.build import build_problem as build
     from swarmsched.scenario import load_scenario
@@ -225,6 +229,10 @@ def montecarlo(
     )
 
     run_generators(seed, runs)  # checks --runs / --seed before any work
+    if plans is not None or pass_loss is not None or availability is not None:
+        _pass_loss_montecarlo(instance, plans or "milp,robust", pass_loss, robust_passes, availability, runs, seed,
+                              replan, as_json, plot)
+        return
     if plot is not None and Path(plot).suffix.lower() not in (".png", ".pdf", ".svg"):
         raise InputError.one("--plot", "", plot, "a .png, .pdf or .svg file name")
     if out is not None and Path(out).suffix.lower() != ".csv":
@@ -308,6 +316,48 @@ def montecarlo(
         trace_figure({label: cases}, plot, legend_title="mean efficiency",
                      title=f"{Path(instance).stem}: stochastic link efficiency\n{runs} runs per mean, seed {seed}")
         _plot_montecarlo(results[0] if len(results) == 1 else results, str(_hist_path(plot)))
+
+
+def _pass_loss_montecarlo(instance, plans, pass_loss, robust_passes, availability, runs, seed, replan, as_json,
+                          plot) -> None:
+    """``montecarlo --plans``: plans flown through the same drawn pass losses."""
+    from swarmsched.problem.build import build
+    from swarmsched.scenario import load_scenario
+    from swarmsched.solvers.methods import METHODS
+    from swarmsched.uncertainty.availability import pass_availability
+    from swarmsched.uncertainty.figures import pass_loss_figure
+    from swarmsched.uncertainty.passloss import ROBUST_PLANS, pass_loss_probability, pass_loss_study
+
+    names = [n.strip() for n in plans.split(",") if n.strip()]
+    bad = [n for n in names if n not in METHODS and n not in ROBUST_PLANS]
+    if not names or bad or len(set(names)) != len(names):
+        raise InputError.one("--plans", "", plans, f"distinct plan names from {', '.join((*METHODS, *ROBUST_PLANS))}")
+    if pass_loss is not None and not 0.0 <= pass_loss <= 1.0:
+        raise InputError.one("--pass-loss", "", pass_loss, "a probability in [0, 1]")
+    if plot is not None:
+        if Path(plot).suffix.lower() not in (".png", ".pdf", ".svg"):
+            raise InputError.one("--plot", "", plot, "a .png, .pdf or .svg file name")
+        check_output_path("--plot", plot)
+    built = build(load_scenario(instance))
+    avail = pass_availability(built, availability) if pass_loss is None else None
+    probability = pass_loss_probability(built.problem, pass_loss, avail)
+    result = pass_loss_study(built.problem, names, probability, budget=robust_passes, runs=runs, seed=seed,
+                             replan=replan)
+    result["instance"] = instance
+    result["pass_loss"] = pass_loss if pass_loss is not None else "availability"
+    per_run = result.pop("per_run")
+    if plot is not None:
+        pass_loss_figure({**result, "per_run": per_run}, plot, title=(
+            f"{Path(instance).stem}: each pass lost with p = {result['pass_loss_mean']:.2g}, {runs} runs, seed {seed}"
+            f"{', re-planned after each loss' if replan else ', fixed plans'}; robust G = {robust_passes}"))
+    if as_json:
+        from swarmsched.jsonout import dumps
+        print(dumps(result, indent=2, sort_keys=True))
+        return
+    from swarmsched.cli.display import pass_loss_table
+    print(pass_loss_table(result))
+    if plot is not None:
+        print(f"figure of the distributions: {plot}")
 
 
 def _montecarlo_journals(instance: str, out: Optional[str], means: list[float], restart: bool,

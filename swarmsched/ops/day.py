@@ -30,7 +30,7 @@ def prepare_day(instance: str, *, fidelity: str = "topological", horizon_s: floa
                 step_s: float | None = None, f_dr: float | None = None, start_utc=None,
                 element_file: str | None = None, state_file: str | None = None,
                 state_max_age_s: float = STATE_MAX_AGE_S, keep: str | None = None,
-                freeze_s: float | None = None) -> DayInputs:
+                freeze_s: float | None = None, link_confidence: float | None = None) -> DayInputs:
     """Load, build and set the start of one plan (every input checked before any solving).
 
     Parameters
@@ -42,6 +42,8 @@ def prepare_day(instance: str, *, fidelity: str = "topological", horizon_s: floa
     state_file, state_max_age_s : telemetry giving the start state, and its largest age [s]
     keep, freeze_s : a ``solve --out`` folder whose commands fly unchanged over the first
         ``freeze_s`` seconds
+    link_confidence : X/Ka-band links close with this probability (ITU-R P.618 rain fade,
+        :func:`swarmsched.problem.build.build`); None: no rain margin
     """
     from swarmsched.ops.inputs import load_plan_scenario
     from swarmsched.problem.build import build
@@ -54,7 +56,7 @@ def prepare_day(instance: str, *, fidelity: str = "topological", horizon_s: floa
     scenario = load_plan_scenario(instance, start_utc=start_utc, horizon_s=horizon_s, element_file=element_file)
     if step_s is not None and step_s > float(scenario.duration_s):
         raise InputError.one("--step", "step", step_s, f"seconds in (0, horizon = {float(scenario.duration_s):g} s]")
-    built = build(scenario, fidelity=fidelity, step_s=step_s, f_dr=f_dr)
+    built = build(scenario, fidelity=fidelity, step_s=step_s, f_dr=f_dr, link_confidence=link_confidence)
     day = DayInputs(built, scenario.start_utc, element_file=element_file)
     if state_file is not None:
         day.state = start_state(state_file, built.problem.satellite_names, scenario.start_utc, state_max_age_s)

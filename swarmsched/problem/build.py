@@ -106,6 +106,9 @@ class BuiltProblem:
     build_seconds : wall time of the build (geometry included) [s]
     eol : whether the array and battery are at end of life (the ``eol`` build option)
     f_dr_override : the ``f_dr`` build option (None: each radio's own factor)
+    link_margin : with ``link_confidence``: ``{confidence, fades: [{station, radio,
+        frequency_hz, exceedance_percent, fade_db_at_mask, fade_db_at_zenith}], fade_db
+        (S, T, G, K)}``
     """
 
     problem: ScheduleProblem
@@ -120,6 +123,7 @@ class BuiltProblem:
     notes: list = field(default_factory=list)
     eol: bool = False
     f_dr_override: float | None = None
+    link_margin: dict | None = None
 
     @property
     def windows(self):
@@ -218,7 +222,38 @@ def _visibility(geometry, sats, stations) -> tuple[np.ndarray, np.ndarray]:
     return visible, eta
 
 
-def _links(sats, stations, geometry, radio_names, f_used, tx_power_w, rf_w, file):
+def _rain_fades(sats, stations, geometry, radio_names, confidence) -> dict | None:
+    """``{confidence, fades: [records], fade_db (S, T, G, K)}``: the rain fade each
+    link-budget link holds as a margin to close with ``confidence``
+    (:mod:`swarmsched.comms.rainfade`); None without a confidence."""
+    from swarmsched.comms.rainfade import RAIN_FADE_MIN_HZ, exceedance_percent, fade_at, rain_fade_curve_db
+
+    S, T, G, K = len(sats), geometry.grid.n_steps, len(stations), len(radio_names)
+    fade = np.zeros((S, T, G, K))
+    records = []
+    if confidence is None:
+        return None
+    curves = {}
+    for s, sc in enumerate(sats):
+        for r in sc.model.radios:
+            if r.frequency_hz is None or r.frequency_hz < RAIN_FADE_MIN_HZ:
+                continue
+            k = radio_names.index(r.name)
+            for g, st in enumerate(stations):
+                if (st.radios and r.name not in st.radios) or r.name in st.fixed_rate_bps:
+                    continue
+                key = (g, float(r.frequency_hz))
+                if key not in curves:
+                    curves[key] = rain_fade_curve_db(st.lat_deg, st.lon_deg, st.altitude_m, r.frequency_hz, confidence)
+                    records.append({"station": st.name, "radio": r.name, "frequency_hz": float(r.frequency_hz),
+                                    "exceedance_percent": exceedance_percent(confidence),
+                                    "fade_db_at_mask": float(fade_at(curves[key], st.min_elevation_deg)),
+                                    "fade_db_at_zenith": float(fade_at(curves[key], 90.0))})
+                fade[s, :, g, k] = fade_at(curves[key], geometry.elevation_deg[s, :, g])
+    return {"confidence": float(confidence), "fades": records, "fade_db": fade}
+
+
+def _links(sats, stations, geometry, radio_names, f_used, tx_power_w, rf_w, file, fade_db=None):
     """``(alpha, max_rate, snr_c, bandwidth, rate_sets)``: bits per joule of transmitter DC
     draw and the rate cap (S, T, G, K) of every radio-station pair (a fixed rate, or the
     link budget), the Shannon ``c`` [Hz/W] (S, T, G, K) and bandwidth (S, K) of the conic
@@ -265,16 +300,18 @@ def _links(sats, stations, geometry, radio_names, f_used, tx_power_w, rf_w, file
                                              f"a fixed rate, or the link-budget terms ({', '.join(missing)}) "
                                              f"of radio {r.name} and station {st.name}")
                     continue
+                rain = 0.0 if fade_db is None else fade_db[s, :, g, k]
                 a_rf = bits_per_joule(geometry.range_km[s, :, g], r.frequency_hz,
                                       tx_gain_dbi=r.antenna_gain_dbi, rx_gain_dbi=gr,
-                                      line_loss_db=r.line_loss_db or 0.0,
+                                      line_loss_db=r.line_loss_db or 0.0, other_losses_db=rain,
                                       system_noise_temperature_k=tn, required_ebn0_db=r.required_ebn0_db)
                 if tx_power_w[s, k] > 0:
                     # per joule of the transmitter's DC draw: alpha * P_tx = alpha_rf * P_rf
                     alpha[s, :, g, k] = a_rf * rf_w[s, k] / tx_power_w[s, k]
                     c_rf = shannon_snr_per_w(geometry.range_km[s, :, g], r.frequency_hz,
                                              tx_gain_dbi=r.antenna_gain_dbi, rx_gain_dbi=gr,
-                                             line_loss_db=r.line_loss_db or 0.0, system_noise_temperature_k=tn)
+                                             line_loss_db=r.line_loss_db or 0.0, other_losses_db=rain,
+                                             system_noise_temperature_k=tn)
                     snr_c[s, :, g, k] = c_rf * rf_w[s, k] / tx_power_w[s, k]
                 max_rate[s, :, g, k] = r.max_rate_bps * f
     return alpha, max_rate, snr_c, bandwidth, rate_sets
@@ -302,7 +339,7 @@ def _zone_fractions(scenario, geometry, sats) -> np.ndarray:
 
 def build(scenario, geometry=None, *, fidelity: str = "topological", horizon_s: float | None = None,
           step_s: float | None = None, f_dr: float | None = None, eol: bool = False,
-          progress: bool = False) -> BuiltProblem:
+          progress: bool = False, link_confidence: float | None = None) -> BuiltProblem:
     """Build the :class:`ScheduleProblem` of a loaded scenario (see the module docstring).
 
     Parameters
@@ -313,6 +350,8 @@ def build(scenario, geometry=None, *, fidelity: str = "topological", horizon_s: 
     horizon_s, step_s : override the scenario's ``duration_s`` / ``step_s`` [s]
     f_dr : replaces every radio's data-rate factor (> 0)
     eol : end-of-life array and battery at the entries' ``mission_year``
+    link_confidence : X/Ka-band links close with this probability (ITU-R P.618 rain fade
+        held as a loss, :mod:`swarmsched.comms.rainfade`); None: no rain margin
     """
     from swarmsched.geometry import compute_geometry
     from swarmsched.power.generation import mode_power_w
@@ -415,8 +454,9 @@ def build(scenario, geometry=None, *, fidelity: str = "topological", horizon_s: 
 
     start = grid.start_utc
     visible, eta = _visibility(geometry, sats, stations)
+    fades = _rain_fades(sats, stations, geometry, radio_names, link_confidence)
     alpha, max_rate, snr_c, bandwidth, rate_sets = _links(sats, stations, geometry, radio_names, f_used,
-                                                          tx_power_w, rf_w, file)
+                                                          tx_power_w, rf_w, file, None if fades is None else fades["fade_db"])
     zone = _zone_fractions(scenario, geometry, sats)
     collect_bps = _science_bps(sats, mode_collects, collect_rate, zone, geometry.sunlit_fraction, T)
     collect_value = np.array([[m.science.value_per_bit if getattr(m, "science", None) is not None else 0.0
@@ -467,7 +507,7 @@ def build(scenario, geometry=None, *, fidelity: str = "topological", horizon_s: 
     return BuiltProblem(problem=problem, scenario=scenario, geometry=geometry, times_utc=times, f_dr=f_used,
                         k_pr_j_per_bit=kpr, p_op_w=p_op, nominal_mode=nominal,
                         build_seconds=time.perf_counter() - t0, notes=notes, eol=bool(eol),
-                        f_dr_override=None if f_dr is None else float(f_dr))
+                        f_dr_override=None if f_dr is None else float(f_dr), link_margin=fades)
 
 
 def _science_bps(sats, mode_collects, collect_rate, zone, sunlit, T):

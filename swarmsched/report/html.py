@@ -87,7 +87,13 @@ def _summary_section(summ: dict, trace, pass_rows: list[dict]) -> str:
             ("violations", str(summ["violations"])),
             ("passes used", f"{sum(r['used'] for r in pass_rows)} / {len(pass_rows)}")]
     if summ.get("bound_bits") is not None:
-        kpis.insert(1, ("solver bound", f"{summ['bound_bits'] / 1e6:,.3f} Mbit"))
+        kpis.insert(1, ("solver bound" + (" (guaranteed)" if summ.get("robust") else ""),
+                        f"{summ['bound_bits'] / 1e6:,.3f} Mbit"))
+    rob = summ.get("robust")
+    if rob:
+        kpis.insert(1, (f"guaranteed if any {rob['budget']} passes are lost",
+                        f"{rob['guaranteed_bits'] / 1e6:,.3f} Mbit"))
+        kpis.insert(1, ("nominal", f"{rob['nominal_bits'] / 1e6:,.3f} Mbit"))
     top = "".join(f'<div class="kpi">{_esc(k)}<b>{v}</b></div>' for k, v in kpis)
     rows = []
     for name, v in summ["per_satellite"].items():

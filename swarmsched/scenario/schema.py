@@ -432,6 +432,8 @@ class GroundStation(_Strict):
     rx_gain_dbi_by_radio: dict[str, Decibel] = Field(default_factory=dict, description="per-radio receive gain, overrides rx_gain_dbi [dBi]")
     system_noise_temperature_k_by_radio: dict[str, Annotated[float, Field(gt=0.0)]] = Field(
         default_factory=dict, description="per-radio system noise temperature, overrides system_noise_temperature_k [K]")
+    availability: float = Field(1.0, gt=0.0, le=1.0, description="probability a pass is usable: not lost to weather, "
+                                "another mission or a fault [fraction]")
     source: Optional[str] = None
 
     #: ``(csv file, "row N (name)")`` of a station read from ``ground_stations_file``.

@@ -26,7 +26,8 @@ __all__ = ["solve", "METHODS", "OPTIMAL_METHODS", "HEURISTIC_METHODS", "FLEET_ME
 
 HEURISTIC_METHODS = ("greedy", "energy-aware", "rolling")
 #: Options only the optimal methods take (the others ignore them).
-OPTIMAL_OPTIONS = ("one_mode_per_step", "start", "station_price", "backend", "verbose")
+OPTIMAL_OPTIONS = ("one_mode_per_step", "start", "station_price", "backend", "verbose", "robust_passes",
+                   "end_raw_bits", "end_downlink_bits")
 #: Methods that split the fleet (:mod:`swarmsched.solvers.decompose`).
 FLEET_METHODS = ("decompose",)
 METHODS = OPTIMAL_METHODS + HEURISTIC_METHODS + FLEET_METHODS
@@ -47,7 +48,7 @@ def solve(problem: ScheduleProblem, method: str = "milp", *, fidelity: str = "to
     time_limit_s : wall-clock budget [s]
     mip_gap : relative MIP gap at which HiGHS stops
     orbits : rolling only: the window, in orbits
-    options : of the optimal methods (``one_mode_per_step``, ``start``, ``station_price``,
+    options : of the optimal methods (``one_mode_per_step``, ``start``, ``station_price``, ``robust_passes``,
         ``backend``, ``verbose``; :func:`~swarmsched.solvers.optimal.solve_optimal`) and of
         ``decompose`` (``scheduler_address``, ``workers``, ``iterations``)
 

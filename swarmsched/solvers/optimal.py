@@ -75,7 +75,8 @@ def perpetual_rule(perpetual) -> str:
 def solve_optimal(problem: ScheduleProblem, method: str = "milp", *, fidelity: str = "topological",
           perpetual: str = "cyclic", end_energy_j=None, time_limit_s: float | None = None,
           mip_gap: float = 1e-4, one_mode_per_step: bool = False, start: Schedule | None = None,
-          station_price=None, backend: str = "highs", verbose: bool = False) -> Schedule:
+          station_price=None, backend: str = "highs", verbose: bool = False,
+          robust_passes: int = 0, end_raw_bits=None, end_downlink_bits=None) -> Schedule:
     """The optimal plan of ``problem`` by ``method`` (lp | milp | conic).
 
     Parameters
@@ -93,6 +94,10 @@ def solve_optimal(problem: ScheduleProblem, method: str = "milp", *, fidelity: s
     station_price : (T, G) [Mbit per unit of station time share] subtracted from the
         objective (the multipliers of a Lagrangian decomposition)
     backend : highs (LP/MILP straight to HiGHS) | cvxpy (the same model through cvxpy)
+    robust_passes : the pass-loss budget G (:mod:`swarmsched.solvers.robust`): maximise
+        the utility guaranteed if any G passes are lost, with buffer room for their data
+        (0: the nominal plan)
+    end_raw_bits, end_downlink_bits : (S,) or scalar [bit], the least each buffer ends with
 
     Returns a :class:`Schedule`; infeasible problems come back with
     ``status == "infeasible"`` and a ``reason``, never an exception.
@@ -100,6 +105,7 @@ def solve_optimal(problem: ScheduleProblem, method: str = "milp", *, fidelity: s
     if method not in OPTIMAL_METHODS:
         raise ValueError(f"method: got {method!r}; expected one of {', '.join(OPTIMAL_METHODS)}")
     perpetual = perpetual_rule(perpetual)
+    robust_passes = _budget(robust_passes)
     t0 = time.perf_counter()
     p = at_fidelity(problem, fidelity)
     if end_energy_j is not None:
@@ -128,7 +134,8 @@ def solve_optimal(problem: ScheduleProblem, method: str = "milp", *, fidelity: s
                             "its start plan left too little of the budget for the solver")
     model, ix = build_program(p, method, exclusive=is_exclusive(fidelity), perpetual=perpetual,
                               end_energy_j=end_energy_j, one_mode_per_step=one_mode_per_step,
-                              station_price=station_price)
+                              station_price=station_price, robust_passes=robust_passes,
+                              end_raw_bits=end_raw_bits, end_downlink_bits=end_downlink_bits)
     build_s = time.perf_counter() - t0
     if budget is not None and fallback is not None and build_s >= budget:
         return _out_of_time(fallback, method, fidelity, build_s, "the program's build took the budget")
@@ -141,6 +148,8 @@ def solve_optimal(problem: ScheduleProblem, method: str = "milp", *, fidelity: s
         res = solve_highs(model, time_limit_s=left, mip_gap=mip_gap, verbose=verbose,
                           start=_mip_start(model, ix, start) if method == "milp" and left is None else None)
     sched = _schedule_from(p, model, ix, res, method, fidelity, perpetual, build_s, fallback)
+    if robust_passes:
+        sched.info["robust_passes"] = robust_passes
     if method == "milp" and res.status == "time_limit" and fallback is not None and fallback.has_plan \
             and sched.method == method and sched.info.get("plan_from") is None:
         if simulate(problem, fallback).utility > simulate(problem, sched).utility:
@@ -155,6 +164,13 @@ def solve_optimal(problem: ScheduleProblem, method: str = "milp", *, fidelity: s
         if sched.info.get("cut_at_step") is not None and not np.any(sched.bits):
             return _out_of_time(sched, method, fidelity, time.perf_counter() - t0, "the solver found nothing better")
     return sched
+
+
+def _budget(robust_passes) -> int:
+    """``robust_passes`` checked: a whole number of passes >= 0."""
+    if isinstance(robust_passes, bool) or not isinstance(robust_passes, (int, np.integer)) or robust_passes < 0:
+        raise ValueError(f"robust_passes: got {robust_passes!r}; expected a whole number of passes >= 0")
+    return int(robust_passes)
 
 
 def _bound_words(bound_bits) -> str:

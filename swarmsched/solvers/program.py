@@ -37,6 +37,7 @@ import scipy.sparse as sp
 
 from swarmsched.problem.problem import ScheduleProblem, find_passes, link_support
 from swarmsched.solvers.model import ExpCone, LinearModel
+from swarmsched.solvers.robust import RobustRows, add_pass_loss_budget
 
 __all__ = ["build_program", "Index", "PERPETUAL", "END_ENERGY_WEIGHT", "MBIT", "KJ", "useful_modes"]
 
@@ -534,13 +535,35 @@ def add_objective(m: LinearModel, ix: Index, station_price=None) -> None:
         m.add_cost(m.blocks["w"], -price)
 
 
+def add_robust_passes(m: LinearModel, ix: Index, robust_passes: int) -> RobustRows:
+    """The pass-loss budget (:mod:`swarmsched.solvers.robust`): the objective becomes the
+    utility guaranteed if any ``robust_passes`` passes are lost, and the downlink buffer
+    keeps room for their data."""
+    return add_pass_loss_budget(m, ix, int(robust_passes))
+
+
+def add_end_buffers(m: LinearModel, ix: Index, end_raw_bits=None, end_downlink_bits=None) -> None:
+    """The raw and downlink buffers end with at least ``end_raw_bits``,
+    ``end_downlink_bits`` (S,) [bit] (a plan re-made mid-horizon keeps the backlog its
+    cycle started with)."""
+    S, T, p = ix.S, ix.T, ix.p
+    pick_last = _csr(np.arange(S), np.arange(S) * T + T - 1, 1.0, (S, ix.ST))
+    for name, need, cap in (("R", end_raw_bits, p.raw_capacity_bits), ("D", end_downlink_bits, p.downlink_capacity_bits)):
+        if need is not None:
+            need = np.minimum(np.broadcast_to(np.asarray(need, float), (S,)), cap) / MBIT
+            m.add_rows(f"end_{name}", [(m.blocks[name], pick_last)], lo=need)
+
+
 def build_program(p: ScheduleProblem, method: str, *, exclusive: bool, perpetual: str = "cyclic",
-                  end_energy_j=None, one_mode_per_step: bool = False, station_price=None):
+                  end_energy_j=None, one_mode_per_step: bool = False, station_price=None,
+                  robust_passes: int = 0, end_raw_bits=None, end_downlink_bits=None):
     """``(LinearModel, Index)`` of the program for ``method`` in {lp, milp, conic} on ``p``.
 
     ``p`` is already at its fidelity; ``exclusive`` adds station exclusivity;
     ``perpetual`` one of :data:`PERPETUAL`; ``end_energy_j`` (S,) energy each battery
-    must end with (None: none beyond the perpetuity rule).
+    must end with (None: none beyond the perpetuity rule); ``robust_passes`` the
+    pass-loss budget G (0: the nominal plan); ``end_raw_bits``, ``end_downlink_bits`` (S,)
+    [bit] the least each buffer ends with (None: the perpetuity rule's).
     """
     if perpetual not in PERPETUAL:
         raise ValueError(f"perpetual: got {perpetual!r}; expected one of {', '.join(PERPETUAL)}")
@@ -561,4 +584,8 @@ def build_program(p: ScheduleProblem, method: str, *, exclusive: bool, perpetual
     add_energy(m, ix, perpetual, end_energy_j)
     add_buffers(m, ix, perpetual)
     add_objective(m, ix, station_price)
+    if robust_passes:
+        add_robust_passes(m, ix, robust_passes)
+    if end_raw_bits is not None or end_downlink_bits is not None:
+        add_end_buffers(m, ix, end_raw_bits, end_downlink_bits)
     return m, ix

@@ -18,7 +18,7 @@ import numpy as np
 
 from swarmsched.files import save_figure
 
-__all__ = ["trace_series", "trace_json", "series_from_json", "mean_series", "trace_figure",
+__all__ = ["trace_series", "trace_json", "series_from_json", "mean_series", "trace_figure", "pass_loss_figure",
            "SAMPLE_EVERY_S"]
 
 #: Sampling of the stored series [s]: 10 min resolves the 7-10 min passes' steps of the
@@ -118,3 +118,36 @@ def trace_figure(groups: Mapping[str, Sequence[tuple[str, Mapping]]], out: str |
     out = Path(out)
     save_figure(fig, out)
     return out
+
+
+def pass_loss_figure(result: Mapping, out: str | Path, *, title: str) -> None:
+    """Distributions of the downlinked data of each plan flown through the same loss
+    patterns (:func:`swarmsched.uncertainty.passloss.run_pass_loss`): histogram and CDF,
+    with each plan's P5 and mean marked."""
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    fig, (a, b) = plt.subplots(1, 2, figsize=(11, 4.2))
+    per_run = result["per_run"]
+    allv = np.concatenate([np.asarray(v, float) for v in per_run.values()]) / 1e6
+    bins = np.linspace(allv.min(), allv.max() if allv.max() > allv.min() else allv.min() + 1.0, 25)
+    for i, (name, values) in enumerate(per_run.items()):
+        x = np.sort(np.asarray(values, float) / 1e6)
+        summ = result["plans"][name]
+        color = f"C{i}"
+        label = f"{name}: mean {summ['mean_bits'] / 1e6:.0f}, P5 {summ['p5_bits'] / 1e6:.0f} Mbit"
+        a.hist(x, bins=bins, alpha=0.5, color=color, label=label)
+        b.plot(x, np.arange(1, x.size + 1) / x.size, drawstyle="steps-post", color=color, label=label)
+        b.axvline(summ["p5_bits"] / 1e6, color=color, ls=":", lw=1)
+        b.axvline(summ["mean_bits"] / 1e6, color=color, ls="--", lw=1)
+    b.axhline(0.05, color="grey", lw=0.8)
+    a.set_xlabel("downlinked data [Mbit]")
+    a.set_ylabel("runs")
+    b.set_xlabel("downlinked data [Mbit]")
+    b.set_ylabel("fraction of runs at or below")
+    b.text(0.99, 0.02, "dotted: P5, dashed: mean", transform=b.transAxes, ha="right", fontsize=8)
+    a.legend(fontsize=8, loc="upper left")
+    fig.suptitle(title)
+    fig.tight_layout()
+    save_figure(fig, Path(out))

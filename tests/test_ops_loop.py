@@ -124,9 +124,9 @@ def test_keep_flies_the_frozen_commands_unchanged(day1, tmp_path, capsys):
 
 def test_a_pass_set_up_before_the_horizon_pays_no_set_up_again():
     """Tiny hand-solved case: 4 steps of 60 s in view, 1 W idle + 2 W transmitter, no sun,
-    1000 bit/s.  A fresh pass spends 30 s setting up (no data) and 50 J: it sends 210 s of
-    data and ends at 1e4 - 240 - 2 x 210 - 50 J; a pass set up before the horizon sends all
-    240 s and ends at 1e4 - 3 x 240 J."""
+    1000 bit/s.  A fresh pass spends 30 s setting up, keyed (the transmitter on, no data), and
+    50 J: it sends 210 s of data and ends at 1e4 - 240 - 2 x (30 + 210) - 50 J; a pass set up
+    before the horizon sends all 240 s and ends at 1e4 - 3 x 240 J."""
     kw = dict(step_s=60.0, setup_energy_j=50.0, capacity_j=1e4, initial_j=1e4, downlink_initial_bits=1e9,
               setup_time_s=np.array([[30.0]]))
     fresh = ScheduleProblem.tiny(np.zeros(4), np.ones(4), **kw)
@@ -140,7 +140,7 @@ def test_a_pass_set_up_before_the_horizon_pays_no_set_up_again():
         bits.append(trace.downlinked_bits)
     assert bits[0] == pytest.approx((4 * 60 - 30) * 1000.0, rel=1e-6)
     assert bits[1] == pytest.approx(4 * 60 * 1000.0, rel=1e-6)
-    assert ends[0] == pytest.approx(1e4 - 240.0 - 2.0 * 210.0 - 50.0, abs=1e-3)
+    assert ends[0] == pytest.approx(1e4 - 240.0 - 2.0 * (30.0 + 210.0) - 50.0, abs=1e-3)
     assert ends[1] == pytest.approx(1e4 - 3.0 * 240.0, abs=1e-3)
     # the greedy heuristic honours the flag the same way
     g = simulate(paid, solve(paid, "greedy"))

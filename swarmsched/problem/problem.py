@@ -28,6 +28,12 @@ import numpy as np
 __all__ = ["ScheduleProblem", "find_passes", "overlap_segments", "Passes", "link_support"]
 
 
+#: A step whose lowest array power is below this share of its mean holds a jump (an
+#: eclipse entry or exit, a downlink that zeroes generation); elsewhere the power varies
+#: smoothly over a step and its mean is what the step delivers.
+SOLAR_JUMP_SHARE = 0.9
+
+
 def _shape_error(name: str, got, expected: str) -> ValueError:
     return ValueError(f"ScheduleProblem.{name}: got shape {tuple(got)}; expected {expected}")
 
@@ -43,7 +49,7 @@ class ScheduleProblem:
     """
 
     step_s: float
-    solar_w: np.ndarray            # (S,T,M) [W] array power in each mode's attitude
+    solar_w: np.ndarray            # (S,T,M) [W] array power in each mode's attitude (step mean)
     load_w: np.ndarray             # (S,M) or (S,T,M) [W] incl. transmitters of keyed radios
     mode_allowed: np.ndarray       # (S,T,M) bool
     mode_radio: np.ndarray         # (S,M,K) bool: mode keys up radio k
@@ -86,6 +92,7 @@ class ScheduleProblem:
     radio_names: list[str] = field(default_factory=list)
     start_utc: object = None
     orbit_period_s: float | None = None        # for orbit-based heuristics (rolling horizon)
+    solar_floor_w: np.ndarray | None = None    # (S,T,M) [W] lowest array power inside each step (default solar_w)
 
     # ------------------------------------------------------------------ checks
     def __post_init__(self) -> None:
@@ -141,6 +148,8 @@ class ScheduleProblem:
         arr("min_pass_s", (S, K), default=0.0)
         arr("setup_paid", (S, G, K), bool, default=False)
         arr("eta", (S, T, G), default=1.0)
+        arr("solar_floor_w", (S, T, M), default=solar)
+        self.solar_floor_w = np.minimum(self.solar_floor_w, solar)
         if self.collect_bps is not None and np.ndim(self.collect_bps) == 3:
             arr("collect_bps", (S, T, M))
         else:
@@ -246,6 +255,23 @@ class ScheduleProblem:
         """Solar minus load per mode (S, T, M) [W]."""
         return self.solar_w - self.load_stm_w
 
+    @property
+    def net_floor_w(self) -> np.ndarray:
+        """Lowest solar power inside each step minus load, per mode (S, T, M) [W]: what a
+        plan may count on at every second of the step."""
+        return self.solar_floor_w - self.load_stm_w
+
+    @property
+    def net_plan_w(self) -> np.ndarray:
+        """Net power per mode the optimiser plans with (S, T, M) [W]: the step's lowest solar
+        power where the step holds a jump (lowest below :data:`SOLAR_JUMP_SHARE` of the mean:
+        an eclipse entry or exit inside the step) and the mode consumes at some second of it,
+        so the battery floor holds at every second whatever seconds the slice flies; the
+        step's mean elsewhere (``solar_w`` is the step's mean power as built)."""
+        low = self.net_floor_w
+        jump = self.solar_floor_w < SOLAR_JUMP_SHARE * self.solar_w
+        return np.where((low < 0) & jump, low, self.net_power_w)
+
     def rate_cap_bps(self, with_eta: bool = True) -> np.ndarray:
         """Highest bit rate per (S,T,G,K): min(alpha * P_tx, max rate) [bit/s] (Eq. 9).
 
@@ -257,6 +283,57 @@ class ScheduleProblem:
         if with_eta:
             cap = cap * self.eta[..., None]
         return cap
+
+    def planning_view(self) -> "ScheduleProblem":
+        """The problem as the planners see it: ``solar_w`` replaced by the power each mode
+        may count on (:attr:`net_plan_w` + load), so that a plan that holds here holds at
+        every second of each step.  The heuristics plan on it; a replay on it gives the
+        energy a planner can promise (``compare``'s end energies)."""
+        if np.array_equal(self.solar_floor_w, self.solar_w):
+            return self
+        return self.copy(solar_w=self.net_plan_w + self.load_stm_w)
+
+    @property
+    def link_passes(self) -> "Passes":
+        """The passes: maximal runs of steps in which some radio's link to a station can
+        carry bits (runs of ``link_support(p).any(axis=3)``), computed once per problem.
+
+        The one pass definition of the program (pass binaries, set-up), the heuristics
+        and both judges (set-up checks, bits per pass); "AOS" of a pass is the start of
+        its view in its first step."""
+        cached = self.__dict__.get("_link_passes")
+        if cached is None:
+            cached = find_passes(link_support(self).any(axis=3).astype(float))
+            self.__dict__["_link_passes"] = cached
+        return cached
+
+    @property
+    def setup_share(self) -> np.ndarray:
+        """(S, T, G, K) share of each step that a used pass's set-up takes [-].
+
+        Set-up is the first ``setup_time_s`` of radio k's view in each pass of
+        :attr:`link_passes` (from AOS): in step t the part of the view between AOS and
+        AOS + ``setup_time_s``.  A used pass carries no data there (at most
+        ``visible - setup_share`` of each step)."""
+        cached = self.__dict__.get("_setup_share")
+        if cached is not None:
+            return cached
+        S, T, G, K = self.n_sat, self.n_steps, self.n_stations, self.n_radios
+        out = np.zeros((S, T, G, K))
+        if np.any(self.setup_time_s > 0):
+            ps = self.link_passes
+            inside = ps.index >= 0                                            # (S, T, G)
+            view_s = np.where(inside, self.visible, 0.0) * self.step_s
+            for i in range(len(ps)):
+                s, g, a, b = ps.satellite[i], ps.station[i], ps.start[i], ps.stop[i]
+                v = view_s[s, a:b, g]
+                before = np.concatenate([[0.0], np.cumsum(v)[:-1]])
+                for k in np.flatnonzero(self.setup_time_s[s] > 0):
+                    if a == 0 and self.setup_paid[s, g, k]:
+                        continue    # set up before the horizon: its set-up time is behind it
+                    out[s, a:b, g, k] = np.clip(self.setup_time_s[s, k] - before, 0.0, v) / self.step_s
+        self.__dict__["_setup_share"] = out
+        return out
 
     # -------------------------------------------------------------- helpers
     def copy(self, **changes) -> "ScheduleProblem":
@@ -329,7 +406,7 @@ class ScheduleProblem:
         return ScheduleProblem(**values)
 
     #: fields with a time axis (axis 1)
-    _TIMED = ("solar_w", "mode_allowed", "visible", "alpha_bpj", "max_rate_bps", "eta", "collect_bps",
+    _TIMED = ("solar_w", "solar_floor_w", "mode_allowed", "visible", "alpha_bpj", "max_rate_bps", "eta", "collect_bps",
               "shannon_snr_per_w")
 
     def window(self, start: int, stop: int, **changes) -> "ScheduleProblem":

@@ -10,10 +10,13 @@ docs/architecture.md Sec. 6):
   processor is drawn per bit (below).
 * ``solar_w`` (S, T, M): :func:`swarmsched.power.generation.mode_power_w`, the
   geometric array output of each mode's attitude profile, its mean over each step and
-  (``solar_floor_w``) its lowest value inside the step, both sampled at 1 s where the work
-  allows (:func:`solar_floor`; the samples at step starts where it does not): the
-  optimiser counts on the lowest value wherever a mode consumes at some second of the
-  step, so that its plans hold at 1 s.
+  (``solar_floor_w``) its lowest value inside the step, with the lowest value over the
+  step's sunlit part (``solar_lit_w``) and that part's share of the step (``lit_share``),
+  all sampled at 1 s where the work allows (:func:`solar_floor`; the samples at step
+  starts where it does not): the optimiser plans a step that holds an eclipse entry or
+  exit on the sunlit-part power less the worst the shadowed part can cost
+  (:attr:`~swarmsched.problem.problem.ScheduleProblem.edge_loss_w`), so that its plans
+  hold at 1 s.
 * ``mode_allowed``: all True (collecting modes stay allowed everywhere; they collect
   nothing outside a target zone because ``collect_bps`` is 0 there).
 * ``mode_radio`` (S, M, K): the mode holds the radio's transmitter component.
@@ -82,7 +85,7 @@ import numpy as np
 
 from swarmsched.constants import EARTH_MU_KM3_S2, J_PER_WH
 from swarmsched.errors import InputError
-from swarmsched.problem.problem import ScheduleProblem
+from swarmsched.problem.problem import SOLAR_JUMP_SHARE, ScheduleProblem
 
 __all__ = ["BuiltProblem", "build", "build_problem", "step_fractions", "pass_efficiency", "solar_floor",
            "processor_components", "LINK_EFFICIENCY_AT_10_DEG", "LINK_EFFICIENCY_AT_90_DEG"]
@@ -391,7 +394,7 @@ def build(scenario, geometry=None, *, fidelity: str = "topological", horizon_s: 
 
     solar = mode_power_w(scenario, geometry, eol=eol)
     solar_w = np.stack([solar[sc.name] for sc in sats])          # (S, T, M)
-    solar_floor_w, solar_w = solar_floor(scenario, solar_w, eol=eol)
+    solar_floor_w, solar_w, solar_lit_w, lit_share = solar_floor(scenario, solar_w, eol=eol)
 
     load_w = np.zeros((S, M))
     mode_radio = np.zeros((S, M, K), bool)
@@ -495,7 +498,7 @@ def build(scenario, geometry=None, *, fidelity: str = "topological", horizon_s: 
         downlink_capacity_bits=dl_cap, raw_initial_bits=raw0, downlink_initial_bits=dl0,
         collect_to_downlink=direct, fix_initial_energy=fixed_energy, fix_initial_buffers=fixed_buffers,
         onboard_value=np.array([sc.onboard_value for sc in sats]), setup_time_s=setup_time, min_pass_s=min_pass,
-        orbit_period_s=orbit_period_s, solar_floor_w=solar_floor_w,
+        orbit_period_s=orbit_period_s, solar_floor_w=solar_floor_w, solar_lit_w=solar_lit_w, lit_share=lit_share,
         shannon_bandwidth_hz=bandwidth, shannon_snr_per_w=snr_c,
         satellite_names=[sc.name for sc in sats], mode_names=mode_names,
         station_names=[st.name for st in stations], radio_names=radio_names, start_utc=start,
@@ -552,9 +555,15 @@ def solar_sub_step_s(step_s: float, n_steps: int, n_sat: int) -> float:
     return float(step_s)
 
 
-def solar_floor(scenario, solar_w: np.ndarray, *, eol: bool = False) -> tuple[np.ndarray, np.ndarray]:
-    """``(floor, mean)`` (S, T, M) [W]: the lowest and the mean array power of each mode
-    inside each step.
+def solar_floor(scenario, solar_w: np.ndarray, *, eol: bool = False) -> tuple[np.ndarray, ...]:
+    """``(floor, mean, lit, lit_share)``: the lowest and the mean array power of each mode
+    inside each step (S, T, M) [W], the lowest power of each mode over the step's sunlit
+    part (S, T, M) [W] and that part's share of the step (S, T) [fraction].
+
+    The sunlit part of a step is its sub-steps at which every mode's power is at least
+    :data:`~swarmsched.problem.problem.SOLAR_JUMP_SHARE` of that mode's highest power in
+    the step (all of a step without a jump; the seconds outside the penumbra and the
+    shadow at an eclipse entry or exit).
 
     The array output per mode (:func:`swarmsched.power.generation.mode_power_w`) on a grid
     of :func:`solar_sub_step_s` (1 s where the work allows), its minimum over the sub-steps
@@ -569,23 +578,29 @@ def solar_floor(scenario, solar_w: np.ndarray, *, eol: bool = False) -> tuple[np
     S, T, M = solar_w.shape
     dt = float(scenario.step_s)
     h = solar_sub_step_s(dt, T, S)
+    coarse = (solar_w.copy(), solar_w.copy(), solar_w.copy(), np.ones((S, T)))
     if h >= dt:
-        return solar_w.copy(), solar_w.copy()
+        return coarse
     n = int(round(dt / h))
     fine = scenario.model_copy(update={"step_s": h})
     try:
         geometry = compute_geometry(fine, progress=False)
     except InputError:        # the sub-sampled geometry is over the work limits: the samples
-        return solar_w.copy(), solar_w.copy()
+        return coarse
     power = mode_power_w(fine, geometry, eol=eol)
-    low, mean = np.empty_like(solar_w), np.empty_like(solar_w)
+    low, mean, lit = np.empty_like(solar_w), np.empty_like(solar_w), np.empty_like(solar_w)
+    share = np.empty((S, T))
     for s, sc in enumerate(scenario.spacecraft):
         p = power[sc.name][:T * n]
         if p.shape[0] < T * n:
             p = np.concatenate([p, np.repeat(p[-1:], T * n - p.shape[0], axis=0)])
-        low[s] = p.reshape(T, n, M).min(axis=1)
-        mean[s] = p.reshape(T, n, M).mean(axis=1)
-    return low, mean
+        p = p.reshape(T, n, M)
+        low[s] = p.min(axis=1)
+        mean[s] = p.mean(axis=1)
+        sun = (p >= SOLAR_JUMP_SHARE * p.max(axis=1, keepdims=True)).all(axis=2)       # (T, n)
+        share[s] = sun.mean(axis=1)
+        lit[s] = np.where(sun.any(axis=1)[:, None], np.where(sun[..., None], p, np.inf).min(axis=1), low[s])
+    return low, mean, lit, share
 
 
 def _union(intervals):

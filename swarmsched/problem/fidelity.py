@@ -51,6 +51,8 @@ def maximum_model(problem: ScheduleProblem) -> ScheduleProblem:
     return p.copy(
         solar_w=np.repeat(solar_mean, T, axis=1),
         solar_floor_w=None,
+        solar_lit_w=None,
+        lit_share=None,
         load_w=np.repeat(p.load_stm_w.mean(axis=1, keepdims=True), T, axis=1),
         mode_allowed=np.repeat(allowed_any, T, axis=1),
         visible=np.ones_like(p.visible),

@@ -93,6 +93,8 @@ class ScheduleProblem:
     start_utc: object = None
     orbit_period_s: float | None = None        # for orbit-based heuristics (rolling horizon)
     solar_floor_w: np.ndarray | None = None    # (S,T,M) [W] lowest array power inside each step (default solar_w)
+    solar_lit_w: np.ndarray | None = None      # (S,T,M) [W] lowest array power over the step's sunlit part (default solar_floor_w)
+    lit_share: np.ndarray | None = None        # (S,T) [fraction] the sunlit part's share of the step (default 1)
 
     # ------------------------------------------------------------------ checks
     def __post_init__(self) -> None:
@@ -150,6 +152,13 @@ class ScheduleProblem:
         arr("eta", (S, T, G), default=1.0)
         arr("solar_floor_w", (S, T, M), default=solar)
         self.solar_floor_w = np.minimum(self.solar_floor_w, solar)
+        arr("solar_lit_w", (S, T, M), default=self.solar_floor_w)
+        arr("lit_share", (S, T), default=1.0)
+        self.lit_share = np.clip(self.lit_share, 0.0, 1.0)
+        # the sunlit part cannot hold more than the step's mean leaves beside the floor
+        f = self.lit_share[..., None]
+        most = np.where(f > 0, (solar - (1.0 - f) * self.solar_floor_w) / np.where(f > 0, f, 1.0), self.solar_floor_w)
+        self.solar_lit_w = np.clip(self.solar_lit_w, self.solar_floor_w, np.maximum(most, self.solar_floor_w))
         if self.collect_bps is not None and np.ndim(self.collect_bps) == 3:
             arr("collect_bps", (S, T, M))
         else:
@@ -272,6 +281,60 @@ class ScheduleProblem:
         jump = self.solar_floor_w < SOLAR_JUMP_SHARE * self.solar_w
         return np.where((low < 0) & jump, low, self.net_power_w)
 
+    @property
+    def edge_steps(self) -> np.ndarray:
+        """(S, T) bool: steps that hold a jump in some mode's array power (lowest below
+        :data:`SOLAR_JUMP_SHARE` of the mean: an eclipse entry or exit inside the step)."""
+        return (self.solar_floor_w < SOLAR_JUMP_SHARE * self.solar_w).any(axis=2)
+
+    @property
+    def net_edge_w(self) -> np.ndarray:
+        """Net power per mode the program plans with (S, T, M) [W]: at an edge step
+        (:attr:`edge_steps`) the lowest power of the step's sunlit part minus load, for
+        the whole slice, with :attr:`edge_loss_w` charged to the step; elsewhere
+        :attr:`net_plan_w`.
+
+        Whatever seconds of the step each slice flies, at every second each mode's power
+        is at least its sunlit-part lowest where the step is sunlit and its step lowest in
+        the shadowed part, so the step delivers at least the slices at the sunlit-part
+        power less the shadowed share of the step at the largest gap between the two
+        (a per-second energy law, charge and discharge alike, loses at most
+        ``gap / discharge_efficiency`` per second a slice spends in shadow)."""
+        edge = self.edge_steps[..., None]
+        return np.where(edge, self.solar_lit_w - self.load_stm_w, self.net_plan_w)
+
+    def _edge_gap(self, low: bool) -> np.ndarray:
+        """(S, T) [W] stored-energy cost of one second in the shadowed part against the
+        sunlit-part lowest, the worst over the modes allowed in the step: the energy law's
+        change (Eq. 4: a charge times ``eta_c``, a draw over ``eta_d``), ``low`` its draws
+        only.  The law is concave in the net power, so the cost grows as the net falls: a
+        mode that processes counts it at its fastest processing (``processing_bps`` x
+        ``processing_j_per_bit`` less net power, the most a slice spends per second)."""
+        ec = self.charge_efficiency[:, None, None]
+        ed = self.discharge_efficiency[:, None, None]
+        proc_w = (self.mode_processes * (self.processing_bps * self.processing_j_per_bit)[:, None])[:, None, :]
+        lit = self.solar_lit_w - self.load_stm_w - proc_w
+        dark = self.solar_floor_w - self.load_stm_w - proc_w
+        if low:
+            change = np.clip(-dark, 0.0, None) / ed - np.clip(-lit, 0.0, None) / ed
+        else:
+            change = np.where(lit > 0, lit * ec, lit / ed) - np.where(dark > 0, dark * ec, dark / ed)
+        return np.where(self.mode_allowed, change, 0.0).max(axis=2, initial=0.0)
+
+    @property
+    def edge_loss_w(self) -> np.ndarray:
+        """(S, T) [W] what the shadowed part of an edge step may cost the stored energy
+        against :attr:`net_edge_w`'s slices (after the charge and discharge efficiencies):
+        its share of the step times the worst change per second, over the modes allowed in
+        the step, from the sunlit-part lowest to the step lowest power; 0 at other steps."""
+        return np.where(self.edge_steps, (1.0 - self.lit_share) * self._edge_gap(low=False), 0.0)
+
+    @property
+    def edge_draw_w(self) -> np.ndarray:
+        """(S, T) [W] what the shadowed part of an edge step may add to the step's draws
+        (the lowest point inside it, :attr:`edge_loss_w` for draws only); 0 at other steps."""
+        return np.where(self.edge_steps, (1.0 - self.lit_share) * self._edge_gap(low=True), 0.0)
+
     def rate_cap_bps(self, with_eta: bool = True) -> np.ndarray:
         """Highest bit rate per (S,T,G,K): min(alpha * P_tx, max rate) [bit/s] (Eq. 9).
 
@@ -288,10 +351,13 @@ class ScheduleProblem:
         """The problem as the planners see it: ``solar_w`` replaced by the power each mode
         may count on (:attr:`net_plan_w` + load), so that a plan that holds here holds at
         every second of each step.  The heuristics plan on it; a replay on it gives the
-        energy a planner can promise (``compare``'s end energies)."""
+        energy a planner can promise (``compare``'s end energies).  The view holds no
+        jump inside a step (its lowest power is its power), so a program built on it counts
+        every slice at that power."""
         if np.array_equal(self.solar_floor_w, self.solar_w):
             return self
-        return self.copy(solar_w=self.net_plan_w + self.load_stm_w)
+        return self.copy(solar_w=self.net_plan_w + self.load_stm_w, solar_floor_w=None, solar_lit_w=None,
+                         lit_share=None)
 
     @property
     def link_passes(self) -> "Passes":
@@ -406,7 +472,7 @@ class ScheduleProblem:
         return ScheduleProblem(**values)
 
     #: fields with a time axis (axis 1)
-    _TIMED = ("solar_w", "solar_floor_w", "mode_allowed", "visible", "alpha_bpj", "max_rate_bps", "eta", "collect_bps",
+    _TIMED = ("solar_w", "solar_floor_w", "solar_lit_w", "lit_share", "mode_allowed", "visible", "alpha_bpj", "max_rate_bps", "eta", "collect_bps",
               "shannon_snr_per_w")
 
     def window(self, start: int, stop: int, **changes) -> "ScheduleProblem":

@@ -180,10 +180,12 @@ def useful_modes(p: ScheduleProblem, conic: bool = False) -> np.ndarray:
 
 
 def _slice_net_w(p: ScheduleProblem, conic: bool) -> np.ndarray:
-    """Net power of each mode (S, T, M) [W] the plan may count on at every second of the
-    step (:attr:`ScheduleProblem.net_plan_w`); conic:
-    without the keyed transmitters' draw (the transmit energy is a decision there)."""
-    net = p.net_plan_w
+    """Net power of each mode (S, T, M) [W] the plan counts on for its slices
+    (:attr:`ScheduleProblem.net_edge_w`: at a step that holds an eclipse entry or exit,
+    the sunlit part's, with :attr:`ScheduleProblem.edge_loss_w` charged to the step in
+    :func:`add_energy`); conic: without the keyed transmitters' draw (the transmit energy
+    is a decision there)."""
+    net = p.net_edge_w
     if conic:
         net = net + np.einsum("smk,sk->sm", p.mode_radio.astype(float), p.tx_power_w)[:, None, :]
     return net
@@ -508,6 +510,26 @@ def _first_steps(ix: Index):
     return shift, start
 
 
+def _add_edge_cap(m: LinearModel, ix: Index, E, kpr, extra, top) -> None:
+    """At the edge steps ``top`` where a slice charges: a full battery spills what the
+    sunlit part brings, not what the shadowed part takes, so the step ends at most every
+    draw below full, each second's draw at most its slice's at the step's lowest power
+    (a draw over ``eta_d``, the processing energy and ``extra`` draws included)."""
+    if not top.size:
+        return
+    p = ix.p
+    S, T, ST, nx = ix.S, ix.T, ix.ST, ix.ax.size
+    eta_d = p.discharge_efficiency[ix.x_s]
+    low_w = (_slice_net_w(p, ix.method == "conic") - p.net_edge_w + p.net_floor_w).reshape(ST, -1)[ix.x_st, ix.x_m]
+    draw = np.clip(-low_w, 0.0, None) * p.step_s / KJ / eta_d
+    terms = [(m.blocks["x"], _csr(ix.x_st, np.arange(nx), draw, (ST, nx)))]
+    pm = m.blocks.get("pm")
+    if pm is not None:
+        terms.append((pm, _csr(ix.x_st[ix.proc_x], np.arange(pm.size), kpr[ix.proc_x] / eta_d[ix.proc_x], (ST, pm.size))))
+    m.add_rows("energy_cap_in_step", [(E, _eye(ST)[top])] + [(b, mat[top]) for b, mat in terms]
+               + [(b, -mat[top]) for b, mat in extra], hi=np.repeat(p.battery_capacity_j / KJ, T)[top])
+
+
 def add_energy(m: LinearModel, ix: Index, perpetual: str, end_energy_j=None) -> None:
     """The energy law per slice, the floor inside each step, the perpetuity rule."""
     p = ix.p
@@ -564,8 +586,11 @@ def add_energy(m: LinearModel, ix: Index, perpetual: str, end_energy_j=None) -> 
         unc_terms = [(c, _csr(ix.x_st[unc], np.arange(unc.size), 1.0, (ST, unc.size)))]
         unc_neg = [(d, _csr(ix.x_st[unc], np.arange(unc.size), 1.0, (ST, unc.size)))]
     neg_all = neg_terms + extra
+    # the shadowed part of an edge step (ScheduleProblem.edge_loss_w, edge_draw_w)
+    edge_kj = p.edge_loss_w.ravel() * p.step_s / KJ
+    draw_kj = p.edge_draw_w.ravel() * p.step_s / KJ
     m.add_rows("energy_balance", [(E, _eye(ST))] + [(b, -mat) for b, mat in prev]
-               + [(b, -mat) for b, mat in neg_all + pos_terms + unc_terms], hi=0.0)
+               + [(b, -mat) for b, mat in neg_all + pos_terms + unc_terms], hi=-edge_kj)
     # the floor inside a step binds only where a slice may charge; elsewhere it is the
     # end-of-step bound E >= E_min (a redundant row costs interior-point accuracy)
     charging = np.zeros(ST, bool)
@@ -573,7 +598,8 @@ def add_energy(m: LinearModel, ix: Index, perpetual: str, end_energy_j=None) -> 
     rows = np.flatnonzero(charging)
     if rows.size:
         m.add_rows("energy_floor_in_step", [(b, mat[rows]) for b, mat in prev + neg_all + unc_neg],
-                   lo=np.repeat(lo_j, T)[rows])
+                   lo=np.repeat(lo_j, T)[rows] + draw_kj[rows])
+    _add_edge_cap(m, ix, E, kpr, extra, np.flatnonzero(charging & p.edge_steps.ravel()))
     last = np.arange(S) * T + T - 1
     pick_last = _csr(np.arange(S), last, 1.0, (S, ST))
     if perpetual in ("cyclic", "from-start"):

@@ -52,12 +52,14 @@ def rolling_horizon(problem: ScheduleProblem, *, fidelity: str = "topological", 
         sub = p.window(a, b, battery_initial_j=E, raw_initial_bits=R, downlink_initial_bits=D,
                      onboard_value=np.maximum(p.onboard_value, ROLLING_ONBOARD_VALUE),
                      onboard_raw_value=np.maximum(p.onboard_raw_value, ROLLING_RAW_VALUE))
-        sched = solve_optimal(sub, inner, fidelity=window_fidelity, perpetual="off", mip_gap=mip_gap,
+        # each window is planned and handed on in one energy count, the planning view's
+        view = sub.planning_view()
+        sched = solve_optimal(view, inner, fidelity=window_fidelity, perpetual="off", mip_gap=mip_gap,
                               end_energy_j=reserve[:, b] if b < T else None)
         if not sched.has_plan:
             sched = Greedy(sub, window_fidelity).run()
         n = min(fly, b - a)
-        tr = simulate(sub.planning_view(), sched)   # the state handed on, as the planner counts energy
+        tr = simulate(view, sched)   # the state handed on, as the planner counts energy
         for name in ("duty", "tx_time", "bits", "pass_used"):
             getattr(out, name)[:, a:a + n] = getattr(sched, name)[:, :n]
         out.mode_processed_bits[:, a:a + n] = sched.slice_bits(sub, "processed")[:, :n]

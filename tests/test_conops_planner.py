@@ -24,8 +24,8 @@ def test_orbit_end_matches_stepping_the_battery(e0):
     net = rng.normal(0.0, 8.0, 40)
     cap, ec, ed = 100.0, 0.9, 0.95
     gain = np.where(net >= 0, ec * net, net / ed)
-    draw, gain_ = slice_changes_j(net[:, None], ec, ed)
-    rep = replay_energy(e0, draw, gain_, cap, -np.inf, ed, ec)
+    draw, gain_ = slice_changes_j(net[:, None], charge_efficiency=ec, discharge_efficiency=ed)
+    rep = replay_energy(e0, draw, gain_, cap, -np.inf, charge_efficiency=ec, discharge_efficiency=ed)
     e, low = rep.energy_j[-1], min(e0, float(rep.energy_j.min()))
     class TC:  # one satellite, one orbit, one timeline
         pass

@@ -96,11 +96,6 @@ class TimelineConstants:
     seconds: float = 0.0
 
 
-def _gain(net_j: np.ndarray, eta_c: float, eta_d: float) -> np.ndarray:
-    """Stored-energy change of each step's net energy (the one energy law, one slice a step)."""
-    return stored_change_j(net_j, eta_c, eta_d)
-
-
 def _orbit_stats(gain: np.ndarray):
     """(G(n), min_k G(k), max_k G(k), drawdown) of one orbit's gains (k = 0..n)."""
     G = np.r_[0.0, np.cumsum(gain)]
@@ -133,7 +128,9 @@ def timeline_constants(cp: ConopsProblem) -> TimelineConstants:
         dl = (rate * sched.tx_time).sum(axis=3)                 # (S, T, G)
         for s in range(S):
             orb = cp.orbits[s]
-            gain = _gain(trace.net_energy_j[s], p.charge_efficiency[s], p.discharge_efficiency[s])
+            # one slice a step: the efficiencies act on each step's net energy
+            gain = stored_change_j(trace.net_energy_j[s], charge_efficiency=p.charge_efficiency[s],
+                                   discharge_efficiency=p.discharge_efficiency[s])
             for o in range(len(orb)):
                 pl = place(cp, s, o, name)
                 if not pl.ok:

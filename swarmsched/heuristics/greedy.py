@@ -40,6 +40,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from swarmsched.power.battery import stored_change_j
 from swarmsched.problem.fidelity import at_fidelity, is_exclusive
 from swarmsched.problem.infeasibility import idle_reserve_j, infeasibility_reason
 from swarmsched.problem.problem import ScheduleProblem, find_passes, link_support
@@ -115,20 +116,21 @@ class _Step:
             out[m] = out.get(m, 0.0) - e
         return out
 
-    def _change(self, n: float) -> float:
-        """The energy law for one slice (scalar form of :func:`stored_change_j`)."""
-        return self.eta_c * n if n >= 0 else n / self.eta_d
-
     def totals(self) -> tuple[float, float]:
-        """(lowest point, end before the capacity clip) of the step as it stands [J]."""
+        """(lowest point, end before the capacity clip) of the step as it stands [J].
+
+        Each slice, and the set-up energy drawn from the battery, goes through the one
+        energy law (:func:`swarmsched.power.battery.stored_change_j`)."""
+        ec, ed = self.eta_c, self.eta_d
         draw = gain = 0.0
         for n in self.slice_net_j().values():
-            d = self._change(n)
+            d = stored_change_j(n, charge_efficiency=ec, discharge_efficiency=ed)
             if d < 0:
                 draw += d
             else:
                 gain += d
-        draw -= self.extra_j / self.eta_d
+        if self.extra_j:
+            draw += stored_change_j(-self.extra_j, charge_efficiency=ec, discharge_efficiency=ed)
         return self.start_j + draw, self.start_j + draw + gain
 
     def _slack(self, floor_j: float | None = None) -> tuple[float, float]:
@@ -142,7 +144,9 @@ class _Step:
         f = min(want, self.free)
         if f <= _EPS:
             return 0.0
-        fb, fc = self._change(float(self.net_j[self.idle])), self._change(float(self.net_j[mode]) - per_unit_spend_j)
+        law = {"charge_efficiency": self.eta_c, "discharge_efficiency": self.eta_d}
+        fb = stored_change_j(float(self.net_j[self.idle]), **law)
+        fc = stored_change_j(float(self.net_j[mode]) - per_unit_spend_j, **law)
         s_low, s_end = self._slack()
         for slack, coef in ((s_low, min(fc, 0.0) - min(fb, 0.0)), (s_end, fc - fb)):
             if coef < 0:

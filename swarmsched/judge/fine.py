@@ -372,9 +372,11 @@ def _replay_satellite(built, schedule: Schedule, s: int, step_s: float, n: int) 
     carried = _buffer_cap(np.minimum(bits_req, capacity), np.asarray(schedule.processed_bits, float)[s], dl0[s])
 
     draw, gain = slice_changes_j(_slices_j(p, schedule, s, x, d, proc_j, solar, tau, step_s),
-                                 p.charge_efficiency[s], p.discharge_efficiency[s])
+                                 charge_efficiency=p.charge_efficiency[s],
+                                 discharge_efficiency=p.discharge_efficiency[s])
     rep = replay_energy(float(e0[s]), draw, gain, float(p.battery_capacity_j[s]), 0.0,
-                        float(p.discharge_efficiency[s]), float(p.charge_efficiency[s]))
+                        charge_efficiency=float(p.charge_efficiency[s]),
+                        discharge_efficiency=float(p.discharge_efficiency[s]))
     return {"carried": carried, "bits_req": bits_req, "want": want, "placed": tau.sum(axis=1),
             "capacity": capacity, "energy_j": rep.energy_j, "lowest_j": rep.lowest_j,
             "curtailed_j": float(rep.curtailed_j.sum()), "solar_j": float((x * solar).sum() * step_s)}

@@ -283,9 +283,11 @@ def _energy(p, schedule, duty, proc_slices, tx_energy, E0, rec):
         keyed = np.einsum("stm,smk,sk->stm", duty, p.mode_radio.astype(float), p.tx_power_w) * dt
         slice_net = slice_net + keyed
         extra = extra + tx_energy.sum(axis=(2, 3))
-    draw, gain = slice_changes_j(slice_net, p.charge_efficiency[:, None], p.discharge_efficiency[:, None])
+    draw, gain = slice_changes_j(slice_net, charge_efficiency=p.charge_efficiency[:, None],
+                                 discharge_efficiency=p.discharge_efficiency[:, None])
     draw = draw - extra / p.discharge_efficiency[:, None]
-    rep = replay_energy(E0, draw, gain, p.battery_capacity_j, 0.0, p.discharge_efficiency, p.charge_efficiency)
+    rep = replay_energy(E0, draw, gain, p.battery_capacity_j, 0.0, charge_efficiency=p.charge_efficiency,
+                        discharge_efficiency=p.discharge_efficiency)
     tol = (REL_TOL * p.battery_capacity_j + ABS_TOL_J)[:, None]
     unclamped = rep.energy_j[:, :-1] + draw
     below = p.battery_min_j[:, None] - unclamped

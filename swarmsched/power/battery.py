@@ -94,19 +94,23 @@ class BatteryTrace:
         return float(abs(flows - (self.stored_wh[-1] - self.stored_wh[0])))
 
 
-def stored_change_j(net_j, charge_efficiency, discharge_efficiency):
+def stored_change_j(net_j, *, charge_efficiency, discharge_efficiency):
     """Change of stored energy of one time slice with net bus energy ``net_j`` [J].
 
     A surplus charges the battery through the charge efficiency, a deficit
     discharges it through the discharge efficiency (seed 002 Eq. 4):
     ``eta_c * net`` for ``net >= 0``, ``net / eta_d`` otherwise.  Elementwise;
-    the efficiencies broadcast against ``net_j``.
+    the efficiencies broadcast against ``net_j``.  A Python ``float`` in gives a
+    ``float`` out without touching numpy (the greedy heuristic's inner loop calls it
+    once per slice).
     """
+    if isinstance(net_j, float):
+        return charge_efficiency * net_j if net_j >= 0 else net_j / discharge_efficiency
     net = np.asarray(net_j, dtype=float)
     return np.where(net >= 0, charge_efficiency * net, net / discharge_efficiency)
 
 
-def slice_changes_j(slice_net_j, charge_efficiency, discharge_efficiency):
+def slice_changes_j(slice_net_j, *, charge_efficiency, discharge_efficiency):
     """Split the slices of each step into ``(draw_j, gain_j)`` [J] (last axis summed).
 
     ``slice_net_j`` is (..., n_slices): the net bus energy of each time slice of a
@@ -119,7 +123,7 @@ def slice_changes_j(slice_net_j, charge_efficiency, discharge_efficiency):
     net = np.asarray(slice_net_j, dtype=float)
     ec = np.asarray(charge_efficiency, dtype=float)[..., None]
     ed = np.asarray(discharge_efficiency, dtype=float)[..., None]
-    d = stored_change_j(net, ec, ed)
+    d = stored_change_j(net, charge_efficiency=ec, discharge_efficiency=ed)
     return np.minimum(d, 0.0).sum(axis=-1), np.maximum(d, 0.0).sum(axis=-1)
 
 
@@ -162,8 +166,8 @@ class EnergyReplay:
     unserved_j: np.ndarray
 
 
-def replay_energy(initial_j, draw_j, gain_j, capacity_j, lowest_allowed_j, discharge_efficiency,
-                  charge_efficiency) -> EnergyReplay:
+def replay_energy(initial_j, draw_j, gain_j, capacity_j, lowest_allowed_j, *, charge_efficiency,
+                  discharge_efficiency) -> EnergyReplay:
     """Step a battery through steps of consuming then charging slices (the one law).
 
     Parameters
@@ -174,7 +178,10 @@ def replay_energy(initial_j, draw_j, gain_j, capacity_j, lowest_allowed_j, disch
     lowest_allowed_j : (S,) or scalar [J]; the energy never goes below it (the load
         that would take it lower is shed: ``unserved_j``).  The budget uses the
         battery floor; the plan replay uses 0 and reports every step below the floor.
-    discharge_efficiency, charge_efficiency : (S,) or scalar
+    charge_efficiency, discharge_efficiency : (S,) or scalar, keyword-only [-]
+        The same pair, in the same order, as :func:`slice_changes_j` takes; here they
+        only convert the clipped energy back to bus energy (``curtailed_j``,
+        ``unserved_j``).
 
     In each step the consuming slices come first (the lowest point of the step, which
     makes the floor hold whatever the order of the slices), then the charging slices,
@@ -186,8 +193,8 @@ def replay_energy(initial_j, draw_j, gain_j, capacity_j, lowest_allowed_j, disch
     e0 = np.broadcast_to(np.asarray(initial_j, dtype=float), (S,))
     cap = np.broadcast_to(np.asarray(capacity_j, dtype=float), (S,))
     lo = np.broadcast_to(np.asarray(lowest_allowed_j, dtype=float), (S,))
-    ed = np.broadcast_to(np.asarray(discharge_efficiency, dtype=float), (S,))
     ec = np.broadcast_to(np.asarray(charge_efficiency, dtype=float), (S,))
+    ed = np.broadcast_to(np.asarray(discharge_efficiency, dtype=float), (S,))
     half = np.empty((S, 2 * T))
     half[:, 0::2], half[:, 1::2] = draw, gain
     walk = np.empty((S, 2 * T))
@@ -242,8 +249,9 @@ def step_battery(
     cap, floor = battery.capacity_wh, battery.floor_wh
 
     net_wh = (gen - load) * dt_h
-    draw, gain = slice_changes_j(net_wh[:, None], eta_c, eta_d)
-    stored = replay_energy(initial_wh, draw, gain, cap, floor, eta_d, eta_c).energy_j
+    draw, gain = slice_changes_j(net_wh[:, None], charge_efficiency=eta_c, discharge_efficiency=eta_d)
+    stored = replay_energy(initial_wh, draw, gain, cap, floor, charge_efficiency=eta_c,
+                           discharge_efficiency=eta_d).energy_j
 
     actual = np.diff(stored)  # realised change of stored energy per step
     charging = net_wh > 0

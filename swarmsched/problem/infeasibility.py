@@ -27,7 +27,8 @@ def _best_changes(p: ScheduleProblem):
     net = np.where(p.mode_allowed, p.net_power_w, -np.inf)
     best = np.argmax(net, axis=2)
     net_j = np.take_along_axis(net, best[..., None], axis=2) * p.step_s      # (S, T, 1)
-    draw, gain = slice_changes_j(net_j, p.charge_efficiency[:, None], p.discharge_efficiency[:, None])
+    draw, gain = slice_changes_j(net_j, charge_efficiency=p.charge_efficiency[:, None],
+                                 discharge_efficiency=p.discharge_efficiency[:, None])
     return draw, gain, best
 
 
@@ -37,8 +38,8 @@ def max_energy_trajectory(problem: ScheduleProblem, initial_j=None):
     p = problem
     draw, gain, best = _best_changes(p)
     e0 = p.battery_initial_j if initial_j is None else initial_j
-    rep = replay_energy(e0, draw, gain, p.battery_capacity_j, -np.inf, p.discharge_efficiency,
-                        p.charge_efficiency)
+    rep = replay_energy(e0, draw, gain, p.battery_capacity_j, -np.inf,
+                        charge_efficiency=p.charge_efficiency, discharge_efficiency=p.discharge_efficiency)
     return rep.energy_j, rep.lowest_j, best
 
 

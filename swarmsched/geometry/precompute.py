@@ -42,6 +42,7 @@ from swarmsched.geometry.sun import (
 )
 from swarmsched.geometry.sun import sunlit_fraction as _sunlit_fraction
 from swarmsched.geometry.timegrid import TimeGrid, iso_utc_many
+from swarmsched.workload import check_workload
 
 
 @dataclass(frozen=True)
@@ -201,6 +202,88 @@ def _station_windows(satellite: str, stations, spans, el_sat: np.ndarray, t_ext:
     return out
 
 
+def _shadow(r_teme: np.ndarray, sun: np.ndarray, shadow_model: str) -> tuple[np.ndarray, np.ndarray]:
+    """``(sunlit fraction, shadow function [km])`` (n_sat, n_ext); one set of disk angles
+    serves both in the conical model."""
+    if shadow_model == "conical":
+        a_sun, b_earth, c_sep = shadow_angles(r_teme, sun)
+        return visible_disk_fraction(a_sun, b_earth, c_sep), c_sep - b_earth
+    return _sunlit_fraction(r_teme, sun, shadow_model), shadow_function_km(r_teme, sun, shadow_model)
+
+
+@dataclass(frozen=True)
+class _Look:
+    """Where the stations and targets are, and how the fleet sees them on the event grid."""
+
+    lat: np.ndarray      # (n_station,) [deg]
+    lon: np.ndarray      # (n_station,) [deg]
+    alt: np.ndarray      # (n_station,) [m]
+    mask: np.ndarray     # (n_station,) elevation mask [deg]
+    el: np.ndarray       # (n_sat, n_ext, n_station) [deg]
+    az: np.ndarray       # (n_sat, n_ext, n_station) [deg]
+    rng: np.ndarray      # (n_sat, n_ext, n_station) [km]
+    t_lat: np.ndarray    # (n_target,) [deg]
+    t_lon: np.ndarray    # (n_target,) [deg]
+    t_rad: np.ndarray    # (n_target,) zone radius [km]
+    dist: np.ndarray     # (n_sat, n_ext, n_target) ground distance [km]
+
+
+def _look(r_ecef: np.ndarray, stations: list, targets: list) -> _Look:
+    n_sat, n_ext = r_ecef.shape[:2]
+    lat = np.array([s.lat_deg for s in stations], dtype=float)
+    lon = np.array([s.lon_deg for s in stations], dtype=float)
+    alt = np.array([s.altitude_m for s in stations], dtype=float)
+    mask = np.array([s.min_elevation_deg for s in stations], dtype=float)
+    if stations:
+        el, az, rng = look_angles(r_ecef, lat, lon, alt)
+    else:
+        el = az = rng = np.zeros((n_sat, n_ext, 0))
+    t_lat = np.array([t.lat_deg for t in targets], dtype=float)
+    t_lon = np.array([t.lon_deg for t in targets], dtype=float)
+    t_rad = np.array([t.radius_km for t in targets], dtype=float)
+    dist = target_distance_km(r_ecef, t_lat, t_lon) if targets else np.zeros((n_sat, n_ext, 0))
+    return _Look(lat, lon, alt, mask, el, az, rng, t_lat, t_lon, t_rad, dist)
+
+
+def _satellite_events(i: int, name: str, sat: Satrec, grid: TimeGrid, clock: _Clock, t_ext: np.ndarray,
+                      shadow_g: np.ndarray, look: _Look, stations: list, targets: list, shadow_model: str,
+                      tol_s: float) -> tuple[list, list, list]:
+    """``(windows, eclipses, target passes)`` of satellite ``i``: each sampled crossing
+    refined to ``tol_s`` on the satellite's own propagation."""
+    def ecef_at(t_s: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        _, r, _ = propagate_one(sat, *grid.julian(t_s))
+        th, thd = clock.gmst(t_s)
+        return r, teme_to_ecef(r, None, th, thd)[0]
+
+    def elev_g(rows: np.ndarray, t_s: np.ndarray) -> np.ndarray:
+        _, re = ecef_at(t_s)
+        e, _, _ = look_angles(re, look.lat, look.lon, look.alt)          # (m, n_station)
+        return e[np.arange(len(rows)), rows] - look.mask[rows]
+
+    def shadow_neg(rows: np.ndarray, t_s: np.ndarray) -> np.ndarray:
+        r, _ = ecef_at(t_s)
+        return -shadow_function_km(r, clock.sun(t_s), shadow_model)
+
+    def target_g(rows: np.ndarray, t_s: np.ndarray) -> np.ndarray:
+        # one distance per crossing, to its own target: memory linear in the crossings
+        _, re = ecef_at(t_s)
+        la, lo = geodetic_latlon_deg(re)
+        return look.t_rad[rows] - ground_distance_km(la, lo, look.t_lat[rows], look.t_lon[rows])
+
+    dark = find_intervals(-shadow_g[None, :], t_ext, shadow_neg, tol_s)[0]
+    eclipses = [Eclipse(name, grid.utc_at(a), grid.utc_at(b)) for a, b in dark]
+    windows: list[AccessWindow] = []
+    if stations:
+        spans = find_intervals((look.el[i] - look.mask).T, t_ext, elev_g, tol_s)
+        windows = _station_windows(name, stations, spans, look.el[i], t_ext, grid, elev_g, ecef_at, dark, tol_s)
+    passes: list[TargetPass] = []
+    if targets:
+        g = (look.t_rad - look.dist[i]).T
+        for k, row_spans in enumerate(find_intervals(g, t_ext, target_g, tol_s)):
+            passes += [TargetPass(name, targets[k].name, grid.utc_at(a), grid.utc_at(b)) for a, b in row_spans]
+    return windows, eclipses, passes
+
+
 def compute_geometry_for(
     satrecs: Sequence[Satrec],
     grid: TimeGrid,
@@ -230,13 +313,11 @@ def compute_geometry_for(
     satrecs = list(satrecs)
     names = list(names) if names is not None else [f"sat{i}" for i in range(len(satrecs))]
     stations, targets = list(stations), list(targets)
-    n_sat, n, n_st, n_tg = len(satrecs), grid.n_steps, len(stations), len(targets)
     bar = _Progress(progress, total=6)
 
     # Event search grid = the samples plus the horizon end.
     t_end = grid.duration_s
     t_ext = np.append(grid.t_s, t_end) if t_end > grid.t_s[-1] + 1e-9 else grid.t_s
-    n_ext = t_ext.size
     clock = _Clock(grid, t_end)
     lap("sun+ut1")
 
@@ -251,31 +332,12 @@ def compute_geometry_for(
     bar.advance("frames")
 
     sun = clock.sun(t_ext)
-    if shadow_model == "conical":       # one set of angles serves both
-        a_sun, b_earth, c_sep = shadow_angles(r_teme, sun)
-        frac, shadow_g = visible_disk_fraction(a_sun, b_earth, c_sep), c_sep - b_earth
-    else:
-        frac = _sunlit_fraction(r_teme, sun, shadow_model)
-        shadow_g = shadow_function_km(r_teme, sun, shadow_model)
+    frac, shadow_g = _shadow(r_teme, sun, shadow_model)
     beta = _beta_deg(r_teme, v_teme, sun)
     lap("sun/shadow/beta")
     bar.advance("sun, shadow, beta")
 
-    lat = np.array([s.lat_deg for s in stations], dtype=float)
-    lon = np.array([s.lon_deg for s in stations], dtype=float)
-    alt = np.array([s.altitude_m for s in stations], dtype=float)
-    mask = np.array([s.min_elevation_deg for s in stations], dtype=float)
-    if n_st:
-        el, az, rng = look_angles(r_ecef, lat, lon, alt)
-    else:
-        el = az = rng = np.zeros((n_sat, n_ext, 0))
-    t_lat = np.array([t.lat_deg for t in targets], dtype=float)
-    t_lon = np.array([t.lon_deg for t in targets], dtype=float)
-    t_rad = np.array([t.radius_km for t in targets], dtype=float)
-    if n_tg:
-        dist = target_distance_km(r_ecef, t_lat, t_lon)
-    else:
-        dist = np.zeros((n_sat, n_ext, 0))
+    look = _look(r_ecef, stations, targets)
     lap("look angles")
     bar.advance("look angles")
 
@@ -283,53 +345,23 @@ def compute_geometry_for(
     eclipses: list[Eclipse] = []
     passes: list[TargetPass] = []
     for i, sat in enumerate(satrecs):
-        def ecef_at(t_s: np.ndarray, sat: Satrec = sat) -> tuple[np.ndarray, np.ndarray]:
-            _, r, _ = propagate_one(sat, *grid.julian(t_s))
-            th, thd = clock.gmst(t_s)
-            return r, teme_to_ecef(r, None, th, thd)[0]
-
-        def elev_g(rows: np.ndarray, t_s: np.ndarray) -> np.ndarray:
-            _, re = ecef_at(t_s)
-            e, _, _ = look_angles(re, lat, lon, alt)          # (m, n_station)
-            return e[np.arange(len(rows)), rows] - mask[rows]
-
-        def shadow_neg(rows: np.ndarray, t_s: np.ndarray) -> np.ndarray:
-            r, _ = ecef_at(t_s)
-            return -shadow_function_km(r, clock.sun(t_s), shadow_model)
-
-        dark = find_intervals(-shadow_g[i][None, :], t_ext, shadow_neg, tol_s)[0]
-        for a, b in dark:
-            eclipses.append(Eclipse(names[i], grid.utc_at(a), grid.utc_at(b)))
-
-        if n_st:
-            spans = find_intervals((el[i] - mask).T, t_ext, elev_g, tol_s)
-            windows += _station_windows(names[i], stations, spans, el[i], t_ext, grid, elev_g, ecef_at,
-                                        dark, tol_s)
-
-        if n_tg:
-            def target_g(rows: np.ndarray, t_s: np.ndarray) -> np.ndarray:
-                # one distance per crossing, to its own target: memory linear in the crossings
-                _, re = ecef_at(t_s)
-                la, lo = geodetic_latlon_deg(re)
-                return t_rad[rows] - ground_distance_km(la, lo, t_lat[rows], t_lon[rows])
-
-            g = (t_rad - dist[i]).T
-            for k, row_spans in enumerate(find_intervals(g, t_ext, target_g, tol_s)):
-                for a, b in row_spans:
-                    passes.append(TargetPass(names[i], targets[k].name, grid.utc_at(a),
-                                             grid.utc_at(b)))
+        w, e, p = _satellite_events(i, names[i], sat, grid, clock, t_ext, shadow_g[i], look, stations, targets,
+                                    shadow_model, tol_s)
+        windows += w
+        eclipses += e
+        passes += p
     windows.sort(key=lambda w: (w.aos_utc, w.satellite, w.station))
     lap("events")
     bar.advance("events")
 
-    s = slice(0, n)
+    s = slice(0, grid.n_steps)
     geo = Geometry(
         grid=grid, satellite_names=names, station_names=[st.name for st in stations],
         target_names=[t.name for t in targets],
         r_eci_km=r_teme[:, s], v_eci_km_s=v_teme[:, s], r_ecef_km=r_ecef[:, s],
         v_ecef_km_s=v_ecef[:, s], sun_eci_km=sun[s], sunlit_fraction=frac[:, s],
-        beta_deg=beta[:, s], elevation_deg=el[:, s], azimuth_deg=az[:, s], range_km=rng[:, s],
-        in_target=(dist[:, s] <= t_rad), target_distance_km=dist[:, s], error_code=err[:, s],
+        beta_deg=beta[:, s], elevation_deg=look.el[:, s], azimuth_deg=look.az[:, s], range_km=look.rng[:, s],
+        in_target=(look.dist[:, s] <= look.t_rad), target_distance_km=look.dist[:, s], error_code=err[:, s],
         windows=windows, eclipses=eclipses, target_passes=passes, satrecs=satrecs,
         stations=stations, targets=targets, shadow_model=shadow_model,
         tles=[tle_lines(x) for x in satrecs], timings_s=timings,
@@ -346,7 +378,6 @@ def compute_geometry(scenario: Any, progress: bool = True) -> Geometry:
     ``spacecraft[i].name`` and ``.orbit`` (tle | omm | elements), ``ground_stations`` and
     ``targets`` (see docs/architecture.md Sec. 7.1).
     """
-    from swarmsched.workload import check_workload
     check_workload(scenario)   # refuse a run that cannot finish before allocating for it
     grid = TimeGrid.from_horizon(scenario.start_utc, float(scenario.duration_s),
                                  float(scenario.step_s))

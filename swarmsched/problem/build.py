@@ -76,8 +76,12 @@ from typing import Any
 
 import numpy as np
 
+from swarmsched.comms.link import bits_per_joule, shannon_snr_per_w
 from swarmsched.constants import EARTH_MU_KM3_S2, J_PER_WH
 from swarmsched.errors import InputError
+from swarmsched.geometry import compute_geometry
+from swarmsched.power.generation import mode_power_w
+from swarmsched.power.loads import mode_loads
 from swarmsched.problem.problem import ScheduleProblem
 
 __all__ = ["BuiltProblem", "build", "build_problem", "step_fractions", "pass_efficiency",
@@ -223,8 +227,6 @@ def _links(sats, stations, geometry, radio_names, f_used, tx_power_w, rf_w, file
     draw and the rate cap (S, T, G, K) of every radio-station pair (a fixed rate, or the
     link budget), the Shannon ``c`` [Hz/W] (S, T, G, K) and bandwidth (S, K) of the conic
     method, and each radio's set of rates [bit/s]."""
-    from swarmsched.comms.link import bits_per_joule, shannon_snr_per_w
-
     S, T, G, K = len(sats), geometry.grid.n_steps, len(stations), len(radio_names)
     alpha = np.zeros((S, T, G, K))
     max_rate = np.zeros((S, T, G, K))
@@ -300,6 +302,174 @@ def _zone_fractions(scenario, geometry, sats) -> np.ndarray:
     return zone
 
 
+def _mode_names(sats, file) -> list[str]:
+    """The one mode list every spacecraft of a scenario shares (a problem has one M)."""
+    mode_names = [m.name for m in sats[0].model.modes]
+    for sc in sats[1:]:
+        names = [m.name for m in sc.model.modes]
+        if names != mode_names:
+            raise InputError.one(file, f"spacecraft[{sc.name}].model", sc.model_path,
+                                 f"a model with the same modes as {sats[0].name} ({', '.join(mode_names)}): "
+                                 "one ScheduleProblem has one mode list")
+    return mode_names
+
+
+def _radio_names(sats) -> list[str]:
+    """Every radio of the fleet, in order of first appearance (a problem has one K)."""
+    radio_names: list[str] = []
+    for sc in sats:
+        for r in sc.model.radios:
+            if r.name not in radio_names:
+                radio_names.append(r.name)
+    return radio_names
+
+
+@dataclass(frozen=True)
+class _Loads:
+    """The mode family: loads without the per-bit processor, and what each mode does."""
+
+    load_w: np.ndarray            # (S, M) [W], the processor of processing modes taken out
+    mode_collects: np.ndarray     # (S, M) bool
+    mode_processes: np.ndarray    # (S, M) bool
+    processor: list               # per s: the processor components (drawn per bit)
+    processor_w: np.ndarray       # (S,) their power, contingency included [W]
+
+
+def _mode_loads(sats, M: int) -> _Loads:
+    S = len(sats)
+    load_w = np.zeros((S, M))
+    collects = np.zeros((S, M), bool)
+    processes = np.zeros((S, M), bool)
+    parts, parts_w = [], np.zeros(S)
+    for s, sc in enumerate(sats):
+        model = sc.model
+        loads = mode_loads(model, file=str(model.path or model.name))
+        cont = float(model.contingency or 0.0)
+        proc_parts = processor_components(model)
+        parts.append(proc_parts)
+        parts_w[s] = sum(model.component_by_name(c).power_w for c in proc_parts) * (1.0 + cont)
+        for m, mode in enumerate(model.modes):
+            load_w[s, m] = loads[mode.name].load_w
+            collects[s, m] = bool(mode.collects)
+            processes[s, m] = bool(mode.processes)
+            if mode.processes and proc_parts:
+                load_w[s, m] -= parts_w[s]
+    return _Loads(load_w, collects, processes, parts, parts_w)
+
+
+@dataclass(frozen=True)
+class _Radios:
+    """The radio family, with each radio's data-rate factor applied once."""
+
+    mode_radio: np.ndarray        # (S, M, K) bool: the mode holds the radio's transmitter
+    tx_power_w: np.ndarray        # (S, K) transmitter DC draw [W], times f_dr
+    rf_w: np.ndarray              # (S, K) RF output [W], times f_dr
+    setup_energy_j: np.ndarray    # (S, K) [J]
+    setup_time_s: np.ndarray      # (S, K) [s]
+    min_pass_s: np.ndarray        # (S, K) [s]
+    keying_extra_w: np.ndarray    # (S, M) what f_dr adds to the loads of the keying modes [W]
+    f_used: dict                  # radio -> data-rate factor applied
+
+
+def _radios(sats, M: int, radio_names: list[str], f_dr: float | None) -> _Radios:
+    S, K = len(sats), len(radio_names)
+    mode_radio = np.zeros((S, M, K), bool)
+    tx_w, rf_w = np.zeros((S, K)), np.zeros((S, K))
+    setup_j, setup_s, min_pass = np.zeros((S, K)), np.zeros((S, K)), np.zeros((S, K))
+    extra_w = np.zeros((S, M))
+    f_used: dict[str, float] = {}
+    for s, sc in enumerate(sats):
+        model = sc.model
+        cont = float(model.contingency or 0.0)
+        for r in model.radios:
+            k = radio_names.index(r.name)
+            f = float(f_dr) if f_dr is not None else float(r.f_dr)
+            f_used[r.name] = f
+            p_tx = model.component_by_name(r.transmitter).power_w * (1.0 + cont)
+            tx_w[s, k] = p_tx * f
+            rf_w[s, k] = (r.rf_power_w or 0.0) * f
+            setup_j[s, k], setup_s[s, k], min_pass[s, k] = r.setup_energy_j, r.setup_time_s, r.min_pass_s
+            for m, mode in enumerate(model.modes):
+                if r.transmitter in mode.components:
+                    mode_radio[s, m, k] = True
+                    extra_w[s, m] += p_tx * (f - 1.0)
+    return _Radios(mode_radio, tx_w, rf_w, setup_j, setup_s, min_pass, extra_w, f_used)
+
+
+@dataclass(frozen=True)
+class _DataSystem:
+    """The data family: processing per bit (seed 002 Eq. 15), buffers and backlogs."""
+
+    processing_bps: np.ndarray    # (S,) [bit/s], 0 without a processing stage
+    j_per_bit: np.ndarray         # (S,) K_pr [J/bit]
+    collect_rate_bps: np.ndarray  # (S,) data.collection_rate_bps
+    direct: np.ndarray            # (S,) bool: no processing stage, collected bits go to the downlink buffer
+    raw_capacity_bits: np.ndarray
+    downlink_capacity_bits: np.ndarray
+    raw_initial_bits: np.ndarray
+    downlink_initial_bits: np.ndarray
+    fixed_buffers: np.ndarray     # (S,) bool: the scenario gives a backlog
+
+
+def _data_system(sats) -> _DataSystem:
+    S = len(sats)
+    proc_bps, kpr, direct = np.zeros(S), np.zeros(S), np.zeros(S, bool)
+    for s, sc in enumerate(sats):
+        d, cont = sc.model.data, float(sc.model.contingency or 0.0)
+        if d.processing_rate_bps > 0:
+            proc_bps[s] = d.processing_rate_bps
+            kpr[s] = (1.0 + cont) * d.processing_power_w / d.processing_rate_bps
+        else:
+            direct[s] = True
+    return _DataSystem(
+        processing_bps=proc_bps, j_per_bit=kpr, direct=direct,
+        collect_rate_bps=np.array([float(sc.model.data.collection_rate_bps) for sc in sats]),
+        raw_capacity_bits=np.array([float(sc.model.data.raw_buffer_bits) for sc in sats]),
+        downlink_capacity_bits=np.array([float(sc.model.data.downlink_buffer_bits) for sc in sats]),
+        raw_initial_bits=np.array([float(sc.backlog_raw_bits or 0.0) for sc in sats]),
+        downlink_initial_bits=np.array([float(sc.backlog_processed_bits or 0.0) for sc in sats]),
+        fixed_buffers=np.array([sc.backlog_raw_bits is not None or sc.backlog_processed_bits is not None
+                                for sc in sats]))
+
+
+def _batteries(sats, eol: bool) -> dict:
+    """The battery family as ScheduleProblem fields: capacity (degraded with ``eol``),
+    floor, start energy [J], efficiencies, and whether the start energy is fixed."""
+    S = len(sats)
+    cap_j, lo_j, e0_j, eta_c, eta_d = (np.zeros(S) for _ in range(5))
+    for s, sc in enumerate(sats):
+        b = sc.model.battery
+        years = float(sc.mission_year or 0.0) if eol else 0.0
+        cap = b.capacity_wh * J_PER_WH * (1.0 - b.degradation_per_year) ** years
+        cap_j[s], lo_j[s], e0_j[s] = cap, b.min_soc * cap, sc.soc0 * cap
+        eta_c[s], eta_d[s] = b.charge_efficiency, b.discharge_efficiency
+    return dict(battery_capacity_j=cap_j, battery_min_j=lo_j, battery_initial_j=e0_j,
+                charge_efficiency=eta_c, discharge_efficiency=eta_d,
+                fix_initial_energy=np.array([sc.initial_soc is not None for sc in sats]))
+
+
+def _orbit_period_s(geometry) -> float:
+    """Osculating period at the first sample (vis-viva), median over the fleet [s]: the
+    orbit clock of the rolling horizon."""
+    r0 = np.linalg.norm(geometry.r_eci_km[:, 0], axis=-1)
+    v0 = np.linalg.norm(geometry.v_eci_km_s[:, 0], axis=-1)
+    sma_km = 1.0 / (2.0 / r0 - v0 ** 2 / EARTH_MU_KM3_S2)
+    return float(np.median(2 * np.pi * np.sqrt(sma_km ** 3 / EARTH_MU_KM3_S2)))
+
+
+def _nominal_modes(load_w, mode_radio, mode_names) -> tuple[list, np.ndarray]:
+    """Per satellite the nominal mode and its load [W]: the lowest-load mode that keys no
+    radio (seed 002's P_op); the lowest-load mode when every mode keys one."""
+    S, M = load_w.shape
+    nominal, p_op = [], np.zeros(S)
+    for s in range(S):
+        cand = [m for m in range(M) if not mode_radio[s, m].any()] or list(range(M))
+        m = min(cand, key=lambda j: (load_w[s, j], j))
+        nominal.append(mode_names[m])
+        p_op[s] = load_w[s, m]
+    return nominal, p_op
+
+
 def build(scenario, geometry=None, *, fidelity: str = "topological", horizon_s: float | None = None,
           step_s: float | None = None, f_dr: float | None = None, eol: bool = False,
           progress: bool = False) -> BuiltProblem:
@@ -314,10 +484,6 @@ def build(scenario, geometry=None, *, fidelity: str = "topological", horizon_s: 
     f_dr : replaces every radio's data-rate factor (> 0)
     eol : end-of-life array and battery at the entries' ``mission_year``
     """
-    from swarmsched.geometry import compute_geometry
-    from swarmsched.power.generation import mode_power_w
-    from swarmsched.power.loads import mode_loads
-
     t0 = time.perf_counter()
     if f_dr is not None and not (np.isfinite(f_dr) and f_dr > 0):
         raise InputError.one("--f-dr", "data-rate factor", f_dr, "a factor > 0")
@@ -326,146 +492,53 @@ def build(scenario, geometry=None, *, fidelity: str = "topological", horizon_s: 
     if geometry is None:
         geometry = compute_geometry(scenario, progress=progress)
     grid = geometry.grid
-    T, dt = grid.n_steps, float(grid.step_s)
-    sats = list(scenario.spacecraft)
-    S = len(sats)
-    stations = list(scenario.ground_stations)
-    G = len(stations)
-    # modes: every spacecraft of a scenario must share one mode list (the problem has one M)
-    mode_names = [m.name for m in sats[0].model.modes]
-    for sc in sats[1:]:
-        names = [m.name for m in sc.model.modes]
-        if names != mode_names:
-            raise InputError.one(file, f"spacecraft[{sc.name}].model", sc.model_path,
-                                 f"a model with the same modes as {sats[0].name} ({', '.join(mode_names)}): "
-                                 "one ScheduleProblem has one mode list")
-    radio_names: list[str] = []
-    for sc in sats:
-        for r in sc.model.radios:
-            if r.name not in radio_names:
-                radio_names.append(r.name)
-    M, K = len(mode_names), len(radio_names)
+    sats, stations = list(scenario.spacecraft), list(scenario.ground_stations)
+    mode_names, radio_names = _mode_names(sats, file), _radio_names(sats)
+    M = len(mode_names)
 
     solar = mode_power_w(scenario, geometry, eol=eol)
-    solar_w = np.stack([solar[sc.name] for sc in sats])          # (S, T, M)
-
-    load_w = np.zeros((S, M))
-    mode_radio = np.zeros((S, M, K), bool)
-    tx_power_w = np.zeros((S, K))
-    setup_j = np.zeros((S, K))
-    setup_time = np.zeros((S, K))
-    min_pass = np.zeros((S, K))
-    f_used: dict[str, float] = {}
-    kpr = np.zeros(S)
-    proc_bps = np.zeros(S)
-    collect_rate = np.zeros(S)
-    mode_collects = np.zeros((S, M), bool)
-    mode_processes = np.zeros((S, M), bool)
-    cap_j = np.zeros(S); lo_j = np.zeros(S); e0_j = np.zeros(S)
-    eta_c = np.ones(S); eta_d = np.ones(S)
-    raw_cap = np.zeros(S); dl_cap = np.zeros(S)
-    rf_w = np.zeros((S, K))
-    proc_passthrough = np.zeros(S, bool)
-    notes: list[str] = []
-    for s, sc in enumerate(sats):
-        model = sc.model
-        loads = mode_loads(model, file=str(model.path or model.name))
-        cont = float(model.contingency or 0.0)
-        proc_parts = processor_components(model)
-        proc_part_w = sum(model.component_by_name(c).power_w for c in proc_parts) * (1.0 + cont)
-        for m, mode in enumerate(model.modes):
-            load_w[s, m] = loads[mode.name].load_w
-            mode_collects[s, m] = bool(mode.collects)
-            mode_processes[s, m] = bool(mode.processes)
-            if mode.processes and proc_parts:
-                load_w[s, m] -= proc_part_w
-        for r in model.radios:
-            k = radio_names.index(r.name)
-            f = float(f_dr) if f_dr is not None else float(r.f_dr)
-            f_used[r.name] = f
-            p_tx = model.component_by_name(r.transmitter).power_w * (1.0 + cont)
-            tx_power_w[s, k] = p_tx * f
-            rf_w[s, k] = (r.rf_power_w or 0.0) * f
-            setup_j[s, k] = r.setup_energy_j
-            setup_time[s, k] = r.setup_time_s
-            min_pass[s, k] = r.min_pass_s
-            for m, mode in enumerate(model.modes):
-                if r.transmitter in mode.components:
-                    mode_radio[s, m, k] = True
-                    load_w[s, m] += p_tx * (f - 1.0)
-        d = model.data
-        if d.processing_rate_bps > 0:
-            proc_bps[s] = d.processing_rate_bps
-            kpr[s] = (1.0 + cont) * d.processing_power_w / d.processing_rate_bps
-        else:  # no processing stage: collected data go straight to the downlink buffer
-            proc_passthrough[s] = True
-            kpr[s] = 0.0
-        collect_rate[s] = d.collection_rate_bps
-        b = model.battery
-        years = float(sc.mission_year or 0.0) if eol else 0.0
-        cap = b.capacity_wh * J_PER_WH * (1.0 - b.degradation_per_year) ** years
-        cap_j[s], lo_j[s], e0_j[s] = cap, b.min_soc * cap, sc.soc0 * cap
-        eta_c[s], eta_d[s] = b.charge_efficiency, b.discharge_efficiency
-        raw_cap[s], dl_cap[s] = d.raw_buffer_bits, d.downlink_buffer_bits
-        if proc_parts:
-            notes.append(f"{sc.name}: {', '.join(proc_parts)} ({proc_part_w:g} W) drawn per bit processed "
-                         f"(K_pr = {kpr[s]:.6g} J/bit), not in the processing modes' loads")
+    loads = _mode_loads(sats, M)
+    radios = _radios(sats, M, radio_names, f_dr)
+    data = _data_system(sats)
+    load_w = loads.load_w + radios.keying_extra_w
     if np.any(load_w < -1e-9):
         raise InputError.one(file, "modes", "negative load", "mode loads >= 0 after the data-rate factor")
+    notes = [f"{sc.name}: {', '.join(loads.processor[s])} ({loads.processor_w[s]:g} W) drawn per bit processed "
+             f"(K_pr = {data.j_per_bit[s]:.6g} J/bit), not in the processing modes' loads"
+             for s, sc in enumerate(sats) if loads.processor[s]]
 
-    start = grid.start_utc
     visible, eta = _visibility(geometry, sats, stations)
-    alpha, max_rate, snr_c, bandwidth, rate_sets = _links(sats, stations, geometry, radio_names, f_used,
-                                                          tx_power_w, rf_w, file)
+    alpha, max_rate, snr_c, bandwidth, rate_sets = _links(sats, stations, geometry, radio_names, radios.f_used,
+                                                          radios.tx_power_w, radios.rf_w, file)
     zone = _zone_fractions(scenario, geometry, sats)
-    collect_bps = _science_bps(sats, mode_collects, collect_rate, zone, geometry.sunlit_fraction, T)
+    collect_bps = _science_bps(sats, loads.mode_collects, data.collect_rate_bps, zone, geometry.sunlit_fraction,
+                               grid.n_steps)
     collect_value = np.array([[m.science.value_per_bit if getattr(m, "science", None) is not None else 0.0
                                for m in sc.model.modes] for sc in sats])
-    # no processing stage (in-situ science, or collected data that pass straight through):
-    # collected bits go to the downlink buffer, processing is off
-    direct = np.zeros(S, bool)
-    for s in range(S):
-        if proc_passthrough[s]:
-            direct[s] = True
-            proc_bps[s] = 0.0
-            mode_processes[s, :] = False
-    raw0 = np.array([float(sc.backlog_raw_bits or 0.0) for sc in sats])
-    dl0 = np.array([float(sc.backlog_processed_bits or 0.0) for sc in sats])
-    fixed_buffers = np.array([sc.backlog_raw_bits is not None or sc.backlog_processed_bits is not None for sc in sats])
-    fixed_energy = np.array([sc.initial_soc is not None for sc in sats])
-
-    # osculating period at the first sample (vis-viva): the orbit clock of the rolling horizon
-    r0 = np.linalg.norm(geometry.r_eci_km[:, 0], axis=-1)
-    v0 = np.linalg.norm(geometry.v_eci_km_s[:, 0], axis=-1)
-    sma_km = 1.0 / (2.0 / r0 - v0 ** 2 / EARTH_MU_KM3_S2)
-    orbit_period_s = float(np.median(2 * np.pi * np.sqrt(sma_km ** 3 / EARTH_MU_KM3_S2)))
     problem = ScheduleProblem(
-        step_s=dt, solar_w=solar_w, load_w=load_w, mode_allowed=np.ones((S, T, M), bool),
-        mode_radio=mode_radio, visible=visible, alpha_bpj=alpha, max_rate_bps=max_rate,
-        tx_power_w=tx_power_w, battery_capacity_j=cap_j, battery_min_j=lo_j, battery_initial_j=e0_j,
-        charge_efficiency=eta_c, discharge_efficiency=eta_d,
-        rates_bps=[sorted(rs) for rs in rate_sets], setup_energy_j=setup_j, eta=eta,
-        collect_bps=collect_bps, collect_value=collect_value, mode_collects=mode_collects, mode_processes=mode_processes,
-        processing_bps=proc_bps, processing_j_per_bit=kpr, raw_capacity_bits=raw_cap,
-        downlink_capacity_bits=dl_cap, raw_initial_bits=raw0, downlink_initial_bits=dl0,
-        collect_to_downlink=direct, fix_initial_energy=fixed_energy, fix_initial_buffers=fixed_buffers,
-        onboard_value=np.array([sc.onboard_value for sc in sats]), setup_time_s=setup_time, min_pass_s=min_pass,
-        orbit_period_s=orbit_period_s,
+        step_s=float(grid.step_s), solar_w=np.stack([solar[sc.name] for sc in sats]), load_w=load_w,
+        mode_allowed=np.ones((len(sats), grid.n_steps, M), bool),
+        mode_radio=radios.mode_radio, visible=visible, alpha_bpj=alpha, max_rate_bps=max_rate,
+        tx_power_w=radios.tx_power_w, **_batteries(sats, eol),
+        rates_bps=[sorted(rs) for rs in rate_sets], setup_energy_j=radios.setup_energy_j, eta=eta,
+        collect_bps=collect_bps, collect_value=collect_value, mode_collects=loads.mode_collects,
+        # no processing stage (in-situ science, or collected data that pass straight through):
+        # collected bits go to the downlink buffer, processing is off
+        mode_processes=loads.mode_processes & ~data.direct[:, None],
+        processing_bps=data.processing_bps, processing_j_per_bit=data.j_per_bit,
+        raw_capacity_bits=data.raw_capacity_bits, downlink_capacity_bits=data.downlink_capacity_bits,
+        raw_initial_bits=data.raw_initial_bits, downlink_initial_bits=data.downlink_initial_bits,
+        collect_to_downlink=data.direct, fix_initial_buffers=data.fixed_buffers,
+        onboard_value=np.array([sc.onboard_value for sc in sats]), setup_time_s=radios.setup_time_s,
+        min_pass_s=radios.min_pass_s, orbit_period_s=_orbit_period_s(geometry),
         shannon_bandwidth_hz=bandwidth, shannon_snr_per_w=snr_c,
         satellite_names=[sc.name for sc in sats], mode_names=mode_names,
-        station_names=[st.name for st in stations], radio_names=radio_names, start_utc=start,
+        station_names=[st.name for st in stations], radio_names=radio_names, start_utc=grid.start_utc,
     )
-    # nominal mode: the lowest-load mode that keys no radio, collects and processes nothing
-    # special (seed 002's P_op); falls back to the lowest-load mode keying no radio
-    nominal, p_op = [], np.zeros(S)
-    for s in range(S):
-        cand = [m for m in range(M) if not mode_radio[s, m].any()] or list(range(M))
-        m = min(cand, key=lambda j: (load_w[s, j], j))
-        nominal.append(mode_names[m])
-        p_op[s] = load_w[s, m]
-    times = [start + timedelta(seconds=float(t)) for t in grid.t_s]
-    return BuiltProblem(problem=problem, scenario=scenario, geometry=geometry, times_utc=times, f_dr=f_used,
-                        k_pr_j_per_bit=kpr, p_op_w=p_op, nominal_mode=nominal,
+    nominal, p_op = _nominal_modes(load_w, radios.mode_radio, mode_names)
+    times = [grid.start_utc + timedelta(seconds=float(t)) for t in grid.t_s]
+    return BuiltProblem(problem=problem, scenario=scenario, geometry=geometry, times_utc=times,
+                        f_dr=radios.f_used, k_pr_j_per_bit=data.j_per_bit, p_op_w=p_op, nominal_mode=nominal,
                         build_seconds=time.perf_counter() - t0, notes=notes, eol=bool(eol),
                         f_dr_override=None if f_dr is None else float(f_dr))
 

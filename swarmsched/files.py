@@ -26,7 +26,8 @@ import tempfile
 from pathlib import Path
 from typing import Any, Callable, Iterator, Mapping
 
-from swarmsched.errors import InputError
+from swarmsched import __version__
+from swarmsched.errors import NO_VALUE, InputError, Problem
 
 __all__ = ["write_atomic", "save_figure", "check_output_path", "check_output_dir", "run_folder",
            "clean_stale", "run_identity", "identity_difference", "resume_or_refuse", "OUTPUT_ERRNOS"]
@@ -220,7 +221,9 @@ def _sha256(path: Path) -> str:
 
 def _model_files(instance: Path) -> list[Path]:
     """The model files a scenario names (as resolved by the loader: relative to the scenario)."""
-    from swarmsched.scenario.yamlio import read_yaml
+    from swarmsched.scenario.yamlio import (
+        read_yaml,  # the scenario package brings pydantic
+    )
 
     raw, problems = read_yaml(instance)
     if problems or not isinstance(raw.get("spacecraft"), list):
@@ -248,8 +251,9 @@ def run_identity(instance_path: str | Path, options: Mapping[str, Any], *,
         ``{"version", "instance": {path: sha256}, "models": {path: sha256}, "options",
         "horizon_s", "step_s"}`` (plain JSON values).
     """
-    from swarmsched import __version__
-    from swarmsched.scenario.yamlio import read_yaml
+    from swarmsched.scenario.yamlio import (
+        read_yaml,  # the scenario package brings pydantic
+    )
 
     instance = Path(instance_path)
     raw, _ = read_yaml(instance)
@@ -310,8 +314,6 @@ def resume_or_refuse(out: Path, record: Path, outputs: list[Path], identity: Map
         One line: what differs, and ``--restart`` / another ``--out`` to start afresh.
     """
     import json
-
-    from swarmsched.errors import NO_VALUE, Problem
 
     existing = [p for p in dict.fromkeys(outputs) if p.exists()]
     if restart:

@@ -159,3 +159,20 @@ def test_the_walk_sees_imports_inside_functions(tmp_path):
 ])
 def test_cycle_finder_on_hand_graphs(graph, expected):
     assert _cycles(graph) == expected
+
+
+HEAVY = ("cvxpy", "skyfield", "distributed", "dask", "matplotlib", "openpyxl", "pandas", "scipy", "highspy",
+         "pyarrow", "clarabel")
+
+
+@pytest.mark.parametrize("module", ["swarmsched", "swarmsched.cli"])
+def test_start_leaves_the_heavy_dependencies_unloaded(module):
+    # `import swarmsched` and `swarmsched --help` (which imports every command module) load
+    # none of the heavy dependencies: the commands import the rooms that need them on use
+    import subprocess
+    import sys
+
+    code = f"import sys, {module}; print(' '.join(sorted(m for m in {HEAVY!r} if m in sys.modules)))"
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True,
+                         cwd=PACKAGE.parent).stdout.split()
+    assert out == []

@@ -4,6 +4,12 @@ Each command lives in its own module of this package and registers itself on
 :data:`~swarmsched.cli.app.app`.  :func:`main` is the console entry point: it turns every
 bad input (an :class:`~swarmsched.errors.InputError` or a usage error) into one line on
 stderr and exit code 2, with no traceback.
+
+Start time: ``swarmsched --help`` imports every command module, so those import at the
+top only what the app's start loads anyway (the scenario loader, the geometry, the power
+helpers, files and JSON).  What a command needs beyond that (the solvers with scipy and
+highspy, the judges, the ConOps planner, the report writers, the sweeps with pandas and
+Dask) it imports on its first lines: a command pays for its own room only.
 """
 from __future__ import annotations
 

@@ -10,13 +10,13 @@ import typer
 from swarmsched.cli.app import app
 from swarmsched.errors import InputError
 from swarmsched.files import check_output_path, write_atomic
-from swarmsched.jsonout import dumps
+from swarmsched.geometry import compute_geometry, geometry_frame
+from swarmsched.geometry.timegrid import iso_utc
+from swarmsched.jsonout import dumps, versioned
+from swarmsched.scenario import load_scenario
 
 
 def _load_geometry(instance: str):
-    from swarmsched.geometry import compute_geometry
-    from swarmsched.scenario import load_scenario
-
     scenario = load_scenario(instance)
     return scenario, compute_geometry(scenario, progress=True)
 
@@ -28,8 +28,6 @@ WINDOW_COLUMNS = ("satellite", "station", "aos_utc", "los_utc", "duration_s", "m
 
 
 def _window_row(w) -> dict:
-    from swarmsched.geometry.timegrid import iso_utc
-
     return {"satellite": w.satellite, "station": w.station, "aos_utc": iso_utc(w.aos_utc),
             "los_utc": iso_utc(w.los_utc), "duration_s": round(w.duration_s, 1),
             "max_elevation_deg": round(w.max_elevation_deg, 3),
@@ -42,9 +40,6 @@ def _window_row(w) -> dict:
 
 def access_report(geo) -> dict:
     """The ``--json`` document of ``swarmsched access`` (docs/json-schema/access.json)."""
-    from swarmsched.geometry.timegrid import iso_utc
-    from swarmsched.jsonout import versioned
-
     beta = {}
     for i, name in enumerate(geo.satellite_names):
         b = geo.beta_deg[i]
@@ -162,7 +157,6 @@ def geometry(
     if kind not in (".csv", ".parquet"):
         raise InputError.one("--out", "", str(out), "a file name ending in .csv or .parquet")
     check_output_path("--out", out)
-    from swarmsched.geometry import geometry_frame
 
     _, geo = _load_geometry(instance)
     frame = geometry_frame(geo)

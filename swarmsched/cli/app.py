@@ -25,6 +25,7 @@ _EXIT = _both("Exit")
 _ABORT = _both("Abort")
 
 from swarmsched import __version__
+from swarmsched.scenario.orbit_spec import ALLOW_STALE_ENV, ELEMENT_SET_MAX_AGE_DAYS
 
 #: ``-h`` as well as ``--help``, on the app and (inherited by their contexts) every command.
 CONTEXT_SETTINGS = {"help_option_names": ["-h", "--help"]}
@@ -41,8 +42,6 @@ def _print_version(ctx, _param, value: bool) -> None:
 
 def _allow_stale(ctx, _param, value: bool) -> None:
     """``--allow-stale``: lift the element-set age limit for this run (and its Dask workers)."""
-    from swarmsched.scenario.orbit_spec import ALLOW_STALE_ENV
-
     if not value or ctx.resilient_parsing:
         return
     before = os.environ.get(ALLOW_STALE_ENV)
@@ -60,8 +59,6 @@ def _escape(text):
 
 def _common_options() -> dict:
     """``--allow-stale`` and ``--version`` as typer builds them, ``{name: param}``, to add to commands."""
-    from swarmsched.scenario.orbit_spec import ELEMENT_SET_MAX_AGE_DAYS
-
     holder = typer.Typer()
 
     @holder.command()

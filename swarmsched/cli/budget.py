@@ -15,9 +15,16 @@ from typing import List, Optional
 import typer
 
 from swarmsched.cli.app import app
+from swarmsched.constants import EARTH_MU_KM3_S2
 from swarmsched.errors import InputError
 from swarmsched.files import check_output_path, save_figure, write_atomic
+from swarmsched.geometry.orbits import satrec_from_orbit
 from swarmsched.jsonout import dumps
+from swarmsched.power.loads import check_contingency, mode_loads, orbit_average_load_w
+from swarmsched.power.timelines import timelines_from_model
+from swarmsched.scenario import load_model, load_scenario
+from swarmsched.scenario.load import file_kind
+from swarmsched.scenario.yamlio import read_yaml
 
 # --------------------------------------------------------------------------- loading
 
@@ -32,8 +39,6 @@ class _Craft:
 
 def _orbit_sma_inc(orbit) -> tuple[float, float]:
     """Mean semi-major axis [km] and inclination [deg] of a scenario orbit (via sgp4)."""
-    from swarmsched.constants import EARTH_MU_KM3_S2
-    from swarmsched.geometry.orbits import satrec_from_orbit
     sat = satrec_from_orbit(orbit)
     n_rad_s = sat.no_kozai / 60.0
     return (EARTH_MU_KM3_S2 / n_rad_s ** 2) ** (1.0 / 3.0), math.degrees(sat.inclo)
@@ -41,9 +46,6 @@ def _orbit_sma_inc(orbit) -> tuple[float, float]:
 
 def _load_instance(instance: str, sma_km: Optional[float], inclination_deg: Optional[float]) -> list[_Craft]:
     from swarmsched.power.budget import SEED000_INCLINATION_DEG, SEED000_SMA_KM
-    from swarmsched.scenario import load_model, load_scenario
-    from swarmsched.scenario.load import file_kind
-    from swarmsched.scenario.yamlio import read_yaml
 
     if not Path(instance).is_file():
         raise InputError.one(instance, "", instance, "an existing scenario or model YAML file")
@@ -83,8 +85,6 @@ def modes(
     contingency: Optional[float] = typer.Option(None, "--contingency", help="fraction added to every load [fraction] (default: the model's)"),
 ) -> None:
     """Every operational mode: components, load (W, per voltage line) and attitude profile."""
-    from swarmsched.power.loads import mode_loads
-
     crafts = _load_instance(instance, None, None)
     data = {}
     for c in crafts:
@@ -112,7 +112,6 @@ def _settings(c: _Craft, beta: float, eol: bool, year, contingency, capacity_wh,
               initial_soc, cell_temperature_c, cell_peak_power_w, cell_efficiency, solar_degradation,
               wing_panels, body_panels, cells_per_wing, cells_per_body, start_offset_pct, downlink_generation):
     from swarmsched.power.budget import BudgetSettings, check_year
-    from swarmsched.power.loads import check_contingency
 
     if year is None:
         year = c.year
@@ -148,7 +147,6 @@ def _settings(c: _Craft, beta: float, eol: bool, year, contingency, capacity_wh,
 
 
 def _timelines_of(c: _Craft) -> dict:
-    from swarmsched.power.timelines import timelines_from_model
     return timelines_from_model(c.model, file=c.file)
 
 
@@ -185,7 +183,6 @@ def timelines(
 ) -> None:
     """Orbital timeline tables (seed 000 Fig. 4) with loads, generation per beta and verdicts."""
     from swarmsched.power.budget import budget
-    from swarmsched.power.loads import mode_loads, orbit_average_load_w
 
     if orbit not in ("beta", "real"):
         raise InputError.one("--orbit", "orbit", orbit, "beta or real")
@@ -274,7 +271,6 @@ def timelines(
 def _real_timelines(instance, spacecraft, days) -> None:
     """``timelines --orbit real``: each timeline on the first real orbit that flies it (replayed)."""
     from swarmsched.conops.planner import real_budget
-    from swarmsched.scenario import load_scenario
 
     sc = load_scenario(instance)
     entry = sc.spacecraft[0] if spacecraft is None else sc.spacecraft_by_name(spacecraft)
@@ -434,7 +430,6 @@ def _real_budget(instance, timelines_opt, spacecraft, days, json_out, xlsx) -> N
     """``budget --orbit real``: the sequence on the scenario's own orbit (swarmsched.conops)."""
     from swarmsched.conops import orbit_rows, summary_rows, to_markdown
     from swarmsched.conops.planner import real_budget
-    from swarmsched.scenario import load_scenario
 
     if timelines_opt is None:
         raise InputError.one("--timelines", "timelines", None, "one or more timeline names, comma-separated")
@@ -466,7 +461,6 @@ def _real_budget(instance, timelines_opt, spacecraft, days, json_out, xlsx) -> N
 def _worst_case(c, s, tls, timelines_opt, json_out, orbit_min, eclipse_min, pass_min, pass_offset_min,
                 target_worst_soc) -> None:
     from swarmsched.power.budget import array_for, battery_for
-    from swarmsched.power.loads import mode_loads
     from swarmsched.power.worst_case import worst_case_orbit
 
     loads = mode_loads(c.model, s.contingency, file=c.file)

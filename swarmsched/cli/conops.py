@@ -11,7 +11,10 @@ import typer
 
 from swarmsched.cli.app import app
 from swarmsched.cli.budget import _load_instance, _pick, _timelines_of
+from swarmsched.errors import InputError
+from swarmsched.files import write_atomic
 from swarmsched.jsonout import SCHEMA_VERSION, dumps
+from swarmsched.scenario import load_scenario
 
 
 @app.command()
@@ -66,9 +69,6 @@ def conops_cmd(
     from pathlib import Path
 
     from swarmsched.conops import conops, orbit_rows, summary_rows, to_csv, to_markdown
-    from swarmsched.errors import InputError
-    from swarmsched.files import write_atomic
-    from swarmsched.scenario import load_scenario
 
     if out is not None and not Path(out).is_dir():
         raise InputError.one("--out", "directory", out, "an existing directory")

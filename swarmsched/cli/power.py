@@ -15,14 +15,19 @@ from swarmsched.errors import InputError
 from swarmsched.files import check_output_path, save_figure
 from swarmsched.geometry.beta import BETA_STEP_S, beta_period_days
 from swarmsched.geometry.history import beta_history
+from swarmsched.geometry.orbits import satrec_from_orbit
+from swarmsched.geometry.timegrid import iso_utc
 from swarmsched.jsonout import dumps
+from swarmsched.power.attitude import body_frame_from, check_profile
+from swarmsched.power.generation import pointing_radio, profile_power_w
+from swarmsched.power.orbit import circular_orbit
+from swarmsched.power.solar import solar_array_from_model
+from swarmsched.scenario import load_scenario
 
 
 def parse_profile(text: str) -> tuple[str, dict]:
     """``NAME`` or ``NAME:key=value,key=value`` (values parsed as YAML scalars)."""
     import yaml
-
-    from swarmsched.power.attitude import check_profile
 
     name, _, rest = text.partition(":")
     opts: dict[str, Any] = {}
@@ -50,7 +55,6 @@ def _orbit_a_i(entry: Any) -> tuple[float, float]:
     if el is not None:
         a = el.semi_major_axis_km if el.semi_major_axis_km is not None else 6378.135 + el.altitude_km
         return float(a), float(el.inclination_deg)
-    from swarmsched.geometry.orbits import satrec_from_orbit
 
     sat = satrec_from_orbit(entry.orbit)
     return float(sat.a * sat.radiusearthkm), math.degrees(sat.inclo)
@@ -85,12 +89,6 @@ def power(
     umbra/penumbra by default).  Station-pointing parts of gs-track/sci/ognc are inactive
     (no stations on a synthetic orbit); ``downlink_zero=true`` zeroes the paper's 6 % window.
     """
-    from swarmsched.power.attitude import body_frame_from
-    from swarmsched.power.generation import pointing_radio, profile_power_w
-    from swarmsched.power.orbit import circular_orbit
-    from swarmsched.power.solar import solar_array_from_model
-    from swarmsched.scenario import load_scenario
-
     if not math.isfinite(beta) or not -90.0 <= beta <= 90.0:
         raise InputError.one("--beta", "beta_deg", beta, "an angle in [-90, 90] deg")
     if steps < 10:
@@ -171,8 +169,6 @@ def beta(
     plot: Optional[str] = typer.Option(None, "--plot", help="write beta over time to FILE (.png, .pdf, .svg, .jpg)"),
 ) -> None:
     """Beta angle history of every satellite (sgp4 + DE421) with its min, max and period."""
-    from swarmsched.scenario import load_scenario
-
     if not math.isfinite(days) or days <= 0 or days > 3650:
         raise InputError.one("--days", "days", days, "a number of days in (0, 3650]")
     _check_plot_path(plot)
@@ -194,7 +190,6 @@ def beta(
         fig, ax = plt.subplots(figsize=(8, 4))
         for k, name in enumerate(names):
             ax.plot(t_s / 86400.0, b[k], label=name)
-        from swarmsched.geometry.timegrid import iso_utc
         ax.set_xlabel(f"days from {iso_utc(scenario.start_utc)}")
         ax.set_ylabel("beta [deg]")
         ax.axhline(0, color="0.6", lw=0.8)
@@ -204,7 +199,6 @@ def beta(
     if as_json:
         print(dumps(out))
         return
-    from swarmsched.geometry.timegrid import iso_utc
     print(f"beta over {days:g} days from {iso_utc(scenario.start_utc)} (step {BETA_STEP_S:.0f} s)")
     for name, v in out["satellites"].items():
         per = f"{v['period_days']:.1f} d (|beta| {v['abs_period_days']:.1f} d)" if v["period_days"] else "n/a (horizon too short)"

@@ -20,8 +20,12 @@ import numpy as np
 import typer
 
 from swarmsched.cli.app import app
+from swarmsched.cli.display import phase
 from swarmsched.errors import InputError
+from swarmsched.files import check_output_dir, run_folder, run_identity, write_atomic
 from swarmsched.jsonout import dumps
+from swarmsched.problem import FIDELITIES
+from swarmsched.scenario import load_scenario
 
 _DURATION = re.compile(r"^\s*([0-9]*\.?[0-9]+(?:[eE][+-]?[0-9]+)?)\s*([smhd]?)\s*$")
 _UNIT_S = {"": 1.0, "s": 1.0, "m": 60.0, "h": 3600.0, "d": 86400.0}
@@ -53,7 +57,6 @@ def parse_duration(text: str, option: str = "--horizon") -> float:
 
 
 def _check_options(method, fidelity, horizon, step, f_dr, time_limit, mip_gap, perpetual="cyclic", judge="step"):
-    from swarmsched.problem import FIDELITIES
     from swarmsched.solvers import METHODS, PERPETUAL
     if method is not None and method not in METHODS:
         raise InputError.one("--method", "method", method, "one of " + ", ".join(METHODS))
@@ -85,7 +88,6 @@ JUDGES = ("step", "fine")
 
 def _load(instance: str, horizon_s, step, f_dr, fidelity="topological"):
     from swarmsched.problem.build import build
-    from swarmsched.scenario import load_scenario
     if not Path(instance).is_file():
         raise InputError.one(instance, "", instance, "an existing scenario YAML file (instances/*.yaml)")
     sc = load_scenario(instance)
@@ -166,7 +168,6 @@ def _print_summary(summ: dict, schedule, trace, built, out_dir=None) -> None:
 def _write_outputs(out: Path, built, schedule, trace, summ, plot: bool, force: bool = False,
                    options: dict | None = None) -> None:
     """The run's files, written into a temporary folder that then replaces ``out`` as a whole."""
-    from swarmsched.files import run_folder, run_identity, write_atomic
     from swarmsched.report.tables import (
         dumps,
         pass_rows,
@@ -239,13 +240,11 @@ def solve(
     if plot and out is None:
         raise InputError.one("--plot", "output directory", None, "--out DIR (the figures go there)")
     if out is not None:
-        from swarmsched.files import check_output_dir
         check_output_dir("--out", out, force)
     if one_mode_per_step and method != "milp":
         raise InputError.one("--one-mode-per-step", "method", method, "--method milp (binary duty cycles are a MILP)")
     if export is not None and (method not in ("lp", "milp") or Path(export).suffix.lower() not in (".mps", ".lp")):
         raise InputError.one("--export", "model file", export, "FILE.mps or FILE.lp with --method lp or milp")
-    from swarmsched.cli.display import phase
     with phase("geometry, power and the problem's arrays"):
         built = _load(instance, horizon_s, step, f_dr, fidelity)
     if export is not None:
@@ -305,7 +304,6 @@ def compare(
     from rich.markup import escape
     from rich.table import Table
 
-    from swarmsched.cli.display import phase
     from swarmsched.solvers.compare import compare_plans
     horizon_s = _check_options(None, fidelity, horizon, step, f_dr, time_limit, mip_gap, judge=judge)
     with phase("geometry, power and the problem's arrays"):

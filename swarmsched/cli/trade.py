@@ -11,8 +11,25 @@ from typing import List, Optional
 import typer
 
 from swarmsched.cli.app import app
+from swarmsched.cli.display import console_frame, console_label
 from swarmsched.errors import InputError
-from swarmsched.files import check_output_path, save_figure
+from swarmsched.files import (
+    check_output_path,
+    resume_or_refuse,
+    run_identity,
+    save_figure,
+    write_atomic,
+)
+from swarmsched.jsonout import dumps
+from swarmsched.problem import FIDELITIES
+from swarmsched.scenario import load_scenario
+from swarmsched.uncertainty.efficiency import solve_unknown_level
+from swarmsched.uncertainty.figures import (
+    mean_series,
+    series_from_json,
+    trace_figure,
+    trace_series,
+)
 
 
 class _Method(str, Enum):
@@ -64,7 +81,6 @@ def sweep(
     also carries its energy / data series (``trace`` column) and the plot is the Fig. 5-style
     energy and data over the horizon, one curve per case.
     """
-    from swarmsched.problem import FIDELITIES
     from swarmsched.uncertainty.sweep import (
         END_ENERGY,
         STATUS,
@@ -112,7 +128,6 @@ def sweep(
     print(f"{len(frame)} cases: {ok} ok, {len(frame) - ok} error; table: {out_path}")
     shown = frame.drop(columns=[c for c in ("trace",) if c in frame.columns])
     if len(frame) <= 40:
-        from swarmsched.cli.display import console_frame
         print(console_frame(shown).to_string(index=False))
     if plot is not None and ok:
         if "trace" in frame.columns and frame["trace"].notna().any():
@@ -128,8 +143,6 @@ def sweep(
 
 def _plot_sweep_traces(frame, params, out, instance, method) -> None:
     """Fig. 5-style figure of a sweep whose rows carry their series."""
-    from swarmsched.uncertainty.figures import series_from_json, trace_figure
-
     cases = []
     for _, row in frame.iterrows():
         series = series_from_json(row.get("trace"))
@@ -157,7 +170,6 @@ def _replay_metrics(simulate, traces: bool = False):
         trace = simulate(problem, schedule)
         out = trace_metrics(trace, schedule)
         if traces:
-            from swarmsched.uncertainty.figures import trace_series
             out["_trace"] = trace_series(trace, problem.step_s, floor_j=problem.battery_min_j)
         return out
 
@@ -215,9 +227,7 @@ def montecarlo(
     """Replay a plan under random link efficiency; distribution of data, min SoC, perpetuity."""
     from swarmsched.judge.simulate import simulate
     from swarmsched.problem.build import build_problem as build
-    from swarmsched.scenario import load_scenario
     from swarmsched.solvers.methods import solve
-    from swarmsched.uncertainty.efficiency import solve_unknown_level
     from swarmsched.uncertainty.montecarlo import (
         pass_efficiency_builder,
         run_generators,
@@ -284,11 +294,9 @@ def montecarlo(
         for journal in journals:
             journal.unlink(missing_ok=True)
     if as_json:
-        from swarmsched.jsonout import dumps
         print(dumps(results[0].summary if len(results) == 1 else {"cases": [r.summary for r in results]},
                     indent=2, sort_keys=True))
     elif len(results) == 1:
-        from swarmsched.cli.display import console_label
         for key, value in results[0].summary.items():
             if isinstance(value, dict) and "mean" in value:
                 label, f = console_label(key)
@@ -298,10 +306,8 @@ def montecarlo(
     else:
         import pandas as pd
 
-        from swarmsched.cli.display import console_frame
         print(console_frame(pd.DataFrame(rows)).to_string(index=False, float_format=lambda x: f"{x:.4g}"))
     if plot is not None:
-        from swarmsched.uncertainty.figures import mean_series, trace_figure
         label = f"{method.value}{' re-planned per sample' if replan else ' fixed plan'}"
         cases = [(f"{r.summary['mean_efficiency']:g}: {r.summary['downlinked_bits']['mean'] / 1e6:.0f} Mbit",
                   mean_series(r.traces)) for r in results]
@@ -316,8 +322,6 @@ def _montecarlo_journals(instance: str, out: Optional[str], means: list[float], 
 
     Refuses (exit 2) an ``--out`` whose table or journals another run wrote, unless ``restart``.
     """
-    from swarmsched.files import resume_or_refuse, run_identity
-
     if out is None:
         return [None] * len(means)
     table = Path(out)
@@ -331,8 +335,6 @@ def _montecarlo_journals(instance: str, out: Optional[str], means: list[float], 
 def _write_csv(rows, out) -> None:
     import csv
     import io
-
-    from swarmsched.files import write_atomic
 
     buf = io.StringIO(newline="")
     writer = csv.DictWriter(buf, fieldnames=list(rows[0]))

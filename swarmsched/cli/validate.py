@@ -8,14 +8,14 @@ from typing import List, Optional
 import typer
 
 from swarmsched.cli.app import app
+from swarmsched.errors import NO_VALUE, InputError, Problem
+from swarmsched.scenario.load import validate_file
+from swarmsched.scenario.schema import json_schemas
 
 
 @app.command()
 def validate(files: Optional[List[str]] = typer.Argument(None, help="scenario or model YAML files")) -> None:
     """Check scenario and model files; print every problem, one line each (exit 2 if any)."""
-    from swarmsched.errors import NO_VALUE, InputError, Problem
-    from swarmsched.scenario.load import validate_file
-
     if not files:  # checked here: a missing argument would escape main() as a vendored-click error
         raise InputError(Problem("validate", "FILE", NO_VALUE, "missing; expected one or more YAML files"))
 
@@ -35,9 +35,6 @@ def validate(files: Optional[List[str]] = typer.Argument(None, help="scenario or
 @app.command()
 def schema(kind: Optional[str] = typer.Option(None, "--kind", help="only this file kind: scenario or model")) -> None:
     """Print the JSON Schema of scenario and model files (for editors)."""
-    from swarmsched.errors import InputError
-    from swarmsched.scenario.schema import json_schemas
-
     schemas = json_schemas()
     if kind is not None and kind not in schemas:
         raise InputError.one("--kind", "", kind, "scenario or model")

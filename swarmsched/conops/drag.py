@@ -21,7 +21,12 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from swarmsched.conops.realorbit import place
 from swarmsched.errors import InputError
+from swarmsched.power.attitude import attitude_object, body_frame_from
+from swarmsched.power.budget import BudgetSettings, segment_profile, synthetic_orbit
+from swarmsched.power.generation import pointing_radio
+from swarmsched.power.timelines import segment_occupancy
 
 __all__ = ["resolve_timeline", "projected_area_m2", "timeline_area_m2", "ballistic_coefficient_m2_kg", "differential_drag",
            "DragResult", "drag_spec", "mode_area_m2", "orbit_b_m2_kg", "TABLE8_DELTA_B_PCT",
@@ -74,9 +79,6 @@ def ballistic_coefficient_m2_kg(area_m2, drag_coefficient: float, mass_kg: float
 
 def _profile_area_m2(model, profile: str, options: dict, orbit) -> np.ndarray:
     """Projected area per sample of one attitude profile over the orbit (n,) [m^2]."""
-    from swarmsched.power.attitude import attitude_object, body_frame_from
-    from swarmsched.power.generation import pointing_radio
-
     opts = {k: v for k, v in options.items() if k not in ("downlink_zero", "downlink_fraction")}
     bore = None
     if profile in ("gs-track", "sci", "ognc"):
@@ -95,9 +97,6 @@ def _profile_area_m2(model, profile: str, options: dict, orbit) -> np.ndarray:
 
 def timeline_area_m2(model, timeline, orbit, steps_per_orbit: int, start_offset_pct: float = 0.0) -> np.ndarray:
     """Projected area per step of one orbit flying ``timeline`` (steps_per_orbit,) [m^2]."""
-    from swarmsched.power.budget import segment_profile
-    from swarmsched.power.timelines import segment_occupancy
-
     n_samples = orbit.t_s.shape[0]
     if n_samples % steps_per_orbit:
         raise ValueError("orbit samples must be a multiple of steps_per_orbit")
@@ -159,8 +158,6 @@ def differential_drag(model, timelines: dict, low: str, high: str, beta_deg: flo
         low-drag and high-drag spacecraft
     beta_deg : beta angle of the orbit [deg]
     """
-    from swarmsched.power.budget import BudgetSettings, synthetic_orbit
-
     spec = drag_spec(model, file=str(getattr(model, "path", None) or model.name))
     low = resolve_timeline(model, timelines, low, "--low")
     high = resolve_timeline(model, timelines, high, "--high")
@@ -201,8 +198,6 @@ def mode_area_m2(cp, s: int, modes: list[int]) -> dict:
 def orbit_b_m2_kg(cp, s: int, o: int, name: str, areas: dict) -> float:
     """Orbit-average ballistic coefficient (Eq. 21) of timeline ``name`` on orbit ``o`` of
     satellite ``s`` on the real orbit [m^2/kg]; ``areas`` from :func:`mode_area_m2`."""
-    from swarmsched.conops.realorbit import place
-
     spec = drag_spec(cp.built.scenario.spacecraft[s].model)
     pl = place(cp, s, o, name)
     a, b = int(cp.orbits[s].start[o]), int(cp.orbits[s].stop[o])

@@ -54,8 +54,16 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from swarmsched.conops.realorbit import ConopsProblem, fixed_schedule, place
+from swarmsched.conops.drag import mode_area_m2, orbit_b_m2_kg
+from swarmsched.conops.realorbit import (
+    ConopsProblem,
+    conops_problem,
+    first_flyable,
+    fixed_schedule,
+    place,
+)
 from swarmsched.errors import InputError
+from swarmsched.judge import simulate
 from swarmsched.power.battery import stored_change_j
 
 __all__ = ["TimelineConstants", "timeline_constants", "plan_milp", "plan_greedy", "plan_fixed",
@@ -105,8 +113,6 @@ def _orbit_stats(gain: np.ndarray):
 
 def timeline_constants(cp: ConopsProblem) -> TimelineConstants:
     """Fly each timeline everywhere it can go, replay it, and tabulate (module docstring)."""
-    from swarmsched.judge import simulate
-
     t0 = time.perf_counter()
     p = cp.problem
     names = list(cp.timelines)
@@ -326,7 +332,6 @@ def swarm_window(cp, tc, pair, groups) -> dict:
     window = {o: list(groups[pair.high]) for o in range(pair.from_orbit, stop)}
     if pair.min_delta_b_pct <= 0:
         return window
-    from swarmsched.conops.drag import mode_area_m2, orbit_b_m2_kg
 
     used = sorted({cp.problem.mode_names.index(seg.mode) for l in groups[pair.low] + groups[pair.high]
                    for seg in cp.timelines[tc.names[l]].segments})
@@ -375,6 +380,10 @@ def plan_milp(cp: ConopsProblem, tc: TimelineConstants, rules=None, *, time_limi
     import scipy.sparse as sp
     from scipy.optimize import Bounds, LinearConstraint, milp
 
+    from swarmsched.solvers.model import (
+        _quiet_stdout,  # with scipy and highspy: on a solve only
+    )
+
     t0 = time.perf_counter()
     p = cp.problem
     V = _Vars(tc, cp)
@@ -406,7 +415,6 @@ def plan_milp(cp: ConopsProblem, tc: TimelineConstants, rules=None, *, time_limi
     A = sp.csr_matrix((rows.v, (rows.r, rows.c)), shape=(len(rows.lo), V.n))
     build_s = time.perf_counter() - t0
     t1 = time.perf_counter()
-    from swarmsched.solvers.model import _quiet_stdout
     with _quiet_stdout(True):
         res = milp(c, constraints=LinearConstraint(A, rows.lo, rows.hi), integrality=integrality,
                    bounds=Bounds(lo, hi), options={"time_limit": time_limit_s, "mip_rel_gap": mip_rel_gap})
@@ -563,8 +571,6 @@ def plan_fixed(cp: ConopsProblem, sequence: list[str]) -> PlanResult:
 # ----------------------------------------------------------------------------- the judge
 def evaluate(cp: ConopsProblem, result: PlanResult) -> PlanResult:
     """Replay the plan with ``simulate`` and fill ``result.figures`` (module docstring)."""
-    from swarmsched.judge import simulate
-
     if not result.plan or result.status == "infeasible":
         return result
     problem = result.problem or cp.problem
@@ -616,8 +622,6 @@ def conops(scenario, *, days: float | None = None, method: str = "milp", sequenc
     days : horizon [days] (default the scenario's)
     method : ``milp`` | ``greedy`` | ``fixed`` (``fixed`` repeats ``sequence``)
     """
-    from swarmsched.conops.realorbit import conops_problem
-
     if method not in METHODS:
         raise InputError.one("--method", "method", method, "one of " + ", ".join(METHODS))
     if method == "fixed" and not sequence:
@@ -644,8 +648,6 @@ def real_budget(scenario, sequence: list[str], *, spacecraft: str | None = None,
     plan replayed.  Returns ``(ConopsProblem, PlanResult)``; a sequence that no run of orbits
     allows is ``infeasible`` with the reason.
     """
-    from swarmsched.conops.realorbit import conops_problem, first_flyable
-
     entry = scenario.spacecraft[0] if spacecraft is None else scenario.spacecraft_by_name(spacecraft)
     one = scenario.model_copy(update={"spacecraft": [entry]})
     seq = list(sequence) * int(repeats)

@@ -41,6 +41,7 @@ from datetime import timedelta
 
 import numpy as np
 
+from swarmsched.constants import EARTH_MU_KM3_S2
 from swarmsched.errors import InputError
 from swarmsched.power.timelines import (
     Segment,
@@ -48,6 +49,8 @@ from swarmsched.power.timelines import (
     occupancy,
     timelines_from_model,
 )
+from swarmsched.problem.build import build, step_fractions
+from swarmsched.problem.schedule import Schedule
 
 __all__ = ["expand_model", "RealOrbits", "real_orbits", "find_nodes", "Placement", "place",
            "mode_science", "ConopsProblem", "conops_problem", "assemble", "fixed_schedule", "first_flyable",
@@ -130,7 +133,6 @@ class RealOrbits:
 
 def _period_steps(r_eci_km: np.ndarray, v_eci_km_s: np.ndarray, step_s: float) -> int:
     """Keplerian period from the first sample (vis-viva semi-major axis) [steps]."""
-    from swarmsched.constants import EARTH_MU_KM3_S2
     r, v = np.linalg.norm(r_eci_km[0]), np.linalg.norm(v_eci_km_s[0])
     a = 1.0 / (2.0 / r - v * v / EARTH_MU_KM3_S2)
     return int(round(2.0 * np.pi * np.sqrt(a ** 3 / EARTH_MU_KM3_S2) / step_s))
@@ -231,8 +233,6 @@ class ConopsProblem:
 def _sunlit_share(built, T: int) -> np.ndarray:
     """Share of each step outside the Earth's shadow (S, T), from the refined eclipse edges
     (the Sun's centre on the limb, :mod:`swarmsched.geometry.access`)."""
-    from swarmsched.problem.build import step_fractions
-
     geo, p = built.geometry, built.problem
     start = built.times_utc[0]
     t_s = np.asarray(geo.grid.t_s)[:T]
@@ -257,8 +257,6 @@ def conops_problem(scenario, *, days: float | None = None, file: str | None = No
     scenario : Scenario (``swarmsched.scenario.load_scenario``)
     days : horizon [days] (default the scenario's ``duration_s``)
     """
-    from swarmsched.problem.build import build
-
     t0 = time.perf_counter()
     file = file or str(scenario.path or scenario.name)
     if days is not None and not (np.isfinite(days) and days > 0):
@@ -460,8 +458,6 @@ def fixed_schedule(cp: ConopsProblem, plan: list[list], method: str = "fixed", *
     method : recorded on the schedule
     strict : see :func:`assemble`
     """
-    from swarmsched.problem.schedule import Schedule
-
     p = cp.problem
     duty, tx = assemble(cp, plan, strict=strict)
     # the measured science is collected in each mode's slice and goes straight to the

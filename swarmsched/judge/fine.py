@@ -61,7 +61,9 @@ from swarmsched.constants import SECONDS_PER_DAY
 from swarmsched.errors import InputError
 from swarmsched.geometry.access import EVENT_TOL_S
 from swarmsched.geometry.timegrid import iso_utc
+from swarmsched.judge.simulate import simulate
 from swarmsched.power.battery import replay_energy, slice_changes_j
+from swarmsched.problem.build import build
 from swarmsched.problem.fidelity import at_fidelity
 from swarmsched.problem.schedule import Schedule
 
@@ -308,8 +310,6 @@ def _buffer_cap(carried, processed, d0):
 # ----------------------------------------------------------------------------- one satellite
 def _fine_arrays(built, s: int, step_s: float, fidelity: str) -> dict:
     """Per-second solar (N, M), in-view share (N, G) and rate cap (N, G, K) of satellite s."""
-    from swarmsched.problem.build import build
-
     p = built.problem
     sc = built.scenario
     one = sc.model_copy(update={"spacecraft": [sc.spacecraft[s]]})
@@ -408,8 +408,6 @@ def _battery_violations(lowest_j, floor_j, cap_j, name, start_utc, step_s) -> li
 
 # ----------------------------------------------------------------------------- the judge
 def _step_figures(problem, schedule) -> dict:
-    from swarmsched.judge.simulate import simulate
-
     tr = simulate(problem, schedule)
     e = np.asarray(tr.energy_j, float)
     per_sat = getattr(tr, "downlinked_bits_per_satellite", np.full(problem.n_sat, np.nan))

@@ -23,6 +23,7 @@ from datetime import timedelta
 
 import numpy as np
 
+from swarmsched.geometry.timegrid import iso_utc
 from swarmsched.power.battery import replay_energy, slice_changes_j
 from swarmsched.problem.fidelity import at_fidelity, is_exclusive
 from swarmsched.problem.problem import ScheduleProblem, find_passes
@@ -57,7 +58,6 @@ class Violation:
         sat = problem.satellite_names[self.satellite] if 0 <= self.satellite < problem.n_sat else None
         utc = None
         if problem.start_utc is not None and self.step >= 0:
-            from swarmsched.geometry.timegrid import iso_utc
             utc = iso_utc(problem.start_utc + timedelta(seconds=self.step * problem.step_s))
         return {"kind": self.kind, "satellite": sat, "utc": utc, "step": self.step,
                 "amount": float(self.excess), "unit": self.unit}

@@ -29,7 +29,13 @@ from typing import Sequence
 import numpy as np
 
 from swarmsched.errors import InputError
+from swarmsched.power.attitude import body_frame_from
 from swarmsched.power.battery import Battery, BatteryTrace, step_battery
+from swarmsched.power.generation import pointing_radio, profile_power_w
+from swarmsched.power.loads import mode_loads
+from swarmsched.power.orbit import circular_orbit
+from swarmsched.power.solar import solar_array_from_model
+from swarmsched.power.timelines import segment_occupancy
 
 #: Periodic steady state: repeat-to-repeat change of stored energy below this
 #: fraction of capacity (1e-9 of a 77 Wh battery is 0.3 mJ: float round-off).
@@ -293,7 +299,6 @@ def _panels_with_counts(panels: list[dict], kind: str, n_panels, cells) -> list[
 
 def array_for(model, s: BudgetSettings):
     """The model's solar array with the settings' overrides and degradation to ``s.year``."""
-    from swarmsched.power.solar import solar_array_from_model
     spec = _dump(model.solar_array)
     for key, val in (("cell_temperature_c", s.cell_temperature_c), ("cell_peak_power_w", s.cell_peak_power_w),
                      ("cell_efficiency", s.cell_efficiency),
@@ -348,15 +353,12 @@ def is_downlink(model, seg) -> bool:
 
 def synthetic_orbit(s: BudgetSettings):
     """The circular orbit at ``s.beta_deg``, ``s.steps_per_orbit * SUBSAMPLES`` samples."""
-    from swarmsched.power.orbit import circular_orbit
     return circular_orbit(s.sma_km, s.inclination_deg, s.beta_deg,
                           n_steps=s.steps_per_orbit * SUBSAMPLES, shadow_model=s.shadow_model)
 
 
 def profile_step_power_w(model, profile: str, options: dict, orbit, array, steps_per_orbit: int) -> np.ndarray:
     """Step-average array power [W] of one profile over the synthetic orbit, ``(steps_per_orbit,)``."""
-    from swarmsched.power.attitude import body_frame_from
-    from swarmsched.power.generation import pointing_radio, profile_power_w
     bore = None
     if profile in ("gs-track", "sci", "ognc") or options.get("target") == "station":
         radio = pointing_radio(model, options)
@@ -386,9 +388,6 @@ def orbit_power(model, timelines: dict, s: BudgetSettings, loads: dict | None = 
     "zero"`` (seed 000 Sec. V-H: the array turned away toward the station, worst case).
     """
     import json
-
-    from swarmsched.power.loads import mode_loads
-    from swarmsched.power.timelines import segment_occupancy
 
     if s.downlink_generation not in ("zero", "profile"):
         raise InputError.one("--downlink-generation", "downlink generation", s.downlink_generation, "zero or profile")

@@ -11,6 +11,8 @@ from typing import Any, Mapping, Sequence
 
 import numpy as np
 
+from swarmsched.errors import InputError
+from swarmsched.geometry.stations import geodetic_to_ecef_km
 from swarmsched.power.attitude import (
     DOWNLINK_MIN_ELEVATION_DEG,
     BodyFrame,
@@ -122,7 +124,6 @@ def pointing_radio(model: Any, options: Mapping) -> Any | None:
         for r in radios:
             if _get(r, "name") == name:
                 return r
-        from swarmsched.errors import InputError
         raise InputError.one(str(_get(model, "name", "model")), "attitude_options.radio", name,
                              "a radio of the model: " + ", ".join(str(_get(r, "name")) for r in radios))
     for r in radios:
@@ -141,8 +142,6 @@ def station_view(geometry: Any, sat: int, station_idx: Sequence[int] | None = No
     z that maps the satellite's ``r_ecef_km`` onto its ``r_eci_km`` at each step (the geometry
     package's TEME -> PEF is exactly such a rotation, by GMST).
     """
-    from swarmsched.geometry.stations import geodetic_to_ecef_km
-
     sts = list(_get(geometry, "stations", []) or [])
     idx = list(range(len(sts))) if station_idx is None else list(station_idx)
     r_eci = geometry.r_eci_km[sat]

@@ -29,6 +29,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from swarmsched.report.tables import _seen
+
 __all__ = ["Slice", "order_step", "command_rows", "commands_outside_view", "COMMAND_COLUMNS"]
 
 #: Columns of ``commands.csv``, in order.
@@ -189,8 +191,6 @@ def command_rows(built, schedule, trace) -> list[dict]:
     (radios keyed together count once), rate over the transmit time, all radios together
     [bit/s], and bits sent (from the replay).
     """
-    from swarmsched.report.tables import _seen
-
     p = _seen(built, schedule)
     tx = np.minimum(np.clip(schedule.tx_time, 0, None), p.visible[..., None])
     start = built.times_utc[0]

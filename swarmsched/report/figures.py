@@ -21,6 +21,8 @@ import numpy as np
 
 from swarmsched.constants import J_PER_WH
 from swarmsched.files import save_figure
+from swarmsched.report.commands import satellite_slices
+from swarmsched.report.tables import _seen
 
 __all__ = ["plan_figures", "write_figures", "FIGURE_NAMES"]
 
@@ -204,9 +206,6 @@ def rates_figure(built, schedule, trace):
 def modes_figure(built, schedule, trace):
     """Gantt chart of the commands (flyable order), every mode of the model a row."""
     import matplotlib.dates as mdates
-
-    from swarmsched.report.commands import satellite_slices
-    from swarmsched.report.tables import _seen
 
     plt = _plt()
     p = built.problem

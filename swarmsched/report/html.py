@@ -16,7 +16,10 @@ from datetime import datetime, timezone
 
 import numpy as np
 
+from swarmsched import __version__
 from swarmsched.constants import J_PER_WH
+from swarmsched.report.commands import commands_outside_view
+from swarmsched.report.figures import plan_figures
 
 __all__ = ["report_html", "COMMAND_ORDER_NOTE"]
 
@@ -111,7 +114,6 @@ def _compare_section(compare_rows: list[dict] | None) -> str:
 
 
 def _figures_section(built, schedule, trace) -> str:
-    from swarmsched.report.figures import plan_figures
     titles = {"modes.png": "Modes flown (UTC), eclipses and passes shaded",
               "energy.png": "Battery: energy [Wh] and state of charge [%]",
               "data.png": "Data: raw and downlink buffers, downlinked [Mbit]",
@@ -153,7 +155,6 @@ def _timeline_section(timeline_rows: list[dict]) -> str:
 
 
 def _outside_view_note(built, command_rows: list[dict] | None) -> str:
-    from swarmsched.report.commands import commands_outside_view
     bad = commands_outside_view(built, command_rows or [])
     if not bad:
         return ""
@@ -210,7 +211,6 @@ def report_html(built, schedule, trace, summ: dict, pass_rows: list[dict], timel
     when = (generated_utc or datetime.now(timezone.utc)).strftime("%Y-%m-%d %H:%M UTC")
     title = f"{summ['instance']}: {summ['method']} / {summ['fidelity']}"
     notes = "".join(f"<li>{_esc(n)}</li>" for n in plan_notes(built, schedule, trace, summ, command_rows))
-    from swarmsched import __version__
     return (f"<!DOCTYPE html><html lang='en'><head><meta charset='utf-8'>"
             f"<meta name='viewport' content='width=device-width, initial-scale=1'>"
             f"<title>{_esc(title)}</title><style>{_CSS}</style></head><body>"

@@ -16,6 +16,12 @@ from datetime import datetime
 
 import numpy as np
 
+from swarmsched.constants import SECONDS_PER_DAY
+from swarmsched.geometry.frames import gmst_rad, teme_to_ecef
+from swarmsched.geometry.propagate import propagate_one
+from swarmsched.geometry.stations import look_angles
+from swarmsched.geometry.sun import dut1_s
+
 __all__ = ["LookAngles", "window_look_angles", "pass_margin_db", "LOOK_STEP_S"]
 
 #: Sampling of a pass between AOS and LOS for the culmination [s].
@@ -37,12 +43,6 @@ class LookAngles:
 
 def _station_angles(geometry, sat_index: int, station_index: int, t_s: np.ndarray):
     """Elevation and azimuth [deg] of one satellite from one station at offsets ``t_s`` [s]."""
-    from swarmsched.constants import SECONDS_PER_DAY
-    from swarmsched.geometry.frames import gmst_rad, teme_to_ecef
-    from swarmsched.geometry.propagate import propagate_one
-    from swarmsched.geometry.stations import look_angles
-    from swarmsched.geometry.sun import dut1_s
-
     grid = geometry.grid
     jd, fr = grid.julian(t_s)
     _, r_teme, _ = propagate_one(geometry.satrecs[sat_index], jd, fr)

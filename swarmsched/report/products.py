@@ -14,6 +14,12 @@ from __future__ import annotations
 
 from pathlib import Path
 
+from swarmsched.files import write_atomic
+from swarmsched.report.calendar import passes_calendar
+from swarmsched.report.commands import command_rows
+from swarmsched.report.html import report_html
+from swarmsched.report.tables import pass_rows, rows_to_csv, timeline_rows
+
 __all__ = ["write_plan_products", "PRODUCT_NAMES"]
 
 #: File names written by :func:`write_plan_products`.
@@ -31,12 +37,6 @@ def write_plan_products(out_dir: str | Path, built, schedule, trace, summ: dict,
     summ : :func:`swarmsched.report.tables.summary` of the plan
     compare_rows : optional rows of a comparison of plans, shown in the report
     """
-    from swarmsched.files import write_atomic
-    from swarmsched.report.calendar import passes_calendar
-    from swarmsched.report.commands import command_rows
-    from swarmsched.report.html import report_html
-    from swarmsched.report.tables import pass_rows, rows_to_csv, timeline_rows
-
     out = Path(out_dir)
     out.mkdir(parents=True, exist_ok=True)
     passes = pass_rows(built, schedule, trace)

@@ -13,7 +13,10 @@ import json
 import numpy as np
 
 from swarmsched.constants import J_PER_WH
+from swarmsched.geometry.timegrid import iso_utc
 from swarmsched.jsonout import SCHEMA_VERSION
+from swarmsched.problem.fidelity import at_fidelity
+from swarmsched.report.passes import pass_margin_db, window_look_angles
 
 __all__ = ["SCHEMA_VERSION", "summary", "schedule_rows", "pass_rows", "timeline_rows", "ascending_node_orbits",
            "rows_to_csv", "SUMMARY_KEYS"]
@@ -25,13 +28,11 @@ SUMMARY_KEYS = ("schema_version", "instance", "method", "fidelity", "perpetual",
 
 
 def _iso(dt) -> str:
-    from swarmsched.geometry.timegrid import iso_utc
     return iso_utc(dt)
 
 
 def _seen(built, schedule):
     """The problem as the schedule's fidelity sees it (the maximum model averages power)."""
-    from swarmsched.problem.fidelity import at_fidelity
     return at_fidelity(built.problem, schedule.fidelity)
 
 
@@ -149,8 +150,6 @@ def pass_rows(built, schedule, trace) -> list[dict]:
     Eb/N0 margin at the rate flown, :func:`swarmsched.report.passes.pass_margin_db`; empty
     for an unused pass or a fixed-rate station).
     """
-    from swarmsched.report.passes import pass_margin_db, window_look_angles
-
     p = _seen(built, schedule)
     dt = p.step_s
     start = built.times_utc[0]

@@ -21,6 +21,12 @@ workbook holds values, not formulas, so it shows what the program computed.
 """
 from __future__ import annotations
 
+from swarmsched.conops.table import orbit_rows
+from swarmsched.constants import J_PER_WH
+from swarmsched.files import write_atomic
+from swarmsched.power.loads import mode_loads, orbit_average_load_w
+from swarmsched.power.timelines import timelines_from_model
+
 __all__ = ["budget_workbook", "real_budget_workbook"]
 
 
@@ -74,8 +80,6 @@ def _loads_sheet(ws, model, loads, contingency: float) -> None:
 
 def _timelines_sheet(ws, sequence, timelines, loads) -> None:
     from openpyxl.styles import Font
-
-    from swarmsched.power.loads import orbit_average_load_w
 
     ws.append(["timeline", "segment", "mode", "duty [%]", "load [W]", "attitude"])
     _bold_last_row(ws)
@@ -142,9 +146,6 @@ def budget_workbook(path, model, run, timelines: dict, settings, *, title: str =
     """
     from openpyxl import Workbook
 
-    from swarmsched.files import write_atomic
-    from swarmsched.power.loads import mode_loads
-
     contingency = float(model.contingency if settings.contingency is None else settings.contingency)
     loads = mode_loads(model, settings.contingency)
     wb = Workbook()
@@ -162,8 +163,6 @@ def _real_soc_sheet(ws, cp, result) -> None:
     from datetime import timedelta
 
     import numpy as np
-
-    from swarmsched.constants import J_PER_WH
 
     p = result.problem or cp.problem
     tr, duty, dt = result.trace, result.schedule.duty, p.step_s
@@ -189,9 +188,6 @@ def _real_soc_sheet(ws, cp, result) -> None:
 
 def _real_verdict_sheet(ws, cp, result, title: str) -> None:
     """The run's settings and verdict, then one row per orbit (the orbital timeline table)."""
-    from swarmsched.conops.table import orbit_rows
-    from swarmsched.constants import J_PER_WH
-
     p = result.problem or cp.problem
     f = result.figures
     rows = [
@@ -226,10 +222,6 @@ def real_budget_workbook(path, cp, result, *, title: str = "") -> None:
     result : its replayed PlanResult (``trace``, ``schedule`` and ``figures`` set)
     """
     from openpyxl import Workbook
-
-    from swarmsched.files import write_atomic
-    from swarmsched.power.loads import mode_loads
-    from swarmsched.power.timelines import timelines_from_model
 
     model = cp.built.scenario.spacecraft[0].model
     loads = mode_loads(model, None)

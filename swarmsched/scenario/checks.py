@@ -5,7 +5,8 @@ from __future__ import annotations
 import math
 from collections import Counter
 
-from swarmsched.errors import Problem
+from swarmsched.errors import InputError, Problem
+from swarmsched.power.attitude import check_profile
 from swarmsched.scenario.orbit_spec import check_elements, check_omm, check_tle
 from swarmsched.scenario.schema import Scenario, SpacecraftModel
 
@@ -31,9 +32,6 @@ _CONE_OPTIONS = {"psi-cone": "psi_deg", "sci": "psi_deg", "phi-cone": "phi_deg",
 
 def _attitude_options(file, at, attitude, options, radios) -> list[Problem]:
     """The profile's own option check (names, angles, flags), then cone angles and the tracking axis."""
-    from swarmsched.errors import InputError
-    from swarmsched.power.attitude import check_profile
-
     p: list[Problem] = []
     try:
         check_profile(attitude, options, where=file)

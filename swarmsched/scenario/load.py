@@ -25,6 +25,7 @@ from swarmsched.scenario.orbit_spec import (
     check_tle,
 )
 from swarmsched.scenario.yamlio import read_yaml
+from swarmsched.workload import check_workload
 
 __all__ = ["load_scenario", "load_model", "validate_file", "file_kind", "problems_of_model",
            "problems_of_scenario"]
@@ -312,8 +313,6 @@ def validate_file(path: str | Path) -> tuple[str, list[Problem]]:
 
 def _workload_problems(scenario: S.Scenario) -> list[Problem]:
     """The work estimate of the file's own horizon (a command's --horizon may still shorten it)."""
-    from swarmsched.workload import check_workload
-
     try:
         check_workload(scenario)
     except InputError as error:

@@ -7,6 +7,8 @@ import math
 
 from swarmsched.constants import EARTH_MU_KM3_S2, EARTH_RADIUS_KM
 from swarmsched.errors import Problem
+from swarmsched.geometry.orbits import epoch_utc
+from swarmsched.geometry.timegrid import iso_utc
 
 __all__ = ["EARTH_RADIUS_KM", "tle_checksum", "check_tle", "check_elements", "check_omm",
            "sma_from_mean_motion_km", "ELEMENT_SET_WARN_AGE_DAYS", "ELEMENT_SET_MAX_AGE_DAYS",
@@ -118,7 +120,6 @@ def element_set_epoch(orbit):
     if orbit.tle is not None:
         from sgp4.api import Satrec
 
-        from swarmsched.geometry.orbits import epoch_utc
         return epoch_utc(Satrec.twoline2rv(orbit.tle[-2].rstrip(), orbit.tle[-1].rstrip()))
     if orbit.omm is not None:
         epoch = orbit.omm.EPOCH
@@ -133,8 +134,6 @@ def check_element_age(file: str, field: str, orbit, start_utc, allow_stale: bool
     forwards.  Refused above :data:`ELEMENT_SET_MAX_AGE_DAYS` (unless ``allow_stale``),
     a warning above :data:`ELEMENT_SET_WARN_AGE_DAYS`.
     """
-    from swarmsched.geometry.timegrid import iso_utc
-
     epoch = element_set_epoch(orbit)
     if epoch is None:
         return [], []

@@ -23,6 +23,7 @@ from pydantic import (
 )
 
 from swarmsched.scenario.numbers import check_magnitude, refuse_bool
+from swarmsched.scenario.orbit_spec import EARTH_RADIUS_KM
 
 #: Attitude profile names understood by ``swarmsched.power.attitude``.
 ATTITUDE_PROFILES = ("sun", "ram", "nadir", "zenith", "gs-track", "psi-cone", "phi-cone",
@@ -311,7 +312,6 @@ class Elements(_Strict):
     @property
     def sma_km(self) -> float:
         """Semi-major axis [km], from whichever of the two keys is given."""
-        from swarmsched.scenario.orbit_spec import EARTH_RADIUS_KM
         if self.semi_major_axis_km is not None:
             return self.semi_major_axis_km
         return EARTH_RADIUS_KM + float(self.altitude_km)

@@ -27,6 +27,7 @@ from pydantic import ValidationError
 
 from swarmsched.errors import NO_VALUE, Problem
 from swarmsched.scenario.messages import _expected
+from swarmsched.scenario.schema import GroundStation, Omm
 
 __all__ = ["read_text_file", "TleRecord", "read_tle_text", "read_omm_records", "select_record", "read_stations_csv",
            "STATION_COLUMNS", "OMM_SUFFIXES"]
@@ -139,8 +140,6 @@ def _omm_rows(file: str, text: str, kind: str) -> tuple[list[dict], list[Problem
 
 def read_omm_records(file: str, text: str, kind: str) -> tuple[list[dict], list[Problem]]:
     """OMM records of a JSON / CSV / XML text, each a dict of the keys :class:`Omm` knows."""
-    from swarmsched.scenario.schema import Omm
-
     rows, problems = _omm_rows(file, text, kind)
     if problems:
         return [], problems
@@ -231,8 +230,6 @@ def _station_row(file: str, row_no: int, row: dict[str, str]) -> tuple[Optional[
 
 def read_stations_csv(file: str, path: Path) -> tuple[list, list[Problem]]:
     """Ground stations of a CSV file (:data:`STATION_COLUMNS`), validated as scenario entries."""
-    from swarmsched.scenario.schema import GroundStation
-
     text, problems = read_text_file(file, path)
     if problems:
         return [], problems

@@ -20,6 +20,7 @@ import numpy as np
 from swarmsched.judge.simulate import Trace
 from swarmsched.judge.verdict import judge
 from swarmsched.problem.schedule import Schedule
+from swarmsched.solvers.bound import eq16_cmax_bits
 from swarmsched.solvers.methods import HEURISTIC_METHODS, solve
 
 __all__ = ["plan", "compare_plans", "PlanRow", "bound_terms", "ROW_ASSUMPTIONS"]
@@ -108,7 +109,6 @@ def bound_terms(built) -> dict:
     * alpha = rate / P_dl: the station's fixed rate (or the mean in-view link-budget
       rate) of the best station receiving the radio, over the transmitter's draw.
     """
-    from swarmsched.solvers.bound import eq16_cmax_bits
     p = built.problem
     radios = {}
     per_sat = []

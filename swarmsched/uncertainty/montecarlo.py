@@ -29,6 +29,8 @@ import numpy as np
 import pandas as pd
 
 from swarmsched.errors import InputError
+from swarmsched.judge.simulate import ABS_TOL_J, REL_TOL
+from swarmsched.problem.problem import find_passes
 from swarmsched.uncertainty.efficiency import EfficiencyDistribution
 
 __all__ = ["MonteCarloResult", "RunJournal", "run_montecarlo", "run_generators", "distribution_summary",
@@ -233,8 +235,6 @@ def trace_metrics(trace: Any, schedule: Any = None) -> dict:
     if callable(getattr(trace, "summary", None)):
         out = {k: (v.item() if isinstance(v, np.generic) else v) for k, v in dict(trace.summary()).items()}
     else:
-        from swarmsched.judge.simulate import ABS_TOL_J, REL_TOL
-
         energy = np.asarray(trace.energy_j, dtype=float)
         soc = np.asarray(trace.soc, dtype=float)
         tol_j = ABS_TOL_J + REL_TOL * np.abs(energy[:, 0])
@@ -271,8 +271,6 @@ def pass_efficiency_builder(problem, distribution: EfficiencyDistribution, *, ba
     or scalar (``1.0``: the sampled efficiency alone, as in seed 002 Fig. 8).
     Passes are numbered satellite, station, time, so the draw order is fixed.
     """
-    from swarmsched.problem.problem import find_passes
-
     base = np.broadcast_to(np.asarray(problem.eta if base_eta is None else base_eta, dtype=float),
                            problem.eta.shape).copy()
     T = problem.n_steps

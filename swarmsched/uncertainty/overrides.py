@@ -36,6 +36,9 @@ import yaml
 from pydantic import BaseModel
 
 from swarmsched.errors import InputError, Problem
+from swarmsched.scenario import load_scenario
+from swarmsched.scenario.schema import Scenario, SpacecraftEntry, SpacecraftModel
+from swarmsched.scenario.yamlio import read_yaml
 
 __all__ = ["ScenarioDocs", "read_docs", "apply_overrides", "write_docs", "validate_docs",
            "load_overridden", "parse_value", "format_overrides"]
@@ -75,9 +78,6 @@ def read_docs(instance_path: str | Path) -> ScenarioDocs:
     InputError
         When the scenario (or a model it references) does not load.
     """
-    from swarmsched.scenario import load_scenario
-    from swarmsched.scenario.yamlio import read_yaml
-
     path = Path(instance_path)
     load_scenario(path)  # the unmodified files must be valid; messages then name the real files
     scenario, problems = read_yaml(path)
@@ -196,8 +196,6 @@ def _step(node: Any, part: str, where: str, cls: type[BaseModel] | None, last: b
 
 def _walk(docs: ScenarioDocs, root: Any, root_cls: type[BaseModel], parts: list[str],
           model_index: int | None, prefix: str) -> _Target:
-    from swarmsched.scenario.schema import SpacecraftEntry, SpacecraftModel
-
     node, cls, where = root, root_cls, prefix
     in_list_of_models = False
     for j, part in enumerate(parts):
@@ -230,8 +228,6 @@ def _walk(docs: ScenarioDocs, root: Any, root_cls: type[BaseModel], parts: list[
 
 
 def _resolve(docs: ScenarioDocs, path: str) -> list[_Target]:
-    from swarmsched.scenario.schema import Scenario, SpacecraftModel
-
     parts = path.split(".")
     if not path or any(not p for p in parts):
         raise _Miss(path, "", [])
@@ -361,8 +357,6 @@ def load_overridden(docs: ScenarioDocs, directory: str | Path, label: str = ""):
     Returns ``(scenario_path, Scenario)``.  An invalid value raises the loader's
     InputError, naming the user's file and ``label`` (e.g. the overrides).
     """
-    from swarmsched.scenario import load_scenario
-
     directory = Path(directory)
     path = write_docs(docs, directory)
     try:

@@ -49,10 +49,12 @@ from swarmsched.files import (
     save_figure,
     write_atomic,
 )
+from swarmsched.geometry import compute_geometry
 from swarmsched.judge.simulate import simulate
 from swarmsched.problem.build import build_problem
 from swarmsched.scenario import load_scenario
 from swarmsched.solvers.methods import solve
+from swarmsched.uncertainty.figures import trace_json, trace_series
 from swarmsched.uncertainty.montecarlo import trace_metrics
 from swarmsched.uncertainty.overrides import (
     ScenarioDocs,
@@ -501,8 +503,6 @@ def evaluate_access(scenario_path: str) -> dict:
     per station.  For benchmarks of the sweep machinery at the cost of a real
     geometry pass.
     """
-    from swarmsched.geometry import compute_geometry
-
 
     geometry = compute_geometry(load_scenario(scenario_path), progress=False)
     row: dict[str, Any] = {
@@ -545,7 +545,6 @@ def evaluate_case(scenario_path: str, method: str = "greedy", fidelity: str = "t
     trace = simulate(problem, schedule)
     row = trace_metrics(trace, schedule)
     if traces:
-        from swarmsched.uncertainty.figures import trace_json, trace_series
         row["trace"] = trace_json(trace_series(trace, problem.step_s, floor_j=problem.battery_min_j))
     return row
 

@@ -1,5 +1,6 @@
 """One interface over every command: ``-h`` and ``--version`` everywhere, units in the help
-of every numeric option (and still there once rich renders it), one ``--year`` spelling,
+of every numeric option (and still there once rich renders it), plain-text help (no RST
+markup, no sentence cut by the docstring's line breaks), one ``--year`` spelling,
 ``--allow-stale`` wherever a scenario is loaded."""
 from __future__ import annotations
 
@@ -56,6 +57,22 @@ def test_every_numeric_option_shows_its_unit(command, capsys, monkeypatch):
         line = next(x for x in rendered.splitlines() if re.match(rf"^[│\s*]*{re.escape(param.opts[0])}\b", x))
         for unit in units:
             assert unit in line, f"{command} {param.opts[0]}: {unit} lost in the rendered help: {line.strip()}"
+
+
+#: RST a terminal would print as is: ``literal``, :func:`name`, :class:`~a.b`.
+RST = re.compile(r"``|:(func|class|meth|mod|data|attr|ref):`")
+
+
+@pytest.mark.parametrize("command", sorted(_commands()))
+def test_help_is_plain_text_one_line_per_paragraph(command, capsys, monkeypatch):
+    # 400 columns: nothing wraps, so every line break left is one the help text itself made
+    rendered = _help(capsys, monkeypatch, [command, "--help"])
+    options = rendered.index("╭")
+    text = [line.strip() for line in rendered[:options].splitlines()[1:] if line.strip()]
+    doc = typer.main.get_command(app).commands[command].callback.__doc__ or ""
+    paragraphs = [p for p in doc.split("\n\n") if p.strip()]
+    assert not RST.search(rendered), f"{command}: RST markup in its help"
+    assert len(text) == 1 + len(paragraphs), f"{command}: {text}"
 
 
 @pytest.mark.parametrize("argv", [[]] + [[c] for c in sorted(_commands())], ids=lambda a: a[0] if a else "app")

@@ -116,10 +116,10 @@ def access(
 ) -> None:
     """Access windows (AOS, LOS, max elevation, azimuths, sunlight), eclipses, target passes, beta.
 
-    ``--json`` prints ``{schema_version, start_utc, end_utc, satellites: [{name, tle}],
-    stations, windows, eclipses, target_passes, beta_deg: {SAT: {min, max}}}``; each TLE is
-    the one propagated.  A window's azimuths are from North through East at AOS, maximum
-    elevation and LOS; ``sunlit`` says whether the satellite is in sunlight at the maximum.
+    --json prints one document {schema_version, start_utc, end_utc, satellites: [{name, tle}],
+    stations, windows, eclipses, target_passes, beta_deg: {SAT: {min, max}}}; each TLE is
+    the one propagated. A window's azimuths are from North through East at AOS, maximum
+    elevation and LOS; sunlit says whether the satellite is in sunlight at the maximum.
     """
     if as_json and csv is not None:
         raise InputError.one("--csv", "", str(csv), "either --json or --csv, not both")
@@ -149,9 +149,9 @@ def geometry(
 ) -> None:
     """Write the per-step geometry (states, ground track, Sun, shadow, beta, look angles, zones).
 
-    One row per satellite and step; ``time_utc`` is ISO 8601 UTC with ``Z``; the ground
-    track is ``lat_deg, lon_deg, alt_km`` (WGS-84 geodetic); per-station and per-target
-    columns are suffixed with the name (``elevation_deg.ann-arbor``).
+    One row per satellite and step; time_utc is ISO 8601 UTC with Z; the ground track is
+    lat_deg, lon_deg, alt_km (WGS-84 geodetic); per-station and per-target columns are
+    suffixed with the name (elevation_deg.ann-arbor).
     """
     kind = out.suffix.lower()
     if kind not in (".csv", ".parquet"):

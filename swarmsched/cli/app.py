@@ -1,7 +1,9 @@
 """The typer application every command module registers on, and the options they share."""
 from __future__ import annotations
 
+import inspect
 import os
+import re
 import sys
 
 import click
@@ -50,6 +52,25 @@ def _allow_stale(ctx, _param, value: bool) -> None:
                       else os.environ.pop(ALLOW_STALE_ENV, None))
 
 
+def _reflow(text):
+    """Help text as the terminal should wrap it: each paragraph of a docstring on one line
+    (typer keeps a docstring's line breaks, which would cut sentences mid-way), list items
+    (``* ``, ``- ``, ``1. ``) and indented lines on lines of their own."""
+    if not text:
+        return text
+    paragraphs = []
+    for para in inspect.cleandoc(text).split("\n\n"):
+        lines: list[str] = []
+        for line in para.split("\n"):
+            item = re.match(r"([*-]|\d+[.)])\s", line.strip()) or line.startswith(" ")
+            if lines and not item and not para.startswith("\b"):
+                lines[-1] += " " + line.strip()
+            else:
+                lines.append(line.rstrip())
+        paragraphs.append("\n".join(lines))
+    return re.sub(r"(?<=\S)  +(?=\S)", " ", "\n\n".join(paragraphs))
+
+
 def _escape(text):
     """Help text with its ``[unit]`` brackets kept from rich's markup parser."""
     from rich.markup import escape
@@ -79,9 +100,9 @@ def _common_options() -> dict:
 
 
 def _finish_command(command, common: dict) -> None:
-    """Escape the help of a command and its parameters; add ``--version`` and, where the
-    command loads a scenario, ``--allow-stale``."""
-    command.help = _escape(command.help)
+    """Reflow and escape the help of a command and its parameters; add ``--version`` and,
+    where the command loads a scenario, ``--allow-stale``."""
+    command.help = _escape(_reflow(command.help))
     command.short_help = _escape(command.short_help)
     for param in command.params:
         if getattr(param, "help", None):

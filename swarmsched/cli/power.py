@@ -86,8 +86,8 @@ def power(
 
     The orbit has the instance's first spacecraft's semi-major axis and inclination; the Sun
     is fixed in inertial space over the orbit; the shadow is the scenario's model (conical
-    umbra/penumbra by default).  Station-pointing parts of gs-track/sci/ognc are inactive
-    (no stations on a synthetic orbit); ``downlink_zero=true`` zeroes the paper's 6 % window.
+    umbra/penumbra by default). Station-pointing parts of gs-track/sci/ognc are inactive
+    (no stations on a synthetic orbit); downlink_zero=true zeroes the paper's 6 % window.
     """
     if not math.isfinite(beta) or not -90.0 <= beta <= 90.0:
         raise InputError.one("--beta", "beta_deg", beta, "an angle in [-90, 90] deg")

@@ -76,9 +76,9 @@ def sweep(
 ) -> None:
     """Sweep scenario/model parameters over a grid; one row per case (Dask or serial).
 
-    ``spacecraft.NAME.f_dr`` (or ``f_dr``) sets the data-rate factor of every radio of the
-    spacecraft (seed 002 Fig. 5).  With ``--plot`` (and the scheduler as evaluator) each row
-    also carries its energy / data series (``trace`` column) and the plot is the Fig. 5-style
+    spacecraft.NAME.f_dr (or f_dr) sets the data-rate factor of every radio of the
+    spacecraft (seed 002 Fig. 5). With --plot (and the scheduler as evaluator) each row
+    also carries its energy / data series (trace column) and the plot is the Fig. 5-style
     energy and data over the horizon, one curve per case.
     """
     from swarmsched.uncertainty.sweep import (

@@ -1,7 +1,7 @@
-"""A QB50-class fleet: scenario generator and the fleet-scale benchmark (issue 15).
+"""A QB50-class fleet: scenario generator and the fleet-scale benchmark.
 
     python benchmarks/fleet.py generate --sats 50 --stations 50 --days 1 --out instances/qb50-1day.yaml
-    python benchmarks/fleet.py bench                  # the acceptance table (all rows)
+    python benchmarks/fleet.py bench                  # the benchmark table (all rows)
     python benchmarks/fleet.py bench --rows qb50      # some rows only: qb50, week, scaling, cluster
 
 Release model (stated, not flown): the fleet is the QB50 split between an ISS-like orbit
@@ -143,7 +143,7 @@ def _relpath(target: Path, start: Path) -> str:
     return os.path.relpath(target.resolve(), start.resolve())
 
 # ---------------------------------------------------------------------- benchmark
-#: Acceptance (issue 15): the QB50 day within 1 % of its bound in 300 s on 2 cores, the
+#: Targets: the QB50 day within 1 % of its bound in 300 s on 2 cores, the
 #: 12 x 7-day synthetic week of benchmarks/solve.py within 0.5 % in 120 s.
 QB50_TARGET_GAP, WEEK_TARGET_GAP = 0.01, 0.005
 SCALING_SATS = (5, 10, 25, 50)
@@ -297,7 +297,7 @@ def main(argv=None) -> int:
     g.add_argument("--stations", type=int, default=50)
     g.add_argument("--days", type=float, default=1.0)
     g.add_argument("--out", type=Path, default=None)
-    b = sub.add_parser("bench", help="print the acceptance table")
+    b = sub.add_parser("bench", help="print the benchmark table")
     b.add_argument("--rows", default="qb50,week,scaling,cluster")
     b.add_argument("--time-limit", type=float, default=300.0)
     b.add_argument("--scaling-time-limit", type=float, default=300.0)

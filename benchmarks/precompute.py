@@ -65,7 +65,7 @@ EXTRA_ROWS: list[Callable[[dict], Row]] = []
 
 
 def power_per_mode_row(ctx: dict) -> Row:
-    """Solar power per mode for all 21 SWARM-EX modes, 3 satellites, same grid (issue 3).
+    """Solar power per mode for all 21 SWARM-EX modes, 3 satellites, same grid.
 
     The geometry of ``instances/swarmex-sci.yaml`` is computed at this run's step and
     horizon (not timed here: it is the "total" row's work); the row times

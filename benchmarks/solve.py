@@ -14,7 +14,7 @@ slant-range-like rate profile and the discrete rate set {38.4, 76.8, 115.2} kbit
 transmitter, K_pr = 2.5 W / 11.1 kbit/s).  Several satellites are phased a few
 minutes apart, so their passes overlap (the actualized model's exclusivity bites).
 
-Goals (issue 5): 1 sat x 7 days lp < 2 s total; 3 sats x 7 days milp within 0.5 %
+Goals: 1 sat x 7 days lp < 2 s total; 3 sats x 7 days milp within 0.5 %
 gap < 60 s; build under a fifth of the total (LP/MILP go to HiGHS directly, cvxpy only
 for the conic method).
 
@@ -102,7 +102,7 @@ BASELINE_INSTANCES = ("rax-1day.yaml", "rax-1day-fdr4.yaml", "rax-1day-overheads
 
 
 def baselines(time_limit_s: float) -> None:
-    """The table of issue 11: per instance, each heuristic, lp and milp (replayed)."""
+    """The baselines table: per instance, each heuristic, lp and milp (replayed)."""
     from pathlib import Path
     from swarmsched.problem.build import build
     from swarmsched.solvers.compare import compare_plans
@@ -166,7 +166,7 @@ def main(argv=None) -> int:
             build = s.build_seconds if m != "greedy" else 0.0
             solve_s = s.solve_seconds
             gap = f"{100 * s.mip_gap:.3f}" if s.mip_gap is not None else "-"
-            # replayed bits against the method's own objective (issue 5: 1e-6 relative)
+            # replayed bits against the method's own objective (held to 1e-6 relative)
             dev = (f"{abs(tr.downlinked_bits - s.objective_bits) / s.objective_bits:.1e}"
                    if s.has_plan and s.objective_bits > 0 else "-")
             solver = info.get("solver", "-")

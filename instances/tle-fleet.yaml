@@ -6,7 +6,7 @@
 # in another, epoch 2024-03-19 12:00 UTC, half a day before start_utc.  three-sats.json holds
 # the same element sets as CelesTrak OMM JSON (omm_file: three-sats.json takes it instead).
 name: tle-fleet
-description: three 3U CubeSats from a 3LE file, stations from a CSV (issue 14 fixture)
+description: three 3U CubeSats from a 3LE file, stations from a CSV
 start_utc: "2024-03-20T00:00:00Z"   # assumption: the day after the element sets' epoch
 duration_s: 21600                   # six hours, four orbits
 step_s: 60                          # as rax-1day

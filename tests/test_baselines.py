@@ -1,4 +1,4 @@
-"""Baselines worth beating and MILP decisions that matter (issue 11).
+"""Baselines worth beating and MILP decisions that matter.
 
 References: the LP relaxation (an upper bound on every plan from the same start that ends
 with at least the same energy), the heuristics' own replayed plans (feasible starts for the
@@ -38,7 +38,7 @@ def test_greedy_downlinks_inside_the_science_zone(cube):
     tl = simulate(p, lp)
     assert tg.violations == [] and tl.violations == []
     # over the zone greedy downlinks first and collects with the rest of the step: it
-    # reaches >= 0.85 of the LP bound (the 0.85 of the acceptance; ours ~0.91)
+    # reaches >= 0.85 of the LP bound (ours ~0.91)
     assert tg.downlinked_bits >= 0.85 * tl.downlinked_bits
     # and once it has processed data it uses every S-band pass the LP uses, although the
     # zone covers the station (only the pass of the first collection is the LP's alone: it

@@ -82,7 +82,7 @@ def test_random_run_bookkeeping_and_bounds(seed):
     bat = Battery(bat.capacity_wh, 0.2 * bat.capacity_wh, bat.charge_efficiency, bat.discharge_efficiency)
     tr = step_battery(gen, load, step_s, bat, rng.uniform(bat.floor_wh, bat.capacity_wh))
     scale = tr.generated_wh.sum() + tr.demand_wh.sum()
-    # generated - used - curtailed - losses = delta stored, to 1e-9 relative (the brief).
+    # generated - used - curtailed - losses = delta stored, to 1e-9 relative (exact but for round-off).
     assert tr.bookkeeping_residual_wh() <= 1e-9 * scale
     # Per step too, and every flow has its sign.
     per_step = tr.generated_wh - tr.used_wh - tr.curtailed_wh - tr.losses_wh - np.diff(tr.stored_wh)

@@ -1,4 +1,4 @@
-"""The ConOps planner on the real SWARM-EX orbit (issue 13 acceptance) and its battery algebra."""
+"""The ConOps planner on the real SWARM-EX orbit and its battery algebra."""
 import numpy as np
 import pytest
 

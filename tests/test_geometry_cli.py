@@ -75,7 +75,7 @@ def test_access_json_windows_reproduced_by_skyfield_from_its_tle(report):
                 and w["aos_utc"] != report["start_utc"] and w["los_utc"] != report["end_utc"]]
         assert len(ours) == min(len(aos), len(los)) > 0
         for w, a, b in zip(ours, aos, los):
-            # 2 s (brief); the JSON rounds to the second.
+            # within 2 s of skyfield's find_events; the JSON rounds to the second.
             assert abs(_ts(w["aos_utc"]) - a) < 2.0
             assert abs(_ts(w["los_utc"]) - b) < 2.0
 

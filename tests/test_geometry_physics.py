@@ -123,7 +123,7 @@ def test_cirbe_period_and_eclipse_at_beta_zero():
     assert period_min == pytest.approx(94.6, abs=0.3)
     full = [e for e in geo.eclipses if e.entry_utc > grid3.start_utc and e.exit_utc < grid3.end_utc]
     assert full
-    # Brief: ~35-36 min eclipse at beta 0 (cylinder: asin(R/a)/pi * 94.6 min = 35.7 min).
+    # ~35-36 min eclipse at beta 0 (cylinder: asin(R/a)/pi * 94.6 min = 35.7 min).
     for e in full:
         assert 35.0 * 60 <= e.duration_s <= 36.5 * 60
 

@@ -103,7 +103,7 @@ def test_windows_match_find_events(case, j):
     assert len(ours) == len(aos) == len(los) >= 4
     alt_culm = (sat - top).at(culm).altaz()[0].degrees
     for w, a, b, m in zip(ours, aos, los, alt_culm):
-        # Brief: windows equal to find_events within 2 s.
+        # windows equal to skyfield's find_events within 2 s.
         assert abs(w.aos_utc.timestamp() - a) < 2.0
         assert abs(w.los_utc.timestamp() - b) < 2.0
         assert abs(w.duration_s - (b - a)) < 2.0
@@ -119,6 +119,6 @@ def test_sun_interpolation_matches_full_evaluation():
     cosang = np.sum(exact * approx, axis=1) / (
         np.linalg.norm(exact, axis=1) * np.linalg.norm(approx, axis=1))
     ang = np.arccos(np.clip(cosang, -1, 1))
-    # Requirement of the brief: interpolation error < 1e-6 rad.
+    # interpolation error of the Sun direction < 1e-6 rad (0.2 arcsec).
     assert np.max(ang) < 1e-6
     assert np.max(np.abs(np.linalg.norm(exact, axis=1) - np.linalg.norm(approx, axis=1))) < 1.0

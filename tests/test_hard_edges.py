@@ -1,4 +1,4 @@
-"""Hard edges (issue 12): every number checked, alias bombs, work estimates, outputs whole,
+"""Hard edges: every number checked, alias bombs, work estimates, outputs whole,
 run identities, interrupts.
 
 Expected values come from outside the code under test: the file bytes hashed by hashlib,

@@ -1,4 +1,4 @@
-"""Property test (issue 12): mutated shipped files never make validate or solve print a traceback.
+"""Property test: mutated shipped files never make validate or solve print a traceback.
 
 Every numeric field of the shipped RAX and CIRBE scenario and model files may become NaN,
 +-inf, 0, a negative number, a huge number, a boolean or a string, and keys may be dropped

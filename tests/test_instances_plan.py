@@ -1,4 +1,4 @@
-"""The shipped instances through build -> solve -> simulate (issue 5, "Instances to ship").
+"""The shipped instances through build -> solve -> simulate.
 
 References: seed 002 (Eq. 16 and Table 1 by hand, Fig. 5's shape, Sec. V-A's 2.2 ratio),
 the refined access windows of the geometry (the optimum of an access-limited day), and the
@@ -31,7 +31,7 @@ def _e_tol(p):
 
 
 def check_instance(bp, fidelity="topological", **kw):
-    """The invariants of issues 5, 10 and 11 on one built instance; returns the rows by name.
+    """The invariants every plan of one built instance must hold; returns the rows by name.
 
     Every plan replays with zero violations and its replayed bits equal the optimiser's
     own count; the heuristics' plans are feasible for the LP and the MILP (same start,
@@ -215,7 +215,7 @@ def test_rax_data_rate_sweep_shape_of_fig5(rax, rax_fdr):
     # 1.2 .. 1.5; greedy, which fills the f_dr 2 passes completely, gains less (ours 1.17)
     assert 1.1 <= g[3] / g[2] <= 1.5 and 1.2 <= m[3] / m[2] <= 1.5
     # Fig. 5a end of day (paper 100, 100, 92, 84 %): greedy processes continuously down to
-    # the eclipse reserve (seed 002 Sec. IV-A as issue 11 states it), so it ends near that
+    # the eclipse reserve (seed 002 Sec. IV-A), so it ends near that
     # reserve at every f_dr (ours 83-84 %); f_dr 4 matches the paper's 84 % within 3 points
     floor = rax.problem.battery_min_j[0] / rax.problem.battery_capacity_j[0]
     assert np.all(g_end > floor)

@@ -1,4 +1,4 @@
-"""Kill a sweep or a Monte Carlo mid-run (SIGINT, SIGKILL) and run it again (issue 12).
+"""Kill a sweep or a Monte Carlo mid-run (SIGINT, SIGKILL) and run it again.
 
 The reference is the same run done in one go: the resumed table must equal it byte for
 byte, SIGINT must end in one line and exit 130, and no temporary file may remain.

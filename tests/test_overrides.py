@@ -175,8 +175,9 @@ RAX = Path(__file__).resolve().parent.parent / "instances" / "rax-1day.yaml"
 
 
 @pytest.mark.skipif(not RAX.exists(), reason="instances/rax-1day.yaml not present")
-def test_issue_examples_on_rax():
-    # The paths of issue 6, on the real RAX scenario; values read back through the loader.
+def test_override_paths_on_rax():
+    # One dotted path of each kind (radio of a named spacecraft, model block, named station,
+    # scenario field) on the real RAX scenario; values read back through the loader.
     overrides = {"spacecraft.RAX.radios.uhf.f_dr": 4, "battery.capacity_wh": 50,
                  "ground_stations.ann-arbor.min_elevation_deg": 20, "duration_s": 43200}
     sc = _load(RAX, overrides)

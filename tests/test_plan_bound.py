@@ -18,7 +18,7 @@ A_UHF, A_S = 9600.0 / 3.2, 115200.0 / 3.2
 
 def test_eq16_reproduces_rax_figures():
     net = implied_net_power_w(303e6, DAY_S, K_PR, A_UHF)
-    assert net == pytest.approx(1.96, abs=0.005)           # the brief's implied 1.96 W
+    assert net == pytest.approx(1.96, abs=0.005)           # Eq. 16 solved for the net power: 1.96 W
     uhf, sband = eq16_cmax_bits(net, DAY_S, K_PR, [A_UHF, A_S])
     assert uhf == pytest.approx(303e6, rel=1e-12)
     # paper: 670 Mbit (rounded); Eq. 16 gives 668.9: within the paper's 3 digits +- 0.2 %

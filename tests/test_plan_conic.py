@@ -73,7 +73,7 @@ def _benchmark_problem(n_sat, days):
 
 
 def test_multi_day_shannon_plan_is_optimal_and_replays():
-    # Regression for Clarabel "InsufficientProgress" on 1 sat x 3 d (issue 5 benchmark).
+    # Regression for Clarabel "InsufficientProgress" on 1 sat x 3 d (the benchmarks/solve.py row).
     # Judged by the simulator, not by the solver: zero violations, replayed bits equal the
     # objective to 1e-6 relative (the simulator's REL_TOL), the perpetual plan ends with
     # its starting energy (to 1 J: Clarabel meets rows to ~1e-8 of 100 kJ), and the bits

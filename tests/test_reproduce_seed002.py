@@ -1,5 +1,5 @@
 """Seed 002 Fig. 5 (data-rate factor) and Fig. 8 (stochastic link efficiency) on rax-1day,
-through the commands that give the tables (issue 6, "Reproduce seed 002 Fig. 5 ... Fig. 8").
+through the commands that give the tables (``swarmsched sweep``, ``swarmsched montecarlo``).
 
 Paper (Sec. V-B-2, V-B-4), greedy simulation of one RAX day:
 * Fig. 5: f_dr 0.5 / 1 / 2 / 4 -> about 150 / 300 / 600 / ~800 Mbit, battery ending near

@@ -173,7 +173,7 @@ def test_nested_duplicate_key_has_lines(tmp_path):
 
 @pytest.mark.parametrize("name", ["swarm-ex", "rax", "cirbe"])
 def test_every_model_item_names_its_source(name):
-    """Issue 2: every number says where it came from; items and blocks carry `source:`."""
+    """Every number says where it came from: items and blocks carry `source:`."""
     m = load_model(ROOT / f"models/{name}.yaml")
     items = [*m.components, *m.modes, *m.timelines, *m.radios, *m.solar_array.panels]
     blocks = [m.body_frame, m.solar_array, m.battery, m.data]

@@ -196,7 +196,7 @@ def test_element_set_age_warns_then_refuses(tmp_path, capsys):
         load_scenario(stale)
     with pytest.warns(StaleElementsWarning):
         assert load_scenario(stale, allow_stale=True).spacecraft[0].orbit.tle is not None
-    # The case: a 2024 element set flown in 2031 (7 x 365 days + 2028-02-29 + 12 h).
+    # A 2024 element set flown in 2031 (7 x 365 days + 2028-02-29 + 12 h).
     far = _fleet_copy(tmp_path, lambda d: d.update(start_utc="2031-03-20T00:00:00Z"))
     assert main(["validate", str(far)]) == 2
     err = capsys.readouterr().err

@@ -1,4 +1,4 @@
-"""``swarmsched solve / compare / bound`` through ``swarmsched.cli.main`` (issue 5)."""
+"""``swarmsched solve / compare / bound`` through ``swarmsched.cli.main``."""
 from __future__ import annotations
 
 import csv

@@ -15,7 +15,7 @@ import pandas as pd
 import pytest
 
 import swarmsched.cli
-import swarmsched.cli.trade  # noqa: F401  (registers sweep / montecarlo until the lead imports it)
+import swarmsched.cli.trade  # noqa: F401  (registers sweep / montecarlo)
 from swarmsched.errors import InputError
 from swarmsched.uncertainty.sweep import (evaluate_battery_reserve, grid, journal_path, parse_param,
                                           run_sweep)

@@ -1,5 +1,5 @@
 """`swarmsched validate` / `swarmsched schema` on the shipped files and on every kind of
-bad input of issue 2.  Bad files are built in tmp_path by mutating a shipped file
+bad input.  Bad files are built in tmp_path by mutating a shipped file
 (load, change one field, dump), so these tests follow the shipped files."""
 from __future__ import annotations
 
@@ -65,7 +65,7 @@ def test_shipped_files_validate(path, capsys):
 
 def test_all_shipped_files_at_once(capsys):
     names = {p.name for p in SHIPPED}
-    # issue 2: these must ship (rax-1day-fdr4 is the f_dr = 4 variant of seed 002 Fig. 5)
+    # these must ship (rax-1day-fdr4 is the f_dr = 4 variant of seed 002 Fig. 5)
     assert {"rax-1day.yaml", "rax-1day-fdr4.yaml", "swarmex-sci.yaml", "cirbe.yaml",
             "rax.yaml", "swarm-ex.yaml"} <= names
     assert main(["validate", *map(str, SHIPPED)]) == 0

@@ -1,4 +1,4 @@
-"""``swarmsched sweep`` and ``swarmsched montecarlo``: trade studies (issue 6)."""
+"""``swarmsched sweep`` and ``swarmsched montecarlo``: trade studies."""
 from __future__ import annotations
 
 import importlib

@@ -76,7 +76,7 @@ SOC_MARGIN = 0.005
 #: (HiGHS misjudges optimality on rows mixing 1e8-bit and 1e5-J coefficients with binaries).
 MBIT = 1e-6
 KJ = 1e-3
-#: Relative MIP gap at which HiGHS stops (0.5 %, the project's MILP target of issue 5).
+#: Relative MIP gap at which HiGHS stops (0.5 %, the gap the scheduler's MILP is held to).
 MIP_REL_GAP = 0.005
 #: Objective weight of the start energy [value-Mbit per kJ]: 277 kJ (77 Wh) is worth 0.003,
 #: below the MIP gap, so it only breaks ties between plans of equal utility.

@@ -3,9 +3,10 @@ walkthrough notebooks import nothing else."""
 from __future__ import annotations
 
 import ast
-import importlib.util
 import inspect
 from pathlib import Path
+
+import jupytext
 
 import swarmsched
 
@@ -22,10 +23,10 @@ def test_every_public_name_resolves_outside_the_cli():
 
 
 def test_notebooks_use_only_the_top_level_api():
-    spec = importlib.util.spec_from_file_location("_nb_build", ROOT / "notebooks" / "_build.py")
-    nb_build = importlib.util.module_from_spec(spec)
-    spec.loader.exec_module(nb_build)
-    for stem, nb in nb_build.build_notebooks().items():
+    scripts = sorted((ROOT / "notebooks").glob("*.py"))
+    assert len(scripts) >= 3
+    for script in scripts:
+        stem, nb = script.stem, jupytext.read(script)
         for cell in nb.cells:
             if cell.cell_type != "code":
                 continue

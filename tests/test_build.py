@@ -23,8 +23,8 @@ SWX = ROOT / "instances" / "swarmex-sci.yaml"
 
 
 @pytest.fixture(scope="module")
-def rax():
-    return build(load_scenario(RAX))
+def rax(rax_day):
+    return rax_day
 
 
 def test_step_fractions_hand_solved():

@@ -281,12 +281,12 @@ def test_disk_full_is_one_line_and_nothing_written(tmp_path, capsys, monkeypatch
 
 
 def test_keyboard_interrupt_is_one_line_exit_130(capsys, monkeypatch):
-    import swarmsched.scenario.load as load
+    import swarmsched.cli.validate as command
 
     def interrupted(_path):
         raise KeyboardInterrupt
 
-    monkeypatch.setattr(load, "validate_file", interrupted)
+    monkeypatch.setattr(command, "validate_file", interrupted)
     code, _, err = run_cli(["validate", ROOT / "instances/rax-1day.yaml"], capsys)
     assert code == 130 and len(err.strip().splitlines()) == 1
 

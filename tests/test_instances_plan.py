@@ -97,8 +97,8 @@ def access_bits(geo, rate_bps, f_dr=1.0):
 
 
 @pytest.fixture(scope="module")
-def rax():
-    return _built("rax-1day.yaml")
+def rax(rax_day):
+    return rax_day
 
 
 @pytest.fixture(scope="module")
@@ -263,11 +263,8 @@ def test_swarmex_sci_actualized_exclusivity_6h():
 
 
 @pytest.mark.slow
-def test_swarmex_sci_actualized_seven_days(request):
-    # ~5 min (two 7-day MILPs); this repo's default run does not deselect `slow`, so skip
-    # unless it was asked for (pytest -m slow)
-    if "slow" not in (request.config.option.markexpr or ""):
-        pytest.skip("slow (~5 min): run with pytest -m slow")
+def test_swarmex_sci_actualized_seven_days():
+    # ~5 min (two 7-day MILPs)
     bp = _built("swarmex-sci.yaml")
     res = check_instance(bp, "actualized", mip_gap=MIP_GAP)
     _exclusive(res, bp.problem)

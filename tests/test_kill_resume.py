@@ -34,8 +34,13 @@ def _rows(path: Path) -> int:
 
 
 def _kill_after_rows(args, out: Path, journal: Path, sig: int, rows: int = 2, timeout_s: float = 240.0):
-    """Start the command, wait until its journal holds ``rows`` finished rows, send ``sig``."""
-    proc = subprocess.Popen(_command(args, out), cwd=ROOT, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    """Start the command, wait until its journal holds ``rows`` finished rows, send ``sig``.
+
+    The command starts as from a shell, with SIGINT at its default disposition: a test
+    process may have inherited it ignored (a parallel runner's worker, a Dask cluster
+    started in it), and an ignored SIGINT would stay ignored in the command."""
+    proc = subprocess.Popen(_command(args, out), cwd=ROOT, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
+                            preexec_fn=lambda: signal.signal(signal.SIGINT, signal.SIG_DFL))
     t0 = time.monotonic()
     while _rows(journal) < rows:
         if proc.poll() is not None:

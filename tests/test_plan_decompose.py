@@ -75,7 +75,10 @@ def _cli(capsys, *args):
     return code, out, err
 
 
+@pytest.mark.slow
 def test_cli_decompose_plan_has_its_bound_and_no_violations(capsys):
+    # ~15 s (50 satellites); the decomposition is tested on a small fleet above and the
+    # command's path to it by the unreachable-scheduler case below
     import json
     code, out, _ = _cli(capsys, "solve", str(ROOT / "instances" / "qb50-1day.yaml"), "--method", "decompose",
                         "--fidelity", "actualized", "--horizon", "1h", "--workers", "0", "--perpetual", "off",

@@ -78,8 +78,8 @@ def test_order_two_stations_earliest_view_end_first():
 
 # ----------------------------------------------------------------------------- the RAX day
 @pytest.fixture(scope="module")
-def rax():
-    built = build(load_scenario(RAX))
+def rax(rax_day):
+    built = rax_day
     schedule = solve(built.problem, "lp")
     return built, schedule, simulate(built.problem, schedule)
 

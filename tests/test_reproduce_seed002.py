@@ -22,8 +22,6 @@ import pytest
 from swarmsched.cli import main
 import swarmsched.cli.trade  # noqa: F401  (registers sweep / montecarlo)
 from swarmsched import solve, simulate
-from swarmsched.problem.build import build
-from swarmsched.scenario import load_scenario
 from swarmsched.uncertainty.efficiency import solve_unknown_level
 from swarmsched.uncertainty.figures import series_from_json, trace_figure
 from swarmsched.uncertainty.montecarlo import pass_efficiency_builder, run_montecarlo
@@ -38,8 +36,8 @@ RATE_BPS = {"ann-arbor": 9600.0, "sri": 115200.0}   # seed 002 Sec. IV-C
 
 
 @pytest.fixture(scope="module")
-def rax():
-    return build(load_scenario(RAX))
+def rax(rax_day):
+    return rax_day
 
 
 def access_bits(geo):

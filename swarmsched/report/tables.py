@@ -14,7 +14,7 @@ import numpy as np
 
 from swarmsched.constants import J_PER_WH
 from swarmsched.geometry.timegrid import iso_utc
-from swarmsched.jsonout import SCHEMA_VERSION
+from swarmsched.jsonout import SCHEMA_VERSION, strict
 from swarmsched.problem.fidelity import at_fidelity
 from swarmsched.report.passes import pass_margin_db, window_look_angles
 
@@ -235,4 +235,4 @@ def rows_to_csv(rows: list[dict]) -> str:
 
 
 def dumps(obj) -> str:
-    return json.dumps(obj, indent=2, allow_nan=False)
+    return json.dumps(strict(obj), indent=2, allow_nan=False)

@@ -29,6 +29,7 @@ import numpy as np
 import pandas as pd
 
 from swarmsched.errors import InputError
+from swarmsched.jsonout import strict
 from swarmsched.judge.simulate import ABS_TOL_J, REL_TOL
 from swarmsched.problem.problem import find_passes
 from swarmsched.uncertainty.efficiency import EfficiencyDistribution
@@ -79,7 +80,7 @@ class MonteCarloResult:
     traces: list = field(default_factory=list)
 
     def to_json(self) -> str:
-        return json.dumps(self.summary, indent=2, sort_keys=True)
+        return json.dumps(strict(self.summary), indent=2, sort_keys=True, allow_nan=False)
 
 
 def _metrics(result: Mapping[str, Any], run: int) -> dict:

@@ -102,3 +102,20 @@ def test_bad_battery_rejected():
         Battery(10.0, 10.0)
     with pytest.raises(ValueError):
         Battery(10.0, 0.0, 1.2, 1.0)
+
+
+def test_one_law_for_a_float_and_an_array():
+    # seed 002 Eq. 4 by hand: +10 J through eta_c = 0.9 stores 9 J; -10 J through
+    # eta_d = 0.8 takes 12.5 J out. The float path (the greedy heuristic's) and the array
+    # path (the replays') are the same law, value for value.
+    from swarmsched.power.battery import stored_change_j
+
+    law = {"charge_efficiency": 0.9, "discharge_efficiency": 0.8}
+    assert stored_change_j(10.0, **law) == pytest.approx(9.0, abs=1e-12)
+    assert stored_change_j(-10.0, **law) == pytest.approx(-12.5, abs=1e-12)
+    assert stored_change_j(0.0, **law) == 0.0
+    net = np.random.default_rng(4).normal(0.0, 50.0, 200)
+    arr = stored_change_j(net, **law)
+    assert [stored_change_j(float(n), **law) for n in net] == pytest.approx(list(arr), abs=0.0)
+    with pytest.raises(TypeError):
+        stored_change_j(10.0, 0.9, 0.8)      # keyword-only: the order cannot be swapped

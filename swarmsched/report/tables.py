@@ -13,7 +13,7 @@ import json
 import numpy as np
 
 from swarmsched.constants import J_PER_WH
-from swarmsched.geometry.timegrid import iso_utc
+from swarmsched.geometry.timegrid import iso_utc, iso_utc_ms
 from swarmsched.jsonout import SCHEMA_VERSION, strict
 from swarmsched.problem.fidelity import at_fidelity
 from swarmsched.report.passes import pass_margin_db, window_look_angles
@@ -27,8 +27,18 @@ SUMMARY_KEYS = ("schema_version", "instance", "method", "fidelity", "perpetual",
                 "min_soc", "final_soc", "violations", "violation_list", "build_seconds", "solve_seconds", "notes")
 
 
+#: The note a plan of the Shannon link (``conic``) carries: a different link law, not a bound.
+SHANNON_NOTE = ("link law: Shannon (B log2(1 + c P / B), transmit power a decision; fixed-rate stations get the "
+                "curve through their operating point): a different link law from the linear link of lp and milp, "
+                "not a bound on them")
+
+
 def _iso(dt) -> str:
     return iso_utc(dt)
+
+
+def _iso_ms(dt) -> str:
+    return iso_utc_ms(dt)
 
 
 def _seen(built, schedule):
@@ -84,7 +94,7 @@ def summary(instance: str, built, schedule, trace, *, judge: str = "step", fine=
         "violation_list": list(schedule.violations),
         "build_seconds": float(built.build_seconds + schedule.build_seconds),
         "solve_seconds": float(schedule.solve_seconds),
-        "notes": list(built.notes),
+        "notes": list(built.notes) + ([SHANNON_NOTE] if getattr(schedule, "link", "linear") == "shannon" else []),
     }
     if fine is not None:
         # the fine replay (1 s, geometry recomputed) is the judge: its figures are the
@@ -172,10 +182,10 @@ def pass_rows(built, schedule, trace) -> list[dict]:
         t_on = float(tx_s.sum())
         look = window_look_angles(built.geometry, w)
         margin = pass_margin_db(p, s, g, slice(k0, k1), trace.bits[s, :, g, :], tx[s, :, g, :], fixed[g])
-        rows.append({"satellite": w.satellite, "station": w.station, "aos_utc": _iso(w.aos_utc),
-                     "los_utc": _iso(w.los_utc), "duration_s": float(w.duration_s),
+        rows.append({"satellite": w.satellite, "station": w.station, "aos_utc": _iso_ms(w.aos_utc),
+                     "los_utc": _iso_ms(w.los_utc), "duration_s": float(w.duration_s),
                      "aos_azimuth_deg": look.aos_azimuth_deg, "aos_elevation_deg": look.aos_elevation_deg,
-                     "max_utc": _iso(look.max_utc), "max_azimuth_deg": look.max_azimuth_deg,
+                     "max_utc": _iso_ms(look.max_utc), "max_azimuth_deg": look.max_azimuth_deg,
                      "max_elevation_deg": float(w.max_elevation_deg),
                      "los_azimuth_deg": look.los_azimuth_deg, "los_elevation_deg": look.los_elevation_deg,
                      "used": used,

@@ -496,9 +496,9 @@ def _battery(cmds: list[Command], p, starts: dict, e0_j: float, start_utc,
         j = min(int(math.floor(t)), n - 1)
         slices[j, -1] -= float(p.setup_energy_j[0, k])
     ec, ed = float(p.charge_efficiency[0]), float(p.discharge_efficiency[0])
-    draw, gain = slice_changes_j(slices, ec, ed)
+    draw, gain = slice_changes_j(slices, charge_efficiency=ec, discharge_efficiency=ed)
     cap, floor = float(p.battery_capacity_j[0]), float(p.battery_min_j[0])
-    rep = replay_energy(e0_j, draw, gain, cap, 0.0, ed, ec)
+    rep = replay_energy(e0_j, draw, gain, cap, 0.0, charge_efficiency=ec, discharge_efficiency=ed)
     energy, lowest = np.ravel(rep.energy_j), np.ravel(rep.lowest_j)
     low = np.minimum(lowest, energy[1:])
     below = floor - low

@@ -332,7 +332,11 @@ def _pass_loss_montecarlo(instance, plans, pass_loss, robust_passes, availabilit
     from swarmsched.solvers.methods import METHODS
     from swarmsched.uncertainty.availability import pass_availability
     from swarmsched.uncertainty.figures import pass_loss_figure
-    from swarmsched.uncertainty.passloss import ROBUST_PLANS, pass_loss_probability, pass_loss_study
+    from swarmsched.uncertainty.passloss import (
+        ROBUST_PLANS,
+        pass_loss_probability,
+        pass_loss_study,
+    )
 
     names = [n.strip() for n in plans.split(",") if n.strip()]
     bad = [n for n in names if n not in METHODS and n not in ROBUST_PLANS]

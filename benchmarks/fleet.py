@@ -36,6 +36,10 @@ import numpy as np
 
 ROOT = Path(__file__).resolve().parents[1]
 STATIONS_CSV = ROOT / "instances" / "qb50-stations.csv"
+#: Stations beyond the 50 university ones (``--stations`` over 50: a commercial-network day,
+#: Planet- or Spire-class): 50 sites of commercial and cloud ground-station networks,
+#: locations approximate (city or site area), UHF and S-band at each (an assumption).
+COMMERCIAL_CSV = ROOT / "instances" / "commercial-stations.csv"
 EARTH_RADIUS_KM = 6378.135
 MU_KM3_S2 = 398600.4418
 #: Scenario start (the QB50 deployments of May - June 2017 a month or so before).
@@ -77,11 +81,16 @@ def _csv_rows() -> list[str]:
 
 
 def station_rows(n_stations: int) -> list[str]:
-    """``n_stations`` rows of the shipped CSV (evenly spread through it), header first."""
+    """``n_stations`` rows of the shipped CSV (evenly spread through it), header first; over
+    its 50, all of them and then the commercial sites."""
     lines = STATIONS_CSV.read_text().strip().splitlines()
     header, rows = lines[0], lines[1:]
-    if not 1 <= n_stations <= len(rows):
-        raise SystemExit(f"--stations: got {n_stations}; expected 1..{len(rows)} (rows of {STATIONS_CSV.name})")
+    extra = COMMERCIAL_CSV.read_text().strip().splitlines()[1:]
+    if not 1 <= n_stations <= len(rows) + len(extra):
+        raise SystemExit(f"--stations: got {n_stations}; expected 1..{len(rows) + len(extra)} (rows of "
+                         f"{STATIONS_CSV.name} and {COMMERCIAL_CSV.name})")
+    if n_stations > len(rows):
+        return [header] + rows + extra[:n_stations - len(rows)]
     keep = np.unique(np.linspace(0, len(rows) - 1, n_stations).round().astype(int))
     return [header] + [rows[i] for i in keep]
 
@@ -271,6 +280,72 @@ def bench_cluster(time_limit_s: float, n_sats: int = 10) -> list[dict]:
     return rows
 
 
+#: HiGHS settings measured on the monolithic contact LP: (label, options).
+LP_SOLVERS = (
+    ("simplex (dual, serial)", {"solver": "simplex", "threads": 1}),
+    ("simplex (parallel)", {"solver": "simplex", "parallel": "on", "threads": 2}),
+    ("ipx (2 threads)", {"solver": "ipx", "threads": 2}),
+    ("hipo (2 threads)", {"solver": "hipo", "threads": 2}),
+)
+#: HiGHS settings measured on the monolithic contact MILP (the parallel MIP against serial).
+MIP_SOLVERS = (
+    ("mip serial", {"parallel": "off", "threads": 1}),
+    ("mip parallel (2 threads)", {"parallel": "on", "threads": 2}),
+)
+
+
+def _highs_run(model, options: dict, time_limit_s: float) -> dict:
+    import time as _time
+
+    import highspy
+    from swarmsched.solvers.model import _highs_lp, _quiet_stdout
+    with _quiet_stdout(True):
+        h = highspy.Highs()
+    h.setOptionValue("output_flag", False)
+    h.setOptionValue("time_limit", float(time_limit_s))
+    for k, v in options.items():
+        h.setOptionValue(k, v)
+    t0 = _time.perf_counter()
+    with _quiet_stdout(True):
+        h.passModel(_highs_lp(model, names=False))
+        h.run()
+    info = h.getInfo()
+    status = h.modelStatusToString(h.getModelStatus())
+    obj = float(info.objective_function_value) if status == "Optimal" or model.n_integer else None
+    return dict(status=status, seconds=_time.perf_counter() - t0, objective=obj,
+                bound=float(info.mip_dual_bound) if model.n_integer else obj)
+
+
+def _solver_job(n, method, opts, limit):
+    """One HiGHS run in a fresh process (HiGHS's thread count is fixed per process)."""
+    sys.path.insert(0, str(ROOT))
+    from swarmsched.solvers.program import build_program
+    p = fleet_problem(ROOT / "instances" / "qb50-1day.yaml")
+    sub = p.select(np.unique(np.linspace(0, p.n_sat - 1, n).round().astype(int)))
+    model, _ = build_program(sub, method, exclusive=True, perpetual="off", exclusivity="contact")
+    return sub.n_sat, _highs_run(model, opts, limit)
+
+
+def bench_solvers(sizes=(25, 50), time_limit_s: float = 330.0, mip_sats: int = 6, mip_time_s: float = 60.0,
+                  skip=()) -> int:
+    """Each HiGHS LP solver on the monolithic contact LP of QB50 subsets, and the parallel
+    MIP against the serial one on a small contact MILP: a table (seconds, objective)."""
+    import multiprocessing as mp
+    print(f"{'program':<28}{'solver':<28}{'status':<22}{'seconds':>9}{'objective Mbit':>16}{'bound Mbit':>12}")
+    jobs = [(n, "lp", LP_SOLVERS, time_limit_s) for n in sizes] + [(mip_sats, "milp", MIP_SOLVERS, mip_time_s)]
+    ctx = mp.get_context("spawn")
+    for n, method, solvers, limit in jobs:
+        for label, opts in solvers:
+            if label in skip:
+                continue
+            with ctx.Pool(1) as pool:
+                n_sat, r = pool.apply(_solver_job, (n, method, opts, limit))
+            fmt = lambda v: "-" if v is None else f"{v:.2f}"
+            print(f"{f'contact {method} {n_sat} sats':<28}{label:<28}{r['status']:<22}{r['seconds']:>9.1f}"
+                  f"{fmt(r['objective']):>16}{fmt(r['bound']):>12}", flush=True)
+    return 0
+
+
 def bench(which: list[str], time_limit_s: float, scaling_s: float = 300.0) -> int:
     import os
     os.environ["PYTHONPATH"] = str(ROOT)     # the Dask workers import this tree's package
@@ -301,7 +376,15 @@ def main(argv=None) -> int:
     b.add_argument("--rows", default="qb50,week,scaling,cluster")
     b.add_argument("--time-limit", type=float, default=300.0)
     b.add_argument("--scaling-time-limit", type=float, default=300.0)
+    v = sub.add_parser("solvers", help="HiGHS LP solvers and the parallel MIP on the monolithic contact programs")
+    v.add_argument("--sats", default="25,50")
+    v.add_argument("--time-limit", type=float, default=330.0)
+    v.add_argument("--skip", default="", help="solver labels to leave out (comma-separated)")
     args = ap.parse_args(argv)
+    if args.cmd == "solvers":
+        sys.path.insert(0, str(ROOT))
+        return bench_solvers(tuple(int(x) for x in args.sats.split(",")), args.time_limit,
+                             skip=tuple(x for x in args.skip.split(",") if x))
     if args.cmd == "generate":
         out = args.out or ROOT / "instances" / f"qb50-{args.sats}x{args.stations}-{args.days:g}d.yaml"
         print(generate(args.sats, args.stations, args.days, out))

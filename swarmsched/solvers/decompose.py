@@ -1,223 +1,220 @@
-"""Fleet plans by Lagrangian decomposition: station exclusivity relaxed, one program per
-satellite, solved in parallel on Dask, a repaired fleet plan and a certified gap.
+"""Fleet plans by column generation over contacts: per-satellite plans priced by the
+clique duals, a restricted master LP for the bound, its integer version for the plan.
 
-Station exclusivity (``sum_s w[s, t, g] <= 1`` on every step and station two or more
-satellites can use, seed 002 Sec. III-C) is the only constraint that couples the
-satellites of the actualized program.  Relaxing it with multipliers
-``lambda[t, g] >= 0`` [Mbit per unit of station time share] splits the program:
+Station exclusivity in the contact model (:mod:`swarmsched.solvers.contacts`) is one row
+per clique of overlapping contact pieces, ``sum u <= 1``, the only rows that couple the
+satellites.  Dantzig-Wolfe reformulation (Dantzig & Wolfe 1960): every column is a plan of
+one satellite (its value ``f`` [Mbit] and the cliques whose piece it uses, ``a``); the
+restricted master over the columns generated so far is
 
-    L(lambda) = sum_s max_{x_s} (f_s(x_s) - sum_tg lambda[t, g] w[s, t, g]) + sum_tg lambda[t, g]
+    max  sum_k f_k lam_k
+    s.t. sum_{k of s} lam_k = 1          every satellite s        (dual mu_s)
+         sum_k a_k[c] lam_k <= 1         every clique c           (dual pi_c >= 0)
 
-and every ``L(lambda)`` bounds the fleet optimum from above (weak duality).  Each
-satellite's priced program is the LP relaxation of its MILP, built once
-(:func:`swarmsched.solvers.program.build_program` with ``station_price``) and kept in the
-worker that owns the satellite, so that a new ``lambda`` only changes the objective and
-HiGHS restarts from its last basis.
+and a satellite's pricing problem is its own program with each shared piece's ``u``
+charged ``pi`` of its clique (built once per satellite, kept in the Dask worker that owns
+it; a new price only changes costs, and HiGHS restarts from its last basis).
 
-Multipliers.  Every ``lambda >= 0`` gives a bound, so the method only decides where to
-look.  First ``lambda = 0`` (the satellites alone), then the cell duals of a transport
-relaxation of the fleet (:func:`aggregate_prices`: each satellite may send what it sends
-alone, each cell serves one satellite, timing left out): it prices the cells that are
-scarce for the fleet as a whole, and on the shipped fleets it is where the bound falls
-most.  Then Dantzig-Wolfe column generation (Dantzig & Wolfe 1960): every priced plan
-(and every repaired plan) is a column of a restricted master LP (:class:`Master`), whose
-cell duals are the next multipliers, kept inside a box around the best multipliers so
-far (box stabilisation, du Merle et al. 1999; the box halves after ``PATIENCE`` rounds
-without a better bound), since unstabilised master duals jump between extreme points
-and price the satellites far off.  The bound is the best ``L`` seen.
+Bound.  For every ``pi >= 0`` the Lagrangian ``L(pi) = sum_s z_s(pi) + sum_c pi_c``
+bounds the contact MILP from above, with ``z_s(pi)`` an upper bound of satellite s's
+priced program: its LP relaxation's optimum (or the dual bound of its MILP).  The
+bound is the least ``L`` seen.
 
-Repair: each contested (t, g) goes to one satellite (the largest share in the master's
-solution, or in the transport relaxation's for the first repair), every satellite is
-re-solved as a MILP with the others' cells closed (their transmit shares held at 0), and
-the union is feasible by construction (one satellite per shared step).  Cells an owner
-leaves unused then go to the satellite with the next largest share, which is re-solved
-keeping what it used (:func:`_second_chance`, ``SECOND_CHANCES`` rounds).  The fleet
-plan is the best repair; its gap is ``(bound - plan value) / bound``.
+Prices.  Where the fleet's monolithic contact LP fits (``lp_start_sats`` satellites or
+fewer), its clique duals are the first prices: at them the bound starts at the LP's
+optimum.  Otherwise the first prices are 0 and then the master's.  The duals handed to
+pricing are smoothed toward the prices of the best bound (Wentges 1997: ``alpha`` of the
+centre), since unstabilised master duals jump between extreme points.
+
+Columns.  A priced LP solution is a satellite plan once its integer columns (pass
+rates, piece use) are rounded up, wherever that rounding keeps every row (no set-up
+energy or time in the way); elsewhere the satellite's MILP is priced instead.  Each
+satellite also starts with its plan without any shared piece (``a = 0``), so the master
+is always feasible.
+
+Plan.  Price-and-branch: the master as a MIP over the columns generated (one column per
+satellite, each clique used by at most one) is a fleet plan; every chosen satellite is
+then re-solved with only its column's cliques open, which is worth at least the column.
+Iterations stop when ``(bound - plan) / bound`` reaches ``mip_gap`` or time runs out.
 """
 from __future__ import annotations
 
 import contextlib
 import time
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 
 import numpy as np
+import scipy.sparse as sp
 
 from swarmsched.cluster import dask_client
 from swarmsched.problem.fidelity import at_fidelity
 from swarmsched.problem.problem import ScheduleProblem, link_support
 from swarmsched.problem.schedule import Schedule
+from swarmsched.solvers.contacts import Contacts, find_contacts
 from swarmsched.solvers.model import HighsResult, _highs_lp, _quiet_stdout, solve_highs
 from swarmsched.solvers.optimal import _schedule_from
 from swarmsched.solvers.program import MBIT, build_program
 
-__all__ = ["decompose", "contested_cells", "DualState", "Master", "aggregate_prices"]
+__all__ = ["decompose", "fleet_contacts", "Master", "lp_clique_prices", "SatelliteProgram"]
 
-#: Half width of the first dual box, as a share of the largest starting price (or, where
-#: no cell is scarce at the start, of the most Mbit a unit share of a cell carries).
-BOX_START = 0.1
-#: Factor on the box's half width after ``PATIENCE`` rounds without a better bound.
-BOX_SHRINK = 0.5
-PATIENCE = 3
-#: Rounds of a repair that hand the cells their owners left unused to the next satellite.
-SECOND_CHANCES = 2
-#: Priced rounds between two repairs (a repair only where the master has moved).
-REPAIR_EVERY = 4
+#: Share of the best-bound prices in the prices handed to pricing (Wentges smoothing).
+ALPHA = 0.5
+#: Fleets up to this many satellites start from the duals of the monolithic contact LP.
+LP_START_SATS = 25
+#: Rounds of a repair that hand the cliques their owners left unused to the next satellite.
+SECOND_CHANCES = 3
+#: Spread (log-normal sigma) of the prices around optimal duals, cycled over the rounds.
+SPREAD = (0.05, 0.1, 0.2, 0.4)
+#: Priced rounds between two solves of the master MIP.
+MIP_EVERY = 3
+#: Cost [Mbit] of a unit of piece use in the satellite programs (a tie-breaker, added
+#: back to every bound).
+USE_WEIGHT = 1e-7
+#: Tolerance for an integer column to count as used, and for a rounded plan's rows.
+INT_TOL = 1e-7
+ROW_TOL = 1e-6
 
 
-def contested_cells(problem: ScheduleProblem) -> np.ndarray:
-    """(T, G) bool: the steps and stations two or more satellites can use (the
-    ``station_shared`` rows of the program, :func:`swarmsched.solvers.program.add_exclusivity`)."""
-    return link_support(problem).any(axis=3).sum(axis=0) >= 2
+def fleet_contacts(problem: ScheduleProblem) -> Contacts:
+    """The contacts and cliques of ``problem`` (already at its fidelity)."""
+    return find_contacts(link_support(problem).any(axis=3))
 
 
 # ---------------------------------------------------------------------- one satellite
 class SatelliteProgram:
-    """One satellite's MILP and its LP relaxation, built once, re-priced and re-bounded.
+    """One satellite's contact MILP (no clique rows) and its LP relaxation, built once,
+    re-priced, and re-solved with pieces closed.
 
-    ``cell_id`` maps the flat (t, g) of each contested cell to its index in the
-    multiplier vector (-1 where the cell is not contested).
-    """
+    ``contacts`` are this satellite's pieces (fleet clique numbers kept)."""
 
-    def __init__(self, problem: ScheduleProblem, cell_id: np.ndarray, perpetual: str, end_energy_j=None,
+    def __init__(self, problem: ScheduleProblem, contacts: Contacts, perpetual: str, end_energy_j=None,
                  fidelity: str = "actualized"):
         import highspy
-        self.p = problem
-        self.perpetual = perpetual
-        self.fidelity = fidelity
+        self.p, self.perpetual, self.fidelity = problem, perpetual, fidelity
         t0 = time.perf_counter()
         self.model, self.ix = build_program(problem, "milp", exclusive=False, perpetual=perpetual,
-                                            end_energy_j=end_energy_j)
+                                            end_energy_j=end_energy_j, exclusivity="contact", contacts=contacts,
+                                            cliques=False)
         self.build_s = time.perf_counter() - t0
-        w = self.model.blocks.get("w")
-        G = problem.n_stations
-        if w is None:
-            self.w_cols, self.w_cell = np.zeros(0, np.int32), np.zeros(0, np.int64)
+        u = self.model.blocks.get("u")
+        if u is None:
+            self.cols, self.clique = np.zeros(0, np.int32), np.zeros(0, np.int64)
         else:
-            flat = self.ix.o_t * G + self.ix.o_g
-            self.w_cols = w.cols.astype(np.int32)
-            self.w_cell = cell_id[flat]
-        on = self.w_cell >= 0
-        self.priced_cols, self.priced_cell = self.w_cols[on], self.w_cell[on]
-        self.base_cost = self.model.objective()[self.priced_cols]
-        self.w_bits = self.ix.bits_coef[on] if w is not None else np.zeros(0)
-        lp = _highs_lp(self.model, names=False)
-        lp.integrality_ = []
+            cl = contacts.clique[self.ix.u_piece]
+            on = cl >= 0
+            self.cols, self.clique = u.cols[on].astype(np.int32), cl[on]
+        self.base = self.model.objective()
+        self.lb, self.ub = self.model.bounds()
+        self.integer = np.flatnonzero(self.model.integrality())
+        self.A, self.row_lo, self.row_hi = self.model.matrix()
         with _quiet_stdout(True):
             self.h = highspy.Highs()
         self.h.setOptionValue("output_flag", False)
-        # the first solve from scratch: dual simplex
-        self.h.setOptionValue("simplex_strategy", 1)
+        lp = _highs_lp(self.model, names=False)
+        lp.integrality_ = []
         with _quiet_stdout(True):
             self.h.passModel(lp)
 
-    def cells(self) -> tuple[np.ndarray, np.ndarray]:
-        """``(cell, Mbit per unit share)`` of the contested cells this satellite can use
-        (the best link option of each)."""
-        if not self.priced_cell.size:
-            return self.priced_cell, self.w_bits
-        order = np.lexsort((-self.w_bits, self.priced_cell))
-        c, b = self.priced_cell[order], self.w_bits[order]
-        first = np.r_[True, c[1:] != c[:-1]]
-        return c[first], b[first]
+    def _set(self, price, closed=None):
+        # the tie-breaker keeps u at the use of its piece (a piece held unused is not taken)
+        cost = self.base[self.cols] - (0.0 if price is None else np.asarray(price, float)[self.clique]) - USE_WEIGHT
+        if self.cols.size:
+            self.h.changeColsCost(self.cols.size, self.cols, cost)
+            ub = self.ub[self.cols].copy()
+            if closed is not None:
+                ub[closed] = 0.0
+            self.h.changeColsBounds(self.cols.size, self.cols, self.lb[self.cols], ub)
 
-    def priced(self, price: np.ndarray) -> dict:
-        """The LP relaxation under the multipliers ``price`` (per contested cell):
-        ``objective_mbit`` (priced, without the constant sum of prices) and the share of
-        each contested cell it uses."""
-        t0 = time.perf_counter()
-        cost = self.base_cost - np.asarray(price, float)[self.priced_cell]
-        if self.priced_cols.size:
-            self.h.changeColsCost(self.priced_cols.size, self.priced_cols, cost)
-        with _quiet_stdout(True):
-            self.h.run()
-        # a new price only changes costs: the last basis stays primal feasible
-        self.h.setOptionValue("simplex_strategy", 4)
-        status = self.h.modelStatusToString(self.h.getModelStatus())
-        if status != "Optimal":     # the warm primal simplex gave up: from scratch, dual simplex
-            self.h.clearSolver()
-            self.h.setOptionValue("simplex_strategy", 1)
-            with _quiet_stdout(True):
-                self.h.run()
-            self.h.setOptionValue("simplex_strategy", 4)
-            status = self.h.modelStatusToString(self.h.getModelStatus())
-        if status != "Optimal":
-            raise RuntimeError(f"satellite {self.p.satellite_names[0]}: priced LP {status}")
-        x = np.asarray(self.h.getSolution().col_value)
-        use = np.bincount(self.priced_cell, x[self.priced_cols], minlength=0) if self.priced_cell.size else np.zeros(0)
-        nz = np.flatnonzero(use > 1e-9)
-        return dict(objective_mbit=float(self.h.getInfo().objective_function_value), cells=nz,
-                    use=use[nz], seconds=time.perf_counter() - t0)
-
-    def repaired(self, closed_cells: np.ndarray, *, time_limit_s=None, mip_gap=1e-4) -> Schedule:
-        """The MILP with the transmit shares of ``closed_cells`` held at 0, as a Schedule.
-
-        First the LP relaxation with its integer columns rounded (each pass at the rate
-        option it uses most, or unused) and fixed, the rest re-solved: a MILP plan, the
-        MILP's optimum wherever the relaxation is tight; the MILP itself where that
-        rounding has no plan."""
-        closed = self.priced_cols[np.isin(self.priced_cell, closed_cells)]
-        m = _with_closed(self.model, closed)
-        res = self._rounded(m, closed)
-        if res is None or res.status != "optimal":
-            res = solve_highs(m, time_limit_s=time_limit_s, mip_gap=mip_gap)
-        return _schedule_from(self.p, m, self.ix, res, "milp", self.fidelity, self.perpetual, self.build_s, None)
-
-    def _rounded(self, m, closed: np.ndarray) -> HighsResult | None:
-        """The relaxation with ``closed`` shut, its integer columns rounded and fixed, the
-        rest re-solved (in the kept HiGHS model, its bounds restored after)."""
-        t0 = time.perf_counter()
-        lb0, ub0 = self.model.bounds()
-        if self.priced_cols.size:
-            self.h.changeColsCost(self.priced_cols.size, self.priced_cols, self.base_cost)
-        y = m.blocks.get("y")
-        cols = np.concatenate([closed, y.cols if y is not None else []]).astype(np.int32)
-        priced_basis = self.h.getBasis()                  # the next priced round starts from it
-        self.h.setOptionValue("simplex_strategy", 1)     # bound changes: dual simplex
-        try:
-            x = self._run_with_ub(closed, np.zeros(closed.size))
-            if x is not None and y is not None:
-                on = self._round_passes(x[y.cols])
-                fixed = np.concatenate([closed, y.cols]).astype(np.int32)
-                self.h.changeColsBounds(y.size, y.cols.astype(np.int32), on, on)
-                x = self._run_with_ub(fixed, np.concatenate([np.zeros(closed.size), on]))
-        finally:
-            self.h.changeColsBounds(cols.size, cols, lb0[cols], ub0[cols])
-            self.h.setOptionValue("simplex_strategy", 4)
-            if priced_basis.valid:
-                self.h.setBasis(priced_basis)
-        if x is None:
-            return None
-        obj = float(m.objective() @ x)
-        return HighsResult("optimal", x, obj, obj, 0.0, time.perf_counter() - t0, "Optimal")
-
-    def _run_with_ub(self, cols: np.ndarray, ub: np.ndarray):
-        lb0, _ = self.model.bounds()
-        if cols.size:
-            self.h.changeColsBounds(cols.size, cols.astype(np.int32), lb0[cols], ub)
+    def _run(self) -> np.ndarray | None:
         with _quiet_stdout(True):
             self.h.run()
         if self.h.modelStatusToString(self.h.getModelStatus()) != "Optimal":
-            return None
+            self.h.clearSolver()
+            with _quiet_stdout(True):
+                self.h.run()
+            if self.h.modelStatusToString(self.h.getModelStatus()) != "Optimal":
+                return None
         return np.asarray(self.h.getSolution().col_value)
 
-    def _round_passes(self, yv: np.ndarray) -> np.ndarray:
-        """Each (pass, radio) at the rate option with the largest relaxed value, if any."""
-        _, _, _, y_k, y_pass, _ = self.ix.y_info
-        group = y_pass * self.p.n_radios + y_k
-        order = np.lexsort((-yv, group))
-        first = np.r_[True, group[order][1:] != group[order][:-1]]
-        on = np.zeros(yv.size)
-        pick = order[first]
-        on[pick[yv[pick] > 1e-9]] = 1.0
-        return on
+    def rounded(self, x: np.ndarray) -> np.ndarray | None:
+        """``x`` with its integer columns rounded up (a used piece or pass counts whole), if
+        every row still holds; else None."""
+        xr = x.copy()
+        xi = xr[self.integer]
+        xr[self.integer] = np.where(xi > INT_TOL, 1.0, 0.0) if self.integer.size else xi
+        act = self.A @ xr
+        tol = ROW_TOL * (1.0 + np.abs(act))
+        if np.all(act >= self.row_lo - tol) and np.all(act <= self.row_hi + tol):
+            return xr
+        return None
 
+    def _milp(self, price, closed=None, time_limit_s=None):
+        m = _with_bounds(self.model, self.lb, self._ub(closed))
+        if price is not None and self.cols.size:
+            m = _with_cost(m, self.cols, -np.asarray(price, float)[self.clique])
+        return solve_highs(m, time_limit_s=time_limit_s, mip_gap=1e-6)
 
-def _with_closed(model, cols: np.ndarray):
-    """A shallow copy of ``model`` with the upper bounds of ``cols`` set to 0."""
-    lb, ub = model.bounds()
-    ub = ub.copy()
-    ub[cols] = 0.0
-    return _with_bounds(model, lb, ub)
+    def _ub(self, closed):
+        ub = self.ub.copy()
+        if closed is not None:
+            ub[self.cols[closed]] = 0.0
+        return ub
+
+    def column(self, x: np.ndarray) -> dict:
+        """A plan as a master column: its value [Mbit], the cliques it uses and its use of
+        each (the piece's ``u``)."""
+        used = x[self.cols] > INT_TOL
+        order = np.argsort(self.clique[used])
+        return dict(value=float(self.base @ x), cliques=self.clique[used][order], use=np.minimum(x[self.cols][used][order], 1.0))
+
+    def priced(self, price: np.ndarray) -> dict:
+        """The priced program at clique prices ``price``: ``bound`` (an upper bound of its
+        optimum, [Mbit], without the prices' constant), its LP plan as a column and, where
+        its integer columns round up within every row, that plan as an integer column
+        (``integer``; else the priced MILP's plan)."""
+        t0 = time.perf_counter()
+        self._set(price)
+        x = self._run()
+        if x is None:
+            raise RuntimeError(f"satellite {self.p.satellite_names[0]}: priced LP not optimal")
+        bound = float(self.h.getInfo().objective_function_value) + USE_WEIGHT * self.cols.size
+        out = self.column(x)
+        xr = self.rounded(x)
+        if xr is None:          # the rounding breaks a row: the MILP itself
+            res = self._milp(price)
+            if res.x is not None:
+                xr = res.x
+                bound = min(bound, float(res.bound if res.bound is not None else bound))
+        out.update(bound=bound, integer=None if xr is None else self.column(xr), seconds=time.perf_counter() - t0)
+        return out
+
+    def repaired(self, cliques: np.ndarray, time_limit_s=None) -> dict | None:
+        """The column of the satellite's best plan with only the shared pieces of ``cliques`` open."""
+        x = self._open(cliques, time_limit_s)
+        return None if x is None else self.column(x)
+
+    def _open(self, cliques, time_limit_s=None):
+        closed = ~np.isin(self.clique, cliques)
+        self._set(None, closed)
+        try:
+            x = self._run()
+            xr = None if x is None else self.rounded(x)
+            if xr is None:
+                xr = self._milp(None, closed, time_limit_s).x
+        finally:
+            self._set(None)
+        return xr
+
+    def plan(self, cliques: np.ndarray, time_limit_s=None) -> Schedule:
+        """The satellite's best plan with only the shared pieces of ``cliques`` open."""
+        xr = self._open(cliques, time_limit_s)
+        if xr is not None:
+            obj = float(self.base @ xr)
+            res = HighsResult("optimal", xr, obj, obj, 0.0, 0.0, "Optimal")
+        else:
+            res = HighsResult("error", None, float("nan"), None, None, 0.0, "no plan with these pieces")
+        return _schedule_from(self.p, self.model, self.ix, res, "milp", self.fidelity, self.perpetual,
+                              self.build_s, None)
 
 
 def _with_bounds(model, lb: np.ndarray, ub: np.ndarray):
@@ -226,6 +223,21 @@ def _with_bounds(model, lb: np.ndarray, ub: np.ndarray):
     m = copy.copy(model)
     cut = np.cumsum([b.size for b in model.blocks.values()])[:-1]
     m.lb, m.ub = list(np.split(lb.copy(), cut)), list(np.split(ub.copy(), cut))
+    return m
+
+
+def _with_cost(model, cols: np.ndarray, delta: np.ndarray):
+    """A shallow copy of ``model`` with ``delta`` added to the costs of ``cols``."""
+    import copy
+    m = copy.copy(model)
+    m.cost = dict(model.cost)
+    for name, b in model.blocks.items():
+        sel = (cols >= b.start) & (cols < b.start + b.size)
+        if sel.any():
+            c = np.array(m.cost.get(name, np.zeros(b.size)), float, copy=True)
+            c = np.broadcast_to(c, (b.size,)).copy()
+            np.add.at(c, cols[sel] - b.start, delta[sel])
+            m.cost[name] = c
     return m
 
 
@@ -241,19 +253,25 @@ def _program(key, s, payload) -> SatelliteProgram:
     return prog
 
 
-def task_cells(key, s, payload):
-    """Worker task: build satellite ``s``'s program; its contested cells and their Mbit."""
-    return _program(key, s, payload).cells()
+def task_alone(key, s, payload):
+    """Worker task: build satellite ``s``'s program; the column of its plan without any
+    shared piece (the master's always-feasible column)."""
+    return _program(key, s, payload).repaired(np.zeros(0, np.int64))
 
 
 def task_priced(key, s, payload, price):
-    """Worker task: satellite ``s``'s priced LP (:meth:`SatelliteProgram.priced`)."""
+    """Worker task: satellite ``s``'s priced program (:meth:`SatelliteProgram.priced`)."""
     return _program(key, s, payload).priced(price)
 
 
-def task_repaired(key, s, payload, closed, time_limit_s, mip_gap):
-    """Worker task: satellite ``s``'s MILP with ``closed`` cells shut (:meth:`SatelliteProgram.repaired`)."""
-    return _program(key, s, payload).repaired(closed, time_limit_s=time_limit_s, mip_gap=mip_gap)
+def task_repaired(key, s, payload, cliques, time_limit_s):
+    """Worker task: the column of satellite ``s``'s plan with ``cliques`` open."""
+    return _program(key, s, payload).repaired(cliques, time_limit_s)
+
+
+def task_plan(key, s, payload, cliques, time_limit_s):
+    """Worker task: satellite ``s``'s plan with ``cliques`` open (:meth:`SatelliteProgram.plan`)."""
+    return _program(key, s, payload).plan(cliques, time_limit_s)
 
 
 def task_release(key):
@@ -313,341 +331,333 @@ def _runner(payloads, scheduler_address, workers):
         yield _Dask(client, payloads)
 
 
-# ---------------------------------------------------------------------- the dual
+# ---------------------------------------------------------------------- the master
+@dataclass
 class Master:
-    """The restricted master of Dantzig-Wolfe decomposition (Dantzig & Wolfe 1960): the
-    fleet LP over convex combinations of the satellite plans seen so far.
+    """The restricted master over the columns generated so far (module docstring).
 
-        max  sum_k value_k mu_k
-        s.t. sum_k use_k[c] mu_k <= 1      every contested cell c     (dual: price[c] >= 0)
-             sum_{k of s} mu_k   <= 1      every satellite s          (the idle plan is the rest)
-             mu >= 0
+    A column is a satellite plan: its value [Mbit], the cliques it uses and its use of
+    each (a piece's ``u``, fractional in a relaxed plan).  The LP takes every column at its
+    use; the MIP (price-and-branch) only the integer plans, each using its cliques whole."""
 
-    Every column is a plan of one satellite's relaxation (a priced plan or a repaired
-    one), so the master's value is a fleet value the relaxation reaches (a lower bound on
-    the relaxation's optimum), and its cell prices are the multipliers at which the plans
-    seen so far are in balance.
-    """
+    n_sat: int
+    n_cliques: int
+    sat: list = field(default_factory=list)
+    value: list = field(default_factory=list)
+    cliques: list = field(default_factory=list)
+    use: list = field(default_factory=list)
+    integer: list = field(default_factory=list)
 
-    def __init__(self, n_sat: int, n_cells: int):
-        self.n_sat, self.n_cells = n_sat, n_cells
-        self.sat: list[int] = []
-        self.value: list[float] = []
-        self.cells: list[np.ndarray] = []
-        self.use: list[np.ndarray] = []
-
-    def add(self, s: int, value_mbit: float, cells: np.ndarray, use: np.ndarray) -> None:
-        """A plan of satellite ``s``: its value [Mbit] and its share of each cell it uses."""
+    def add(self, s: int, column: dict, integer: bool) -> int:
+        """Column ``column`` (``value``, ``cliques``, ``use``) of satellite ``s``; a duplicate
+        of one already there is dropped."""
+        cl = np.asarray(column["cliques"], np.int64)
+        use = np.ones(cl.size) if integer else np.asarray(column["use"], float)
+        for k in np.flatnonzero(np.asarray(self.sat, int) == s):
+            if self.integer[k] == integer and self.cliques[k].size == cl.size and np.array_equal(self.cliques[k], cl) \
+                    and np.allclose(self.use[k], use, atol=1e-9) and self.value[k] >= column["value"] - 1e-9:
+                return int(k)
         self.sat.append(int(s))
-        self.value.append(float(value_mbit))
-        self.cells.append(np.asarray(cells, np.int64))
-        self.use.append(np.asarray(use, float))
+        self.value.append(float(column["value"]))
+        self.cliques.append(cl)
+        self.use.append(use)
+        self.integer.append(bool(integer))
+        return len(self.sat) - 1
 
-    def solve(self, center: np.ndarray | None = None, delta: float = np.inf) -> tuple[float, np.ndarray, np.ndarray]:
-        """``(value [Mbit], price (n_cells,), share (n_sat, n_cells))``: the master's optimum,
-        its cell duals and each satellite's share of each cell in it.
+    def _rows(self, cols):
+        K = cols.size
+        col = np.concatenate([np.full(self.cliques[k].size, i) for i, k in enumerate(cols)] + [np.zeros(0, int)])
+        cl = np.concatenate([self.cliques[k] for k in cols] + [np.zeros(0, np.int64)])
+        use = np.concatenate([self.use[k] for k in cols] + [np.zeros(0)])
+        A = sp.csr_matrix((use, (cl, col)), shape=(self.n_cliques, K))
+        conv = sp.csr_matrix((np.ones(K), (np.asarray(self.sat)[cols], np.arange(K))), shape=(self.n_sat, K))
+        return A, conv
 
-        With a stability ``center``, the duals are kept within ``center +- delta`` (box
-        stabilisation, du Merle, Villeneuve, Desrosiers & Hansen 1999): a cell may then be
-        over-used at a cost of ``center + delta`` per unit share, and under-used at a gain
-        of ``center - delta``, so the value is that of the penalised master.
-        """
-        import scipy.sparse as sp
+    def solve_lp(self) -> tuple[float, np.ndarray, sp.csr_matrix]:
+        """``(value [Mbit], price (n_cliques,), share (n_sat, n_cliques))``: the master LP's
+        optimum, its clique duals and each satellite's use of each clique in it."""
         from scipy.optimize import linprog
-        K, C = len(self.sat), self.n_cells
-        col = np.concatenate([np.full(c.size, k) for k, c in enumerate(self.cells)])
-        A = sp.csr_matrix((np.concatenate(self.use), (np.concatenate(self.cells), col)), shape=(C, K))
-        conv = sp.csr_matrix((np.ones(K), (self.sat, np.arange(K))), shape=(self.n_sat, K))
-        cost, blocks = [-np.asarray(self.value)], [sp.vstack([A, conv])]
-        if center is not None and np.isfinite(delta):
-            eye = sp.vstack([sp.identity(C), sp.csr_matrix((self.n_sat, C))])
-            lower = np.maximum(center - delta, 0.0)
-            cost += [center + delta, -lower]
-            blocks += [-eye, eye]
-        res = linprog(np.concatenate(cost), A_ub=sp.hstack(blocks).tocsr(), b_ub=np.ones(C + self.n_sat),
-                      bounds=(0, None), method="highs")
+        cols = np.arange(len(self.sat))
+        A, conv = self._rows(cols)
+        res = linprog(-np.asarray(self.value), A_ub=A, b_ub=np.ones(self.n_cliques), A_eq=conv,
+                      b_eq=np.ones(self.n_sat), bounds=(0, None), method="highs")
         if res.status != 0:
             raise RuntimeError(f"restricted master: {res.message}")
-        price = np.maximum(-np.asarray(res.ineqlin.marginals[:C]), 0.0)
-        share = (sp.csr_matrix((res.x[:K], (self.sat, np.arange(K))), shape=(self.n_sat, K)) @ A.T).toarray()
-        return float(-res.fun), price, share
+        share = (conv @ sp.diags(res.x) @ A.T).tocsr()
+        return float(-res.fun), np.maximum(-np.asarray(res.ineqlin.marginals), 0.0), share
+
+    def solve_mip(self, time_limit_s: float | None = None) -> tuple[float, np.ndarray] | None:
+        """``(value [Mbit], column chosen per satellite)``: one integer column per satellite,
+        each clique used by at most one, or None without an integer solution in time."""
+        from scipy.optimize import LinearConstraint, milp
+        cols = np.flatnonzero(self.integer)
+        A, conv = self._rows(cols)
+        opts = {} if time_limit_s is None else {"time_limit": max(float(time_limit_s), 1.0)}
+        res = milp(-np.asarray(self.value)[cols], integrality=np.ones(cols.size), bounds=(0, 1),
+                   constraints=[LinearConstraint(A, -np.inf, 1.0), LinearConstraint(conv, 1.0, 1.0)],
+                   options=dict(opts, mip_rel_gap=1e-6))
+        if res.x is None:
+            return None
+        pick = cols[np.round(res.x) > 0.5]
+        chosen = np.full(self.n_sat, -1)
+        chosen[np.asarray(self.sat)[pick]] = pick
+        return float(np.asarray(self.value)[pick].sum()), chosen
 
 
-def aggregate_prices(cell_bits, alone_mbit: np.ndarray, n_cells: int) -> tuple[np.ndarray, np.ndarray]:
-    """Starting multipliers and shares from the fleet's transport relaxation.
+def lp_clique_prices(p: ScheduleProblem, contacts: Contacts, perpetual: str, end_energy_j=None,
+                     solver: str = "choose", time_limit_s: float | None = None):
+    """``(value [Mbit], price (n_cliques,), share (S, n_cliques))``: the monolithic contact
+    LP of the fleet, the duals of its clique rows and each satellite's use of each clique
+    (None if it does not solve in ``time_limit_s``).
 
-    Each satellite may send through the contested cells at most what it sends through them
-    when it has the stations to itself (``alone_mbit`` [Mbit], its priced plan at price 0),
-    at its best rate in each cell, and each cell serves one satellite:
-
-        max sum_sc bits[s, c] x[s, c]   s.t.  sum_s x[s, c] <= 1,  sum_c bits[s, c] x[s, c] <= alone[s],  0 <= x <= 1
-
-    Timing, energy and buffers are left out, so it is not a bound; its cell duals price the
-    cells that are scarce for the fleet as a whole, which the priced plans then correct.
-    Returns ``(price (n_cells,), share (n_sat, n_cells))``.
-    """
-    import scipy.sparse as sp
-    from scipy.optimize import linprog
-    S = len(cell_bits)
-    sat = np.concatenate([np.full(c.size, s) for s, (c, _) in enumerate(cell_bits)])
-    cell = np.concatenate([c for c, _ in cell_bits]).astype(np.int64)
-    bits = np.concatenate([b for _, b in cell_bits])
-    K = sat.size
-    if not K:
-        return np.zeros(n_cells), np.zeros((S, n_cells))
-    A = sp.vstack([sp.csr_matrix((np.ones(K), (cell, np.arange(K))), shape=(n_cells, K)),
-                   sp.csr_matrix((bits, (sat, np.arange(K))), shape=(S, K))]).tocsr()
-    res = linprog(-bits, A_ub=A, b_ub=np.r_[np.ones(n_cells), np.maximum(alone_mbit, 0.0)], bounds=(0, 1),
-                  method="highs")
-    if res.status != 0:
-        return np.zeros(n_cells), np.zeros((S, n_cells))
-    share = np.zeros((S, n_cells))
-    share[sat, cell] = res.x
-    return np.maximum(-np.asarray(res.ineqlin.marginals[:n_cells]), 0.0), share
-
-
-@dataclass
-class DualState:
-    """The best Lagrangian bound and its multipliers (the stability centre of the master's
-    box) and the box's half width ``delta`` [Mbit per unit share]."""
-
-    best_bound: float = np.inf
-    best_price: np.ndarray | None = None
-    delta: float = np.inf
-    history: list | None = None
-    stall: int = 0
-
-    def record(self, bound: float, price: np.ndarray) -> None:
-        """Record ``bound`` = L(price).  Once the box is set (``delta`` finite), ``PATIENCE``
-        rounds without a better bound shrink it around the best multipliers."""
-        if self.history is None:
-            self.history = []
-        self.history.append(float(bound))
-        if bound < self.best_bound:
-            self.best_bound, self.best_price, self.stall = float(bound), np.array(price, float), 0
-        elif np.isfinite(self.delta):
-            self.stall += 1
-            if self.stall >= PATIENCE:
-                self.delta, self.stall = self.delta * BOX_SHRINK, 0
-
-
-def _owners(share: np.ndarray, cell_bits, n_cells) -> np.ndarray:
-    """The satellite each contested cell goes to: the largest share in ``share`` (S, n_cells),
-    then the most Mbit per share."""
-    score = np.full(n_cells, -np.inf)
-    owner = np.full(n_cells, -1)
-    for s, (cells, bits) in enumerate(cell_bits):
-        val = share[s, cells] + 1e-6 * bits / max(float(bits.max()) if bits.size else 1.0, 1e-12)
-        better = val > score[cells]
-        score[cells[better]] = val[better]
-        owner[cells[better]] = s
-    return owner
-
-
-def _plan_cells(plan: Schedule, cell_id: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-    """``(cells, share)``: the contested cells a one-satellite plan transmits in and its
-    share of each (``tx_time``, a fraction of the step)."""
-    share = np.asarray(plan.tx_time[0]).sum(axis=-1).ravel()
-    on = np.flatnonzero((share > 1e-9) & (cell_id >= 0))
-    cells = cell_id[on]
-    order = np.argsort(cells)
-    return cells[order], share[on][order]
-
-
-def _repair(run, key, owner, cell_bits, time_limit_s, mip_gap, only=None):
-    """Every satellite's MILP (or those in ``only``) with the cells ``owner`` gives to others shut."""
-    sats = range(len(cell_bits)) if only is None else only
-    closed = [cell_bits[s][0][owner[cell_bits[s][0]] != s] for s in sats]
-    return run.map(task_repaired, key, closed, [time_limit_s] * len(closed), [mip_gap] * len(closed),
-                   sats=list(sats))
-
-
-def _second_chance(plans, owner, share, cell_bits, cell_id) -> tuple[np.ndarray, list[int]]:
-    """Owners for a second repair and the satellites it re-solves.
-
-    Each satellite keeps the cells its repaired plan transmits in; a cell its owner left
-    unused goes to the satellite with the next largest share among those that can use it
-    (never back to the one that left it).  Only the satellites given new cells are
-    re-solved, each keeping what it used, so none loses value."""
-    S, n_cells = share.shape
-    used = np.full(n_cells, -1)
-    for s, pl in enumerate(plans):
-        cells, _ = _plan_cells(pl, cell_id)
-        used[cells] = s
-    free = np.flatnonzero(used < 0)
-    if not free.size:
-        return owner, []
-    score = np.full((S, free.size), -np.inf)
-    for s, (cells, _) in enumerate(cell_bits):
-        if not cells.size:
-            continue
-        pos = np.searchsorted(cells, free)
-        ok = (pos < cells.size) & (cells[np.minimum(pos, cells.size - 1)] == free)
-        score[s, ok] = share[s, free[ok]] + 1e-6
-    had = owner[free] >= 0
-    score[owner[free][had], np.flatnonzero(had)] = -np.inf
-    new_owner = np.where(np.isfinite(score.max(axis=0)), score.argmax(axis=0), -1)
-    give = new_owner >= 0
-    out = np.where(used >= 0, used, owner)
-    out[free[give]] = new_owner[give]
-    return out, sorted(set(int(x) for x in new_owner[give]))
-
-
-def _plan_mbit(plan: Schedule) -> float:
-    """A repaired plan's objective [Mbit] (0 without a plan)."""
-    return float(plan.info.get("objective_utility_mbit") or 0.0)
-
-
-def _value_mbit(plans) -> float:
-    return float(sum(_plan_mbit(p) for p in plans))
-
-
-def _repaired_fleet(run, key, owner, share, cell_bits, cell_id, left, n_sat) -> list:
-    """Every satellite repaired under ``owner``, then up to ``SECOND_CHANCES`` rounds of
-    :func:`_second_chance` while the clock ``left()`` allows (a re-solved satellite's plan
-    is kept where it is worth at least its last)."""
-    t0 = time.perf_counter()
-    plans = _repair(run, key, owner, cell_bits, _sub_limit(left(), run.n_workers, n_sat), 1e-4)
-    for _ in range(SECOND_CHANCES):
-        if not all(pl.has_plan for pl in plans) or left() < 2 * (time.perf_counter() - t0):
+    ``solver`` is HiGHS's LP solver (``choose``, ``simplex``, ``ipm``, ``hipo``, ``pdlp``)."""
+    import highspy
+    model, ix = build_program(p, "lp", exclusive=True, perpetual=perpetual, end_energy_j=end_energy_j,
+                              exclusivity="contact", contacts=contacts)
+    with _quiet_stdout(True):
+        h = highspy.Highs()
+    h.setOptionValue("output_flag", False)
+    h.setOptionValue("solver", solver)
+    if time_limit_s is not None:
+        h.setOptionValue("time_limit", float(max(time_limit_s, 1.0)))
+    with _quiet_stdout(True):
+        h.passModel(_highs_lp(model, names=False))
+        h.run()
+    if h.modelStatusToString(h.getModelStatus()) != "Optimal":
+        return None
+    value = float(h.getInfo().objective_function_value)
+    C = contacts.n_cliques
+    first = 0
+    for rb in model.rows:
+        if rb.name == "contact_clique":
             break
-        owner, again = _second_chance(plans, owner, share, cell_bits, cell_id)
-        if not again:
-            break
-        limit = _sub_limit(left(), run.n_workers, n_sat)
-        for s, pl in zip(again, _repair(run, key, owner, cell_bits, limit, 1e-4, only=again)):
-            if pl.has_plan and _plan_mbit(pl) >= _plan_mbit(plans[s]):
-                plans[s] = pl
-    return plans
+        first += rb.lo.size
+    else:
+        return value, np.zeros(C), sp.csr_matrix((p.n_sat, C))
+    sol = h.getSolution()
+    # HiGHS's row duals of a maximisation: a binding <= row has a dual >= 0
+    price = np.maximum(np.asarray(sol.row_dual)[first:first + C], 0.0)
+    u = model.value(np.asarray(sol.col_value), "u")
+    cl = contacts.clique[ix.u_piece]
+    on = cl >= 0
+    share = sp.csr_matrix((np.clip(u[on], 0.0, 1.0), (contacts.satellite[ix.u_piece][on], cl[on])),
+                          shape=(p.n_sat, C))
+    return value, price, share
 
 
-def _priced_round(run, key, price, S, master: Master, state: DualState) -> tuple[float, list]:
-    """Every satellite's priced plan at ``price``: L(price) recorded, the plans added to
-    the master at their own value."""
-    results = run.map(task_priced, key, [price] * S)
-    bound = sum(r["objective_mbit"] for r in results) + float(price.sum())
-    state.record(bound, price)
-    for s, r in enumerate(results):
-        master.add(s, r["objective_mbit"] + float(price[r["cells"]] @ r["use"]), r["cells"], r["use"])
-    return bound, results
+def owners(share: sp.csr_matrix) -> np.ndarray:
+    """(n_cliques,) the satellite with the largest use of each clique in ``share`` (S, C), -1
+    where none uses it."""
+    dense = share.tocsc()
+    out = np.full(share.shape[1], -1)
+    best = np.zeros(share.shape[1])
+    coo = dense.tocoo()
+    order = np.lexsort((coo.row, -coo.data, coo.col))
+    first = np.r_[True, coo.col[order][1:] != coo.col[order][:-1]] if order.size else np.zeros(0, bool)
+    pick = order[first]
+    ok = coo.data[pick] > INT_TOL
+    out[coo.col[pick][ok]] = coo.row[pick][ok]
+    best[coo.col[pick][ok]] = coo.data[pick][ok]
+    return out
 
 
 # ---------------------------------------------------------------------- entry point
+@dataclass
+class _Run:
+    """The iterations' state: best bound and its prices, best plan, clocks."""
+
+    bound: float = np.inf
+    center: np.ndarray | None = None
+    plan_value: float = -np.inf
+    chosen: np.ndarray | None = None
+    master_lp: float | None = None
+    lp_mbit: float | None = None
+    history: list = field(default_factory=list)
+    clock: dict = field(default_factory=lambda: {"priced": 0.0, "mip": 0.0, "lp": 0.0, "repair": 0.0})
+
+    def gap(self) -> float:
+        return (self.bound - self.plan_value) / max(abs(self.bound), 1e-12)
+
+
+def _priced_round(run, key, price, S, master: Master, st: _Run) -> float:
+    t0 = time.perf_counter()
+    results = run.map(task_priced, key, [price] * S)
+    bound = sum(r["bound"] for r in results) + float(price.sum())
+    st.history.append(float(bound))
+    if bound < st.bound:
+        st.bound, st.center = float(bound), np.array(price, float)
+    for s, r in enumerate(results):
+        master.add(s, r, integer=False)
+        if r["integer"] is not None:
+            master.add(s, r["integer"], integer=True)
+    st.clock["priced"] = time.perf_counter() - t0
+    return bound
+
+
+def _repair(run, key, share, master: Master, st: _Run, limit_s, rounds: int = SECOND_CHANCES) -> None:
+    """Each clique to the satellite with the largest use of it in ``share``; every
+    satellite re-solved with only its cliques open: a fleet plan (and integer columns).
+    Then cliques no satellite's plan uses go to the satellite with the next largest use
+    (never back to one that left it), and only those satellites are re-solved, keeping
+    what they used (``rounds`` times)."""
+    t0 = time.perf_counter()
+    S, C = master.n_sat, master.n_cliques
+    share = share.tocsr().copy()
+    owner = owners(share)
+    sats = list(range(S))
+    open_ = [np.flatnonzero(owner == s) for s in range(S)]
+    cols: list = [None] * S
+    for r in range(rounds + 1):
+        got = run.map(task_repaired, key, [open_[s] for s in sats], [limit_s] * len(sats), sats=sats)
+        for s, c in zip(sats, got):
+            if c is not None and (cols[s] is None or c["value"] >= cols[s]["value"] - 1e-9):
+                cols[s] = c
+        if any(c is None for c in cols) or r == rounds:
+            break
+        used = np.zeros(C, bool)
+        for c in cols:
+            used[c["cliques"]] = True
+        left_by = np.flatnonzero(~used & (owner >= 0))
+        if not left_by.size:
+            break
+        # the leaver's use no longer counts; the next largest takes the clique
+        share = share.tolil()
+        share[owner[left_by], left_by] = 0.0
+        share = share.tocsr()
+        nxt = owners(share[:, left_by]) if left_by.size else np.zeros(0, int)
+        give = nxt >= 0
+        owner[left_by] = np.where(give, nxt, -1)
+        sats = sorted(set(int(x) for x in nxt[give]))
+        if not sats:
+            break
+        for s in sats:
+            open_[s] = np.union1d(cols[s]["cliques"], left_by[give][nxt[give] == s])
+    if all(c is not None for c in cols):
+        idx = np.array([master.add(s, c, integer=True) for s, c in enumerate(cols)])
+        value = float(sum(c["value"] for c in cols))
+        if value > st.plan_value:
+            st.plan_value, st.chosen = value, idx
+    st.clock["repair"] = time.perf_counter() - t0
+
+
+def _master_mip(master: Master, st: _Run, time_limit_s) -> None:
+    t0 = time.perf_counter()
+    out = master.solve_mip(time_limit_s)
+    if out is not None and out[0] > st.plan_value:
+        st.plan_value, st.chosen = out
+    st.clock["mip"] = time.perf_counter() - t0
+
+
 def decompose(problem: ScheduleProblem, *, fidelity: str = "actualized", perpetual: str = "cyclic",
               end_energy_j=None, time_limit_s: float | None = None, mip_gap: float = 1e-3,
               iterations: int = 60, scheduler_address: str | None = None, workers: int | None = None,
+              lp_start_sats: int = LP_START_SATS, lp_solver: str = "choose", seed: int = 0,
               verbose: bool = False) -> Schedule:
-    """The fleet plan of ``problem`` by Lagrangian decomposition (module docstring).
+    """The fleet plan of ``problem`` by column generation over contacts (module docstring).
 
     Parameters
     ----------
     fidelity : topological | actualized (maximum-model problems go through too);
         exclusivity is what is decomposed, and is enforced at every fidelity
-    time_limit_s : wall-clock budget [s] of the whole run (iterations stop early, the
-        last repair gets what is left)
-    mip_gap : relative gap at which the iterations stop (bound against the best plan)
+    time_limit_s : wall-clock budget [s] of the whole run
+    mip_gap : relative gap (bound against the best plan) at which the iterations stop
     iterations : most priced rounds
     scheduler_address : ``tcp://host:port`` of an existing Dask scheduler; default an
         embedded LocalCluster of ``workers`` processes (2); ``workers=0``: serial, here
+    lp_start_sats : fleets of at most this many satellites start from the duals of their
+        monolithic contact LP (solved by HiGHS's ``lp_solver``); the later rounds then
+        price plans around those duals (log-normal factors of spread :data:`SPREAD`,
+        drawn from ``seed``) for the master MIP
 
-    Returns a :class:`Schedule` of the whole fleet: ``bound_bits`` the best dual bound,
-    ``mip_gap`` = (bound - plan value) / bound, ``info["dual_history_mbit"]`` the bound
-    per priced round.
+    Returns a :class:`Schedule` of the whole fleet: ``bound_bits`` the best Lagrangian bound
+    (of the contact MILP), ``mip_gap`` = (bound - plan value) / bound,
+    ``info["dual_history_mbit"]`` the bound per priced round, ``info["lp_relaxation_mbit"]``
+    the monolithic contact LP where it was solved, ``info["master_lp_mbit"]`` the last
+    restricted master LP.
     """
     t0 = time.perf_counter()
     p = at_fidelity(problem, fidelity)
     S = p.n_sat
-    contested = contested_cells(p)
-    cell_id = np.full(contested.size, -1, np.int64)
-    n_cells = int(contested.sum())
-    cell_id[np.flatnonzero(contested.ravel())] = np.arange(n_cells)
+    contacts = fleet_contacts(p)
+    C = contacts.n_cliques
     end = None if end_energy_j is None else np.broadcast_to(np.asarray(end_energy_j, float), (S,))
-    payloads = [(p.select([s]), cell_id, perpetual, None if end is None else end[s:s + 1], fidelity)
+    payloads = [(p.select([s]), contacts.select([s]), perpetual, None if end is None else end[s:s + 1], fidelity)
                 for s in range(S)]
     key = f"decompose-{id(problem)}-{time.time_ns()}"
     left = lambda: np.inf if time_limit_s is None else float(time_limit_s) - (time.perf_counter() - t0)
-    state, master = DualState(), Master(S, n_cells)
-    best: list = [None, -np.inf]
-    clock = {"priced": 0.0, "repair": 0.0}
+    master, st = Master(S, C), _Run()
+    rng = np.random.default_rng(seed)
     n_iter = 0
     with _runner(payloads, scheduler_address, workers) as run:
         try:
-            cell_bits = run.map(task_cells, key)
+            alone = run.map(task_alone, key)
+            if any(a is None for a in alone):
+                raise RuntimeError("a satellite has no plan without shared pieces")
+            st.chosen = np.array([master.add(s, a, integer=True) for s, a in enumerate(alone)])
+            st.plan_value = float(sum(a["value"] for a in alone))
             build_s = time.perf_counter() - t0
-
-            def gap() -> float:
-                return (state.best_bound - best[1]) / max(abs(state.best_bound), 1e-12)
-
-            def priced(price):
+            sub_limit = lambda: None if not np.isfinite(left()) else max(left() / max(np.ceil(S / run.n_workers), 1.0), 1.0)
+            price, share = np.zeros(C), None
+            if C and S <= lp_start_sats:
                 ta = time.perf_counter()
-                bound, results = _priced_round(run, key, price, S, master, state)
-                clock["priced"] = time.perf_counter() - ta
-                if verbose:
-                    print(f"priced round {len(state.history)}: L {bound:.3f} best bound {state.best_bound:.3f} "
-                          f"({clock['priced']:.1f} s)", flush=True)
-                return bound, results
-
-            def repair(share):
-                tr = time.perf_counter()
-                plans = _repaired_fleet(run, key, _owners(share, cell_bits, n_cells), share, cell_bits, cell_id,
-                                        left, S)
-                if all(pl.has_plan for pl in plans):
-                    for s, pl in enumerate(plans):
-                        master.add(s, _plan_mbit(pl), *_plan_cells(pl, cell_id))
-                    value = _value_mbit(plans)
-                    if value > best[1]:
-                        best[:] = [plans, value]
-                clock["repair"] = time.perf_counter() - tr
-                if verbose:
-                    print(f"repair: plan {best[1]:.3f} Mbit ({clock['repair']:.1f} s)", flush=True)
-
-            _, alone = priced(np.zeros(n_cells))
-            n_iter = 1
-            alone_mbit = np.array([float(r["use"] @ cell_bits[s][1][np.searchsorted(cell_bits[s][0], r["cells"])])
-                                   if r["cells"].size else 0.0 for s, r in enumerate(alone)])
-            start_price, start_share = aggregate_prices(cell_bits, alone_mbit, n_cells)
-            repair(start_share)
-            if n_cells and start_price.any() and left() > clock["priced"] + clock["repair"]:
-                priced(start_price)
+                lp = lp_clique_prices(p, contacts, perpetual, end, lp_solver,
+                                      None if not np.isfinite(left()) else 0.5 * left())
+                st.clock["lp"] = time.perf_counter() - ta
+                if lp is not None:
+                    st.lp_mbit, price, share = lp
+            while n_iter < iterations:
+                bound = _priced_round(run, key, price, S, master, st)
                 n_iter += 1
-            scale = float(start_price.max(initial=0.0)) or max([float(b.max()) for _, b in cell_bits if b.size],
-                                                               default=1.0)
-            state.delta = BOX_START * scale
-            last_repair_value = -np.inf
-            while n_iter < iterations and gap() > mip_gap and n_cells:
-                value_m, price_m, share_m = master.solve(state.best_price, state.delta)
-                if left() < clock["priced"] + 1.2 * clock["repair"]:
+                if not C:
                     break
-                if value_m > last_repair_value + 0.5 * mip_gap * abs(state.best_bound) \
-                        and n_iter % REPAIR_EVERY == 0 and left() > clock["priced"] + 2.4 * clock["repair"]:
-                    repair(share_m)
-                    last_repair_value = value_m
-                priced(price_m)
-                n_iter += 1
-            if n_cells and gap() > mip_gap and left() > 1.2 * clock["repair"]:
-                repair(master.solve(state.best_price, state.delta)[2])
+                st.master_lp, price_m, share_m = master.solve_lp()
+                if share is not None or n_iter % MIP_EVERY == 0:
+                    _repair(run, key, share if share is not None else share_m, master, st, sub_limit())
+                    share = None
+                    if st.gap() > mip_gap:
+                        _master_mip(master, st, min(max(0.25 * left(), 1.0), 60.0))
+                if verbose:
+                    print(f"round {n_iter}: L {bound:.3f} bound {st.bound:.3f} master LP {st.master_lp:.3f} "
+                          f"plan {st.plan_value:.3f} ({st.clock['priced']:.1f} s priced, "
+                          f"{st.clock['repair']:.1f} s repair)", flush=True)
+                if st.gap() <= mip_gap:
+                    break
+                if left() < 2.0 * st.clock["priced"] + st.clock["mip"] + st.clock["repair"] + 5.0:
+                    break
+                if st.lp_mbit is not None:
+                    # the duals are optimal: plans at prices scattered around them, for the master MIP
+                    sigma = SPREAD[(n_iter - 1) % len(SPREAD)]
+                    price = st.center * rng.lognormal(0.0, sigma, C)
+                else:
+                    price = ALPHA * st.center + (1.0 - ALPHA) * price_m
+            if C and st.gap() > mip_gap and left() > 5.0:
+                _master_mip(master, st, min(max(0.5 * left() - 2.0, 1.0), 120.0))
+            cliques = [master.cliques[k] for k in st.chosen]
+            plans = run.map(task_plan, key, cliques, [sub_limit()] * S)
         finally:
             with contextlib.suppress(Exception):
                 run.broadcast(task_release, key)
-    return _fleet_schedule(p, best[0], state, best[1], n_iter, n_cells, build_s,
+    value = float(sum(_plan_mbit(pl) for pl in plans))
+    return _fleet_schedule(p, plans if all(pl.has_plan for pl in plans) else None, st, value, n_iter, C, build_s,
                            time.perf_counter() - t0, fidelity, perpetual, run.n_workers, mip_gap)
 
 
-def _sub_limit(left_s: float, n_workers: int, n_sat: int) -> float | None:
-    if not np.isfinite(left_s):
-        return None
-    return max(left_s / max(np.ceil(n_sat / max(n_workers, 1)), 1.0), 0.5)
+def _plan_mbit(plan: Schedule) -> float:
+    return float(plan.info.get("objective_utility_mbit") or 0.0)
 
 
-def _fleet_schedule(p, plans, state: DualState, value_mbit, n_iter, n_cells, build_s, total_s,
+def _fleet_schedule(p, plans, st: _Run, value_mbit, n_iter, n_cliques, build_s, total_s,
                     fidelity, perpetual, n_workers, mip_gap) -> Schedule:
-    bound_bits = float(state.best_bound) * MBIT
-    info = {"solver": "HIGHS", "method_detail": "Lagrangian decomposition (Dantzig-Wolfe master, Wentges smoothing)",
-            "iterations": n_iter, "contested_cells": n_cells, "workers": n_workers,
-            "dual_history_mbit": [float(b) for b in (state.history or [])],
+    bound_bits = float(st.bound) * MBIT
+    info = {"solver": "HIGHS", "method_detail": "column generation over contacts (Wentges smoothing, "
+            "price-and-branch)", "iterations": n_iter, "cliques": n_cliques, "workers": n_workers,
+            "dual_history_mbit": [float(b) for b in st.history],
+            "lp_relaxation_mbit": st.lp_mbit, "master_lp_mbit": st.master_lp,
+            "master_mip_mbit": float(st.plan_value) if np.isfinite(st.plan_value) else None,
+            "lp_seconds": round(st.clock["lp"], 3),
             "objective_utility_mbit": float(value_mbit) if plans else None}
     if plans is None:
-        return Schedule.idle(p, "decompose", "time_limit", reason="no repaired fleet plan within the time limit",
+        return Schedule.idle(p, "decompose", "time_limit", reason="no fleet plan within the time limit",
                              fidelity=fidelity, perpetual=perpetual, bound_bits=bound_bits, info=info,
                              build_seconds=build_s, solve_seconds=total_s - build_s)
     stack = lambda name: None if getattr(plans[0], name) is None else np.concatenate(

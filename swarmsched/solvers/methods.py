@@ -26,7 +26,7 @@ __all__ = ["solve", "METHODS", "OPTIMAL_METHODS", "HEURISTIC_METHODS", "FLEET_ME
 
 HEURISTIC_METHODS = ("greedy", "energy-aware", "rolling")
 #: Options only the optimal methods take (the others ignore them).
-OPTIMAL_OPTIONS = ("one_mode_per_step", "start", "station_price", "backend", "verbose")
+OPTIMAL_OPTIONS = ("one_mode_per_step", "start", "station_price", "backend", "verbose", "exclusivity")
 #: Methods that split the fleet (:mod:`swarmsched.solvers.decompose`).
 FLEET_METHODS = ("decompose",)
 METHODS = OPTIMAL_METHODS + HEURISTIC_METHODS + FLEET_METHODS

@@ -68,7 +68,8 @@ def perpetual_rule(perpetual) -> str:
 def solve_optimal(problem: ScheduleProblem, method: str = "milp", *, fidelity: str = "topological",
           perpetual: str = "cyclic", end_energy_j=None, time_limit_s: float | None = None,
           mip_gap: float = 1e-4, one_mode_per_step: bool = False, start: Schedule | None = None,
-          station_price=None, backend: str = "highs", verbose: bool = False) -> Schedule:
+          station_price=None, backend: str = "highs", verbose: bool = False,
+          exclusivity: str = "step") -> Schedule:
     """The optimal plan of ``problem`` by ``method`` (lp | milp | conic).
 
     Parameters
@@ -86,6 +87,8 @@ def solve_optimal(problem: ScheduleProblem, method: str = "milp", *, fidelity: s
     station_price : (T, G) [Mbit per unit of station time share] subtracted from the
         objective (the multipliers of a Lagrangian decomposition)
     backend : highs (LP/MILP straight to HiGHS) | cvxpy (the same model through cvxpy)
+    exclusivity : step | contact: how station exclusivity is written
+        (:data:`swarmsched.solvers.program.EXCLUSIVITY`)
 
     Returns a :class:`Schedule`; infeasible problems come back with
     ``status == "infeasible"`` and a ``reason``, never an exception.
@@ -110,7 +113,7 @@ def solve_optimal(problem: ScheduleProblem, method: str = "milp", *, fidelity: s
         return _out_of_time(start, method, fidelity, time.perf_counter() - t0, "its start plan took the budget")
     model, ix = build_program(p, method, exclusive=is_exclusive(fidelity), perpetual=perpetual,
                               end_energy_j=end_energy_j, one_mode_per_step=one_mode_per_step,
-                              station_price=station_price)
+                              station_price=station_price, exclusivity=exclusivity)
     build_s = time.perf_counter() - t0
     if budget is not None and method == "milp" and start is not None and build_s >= budget:
         return _out_of_time(start, method, fidelity, build_s, "the program's build took the budget")
@@ -242,6 +245,14 @@ def _mip_start(model: LinearModel, ix: Index, start: Schedule | None) -> dict | 
         chosen = np.array([(rates[k][j] if rates[k] else np.nan) for k, j in zip(y_k, y_j)])
         match = np.where(np.isnan(chosen), True, np.isclose(rate_of, chosen, rtol=1e-6))
         out["y"] = (used & match).astype(float)
+    if ix.u_piece is not None:
+        ct = ix.contacts
+        cells = ct.index(ix.p.n_steps, ix.p.n_stations)
+        used_piece = np.zeros(len(ct), bool)
+        s_, t_, g_ = np.nonzero(tx.sum(axis=-1) > 1e-9)
+        pc = cells[s_, t_, g_]
+        used_piece[pc[pc >= 0]] = True
+        out["u"] = used_piece[ix.u_piece].astype(float)
     if ix.v_info is not None:
         key, v_s = ix.v_info
         G = ix.p.n_stations
@@ -287,6 +298,13 @@ def _decode(p: ScheduleProblem, model: LinearModel, ix: Index, xv: np.ndarray) -
         y_s, y_t0, y_g, y_k, _, _ = ix.y_info
         on = model.value(xv, "y") > 0.5
         used[y_s[on], y_t0[on], y_g[on], y_k[on]] = True
+    if "z" in model.blocks:
+        # a re-acquisition mid-pass: the set-up of each radio that transmits in the piece
+        ct, zp = ix.contacts, ix.z_piece
+        for j in np.flatnonzero(model.value(xv, "z") > 0.5):
+            i = zp[j]
+            s_, g_, a, b = ct.satellite[i], ct.station[i], ct.start[i], ct.stop[i]
+            used[s_, a, g_, :] |= tx[s_, a:b, g_, :].sum(axis=0) > 1e-9
     mode_proc = np.zeros(S * T * M)
     mode_col = np.zeros(S * T * M)
     if "pm" in model.blocks:

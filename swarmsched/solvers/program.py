@@ -36,9 +36,10 @@ import numpy as np
 import scipy.sparse as sp
 
 from swarmsched.problem.problem import ScheduleProblem, find_passes, link_support
+from swarmsched.solvers.contacts import Contacts, find_contacts
 from swarmsched.solvers.model import ExpCone, LinearModel
 
-__all__ = ["build_program", "Index", "PERPETUAL", "END_ENERGY_WEIGHT", "MBIT", "KJ", "useful_modes"]
+__all__ = ["build_program", "Index", "PERPETUAL", "EXCLUSIVITY", "END_ENERGY_WEIGHT", "MBIT", "KJ", "useful_modes"]
 
 MBIT = 1e6
 KJ = 1e3
@@ -49,6 +50,12 @@ END_ENERGY_WEIGHT = 1e-7
 #: decisions (unless the problem fixes them) and the horizon ends with at least them;
 #: ``from-start``: start as given, end energy >= start; ``off``: no end condition.
 PERPETUAL = ("cyclic", "from-start", "off")
+#: How station exclusivity is written.  ``step``: one row per shared (step, station) and,
+#: in the MILP, an owner binary per satellite in each (hand-over at any step end);
+#: ``contact``: one use binary per piece of a contact and one row per clique of
+#: overlapping pieces (:mod:`swarmsched.solvers.contacts`; hand-over where a pass starts
+#: or stops, with the radio's set-up at a re-acquisition).
+EXCLUSIVITY = ("step", "contact")
 
 
 def _csr(rows, cols, vals, shape):
@@ -89,6 +96,10 @@ class Index:
     v_info: tuple | None = None     # per v: (shared step x station key, satellite)
     exclusive: bool = False
     bits_ub_mbit: float = 1.0
+    contacts: Contacts | None = None    # contact exclusivity: the pieces of this problem's satellites
+    u_piece: np.ndarray | None = None   # per u: its piece (index into ``contacts``)
+    z_piece: np.ndarray | None = None   # per z: the piece whose re-acquisition it marks
+    extra_draws: list | None = None     # [(block, (ST, block.size) kJ drawn per unit)] beyond the slices
 
     @property
     def S(self):
@@ -346,6 +357,66 @@ def add_passes(m: LinearModel, ix: Index) -> None:
             ix.v_info = (vkeys // S, vkeys % S)
 
 
+def add_contacts(m: LinearModel, ix: Index, binary: bool, cliques: bool = True) -> None:
+    """Contact exclusivity (:mod:`swarmsched.solvers.contacts`): ``u`` the use of each
+    piece of a shared contact (binary in the MILP), ``w <= visible * u`` on its steps, one
+    row ``sum u <= 1`` per clique of overlapping pieces (``cliques``; a decomposition
+    prices them instead); ``z >= u - u_prev`` a re-acquisition after an unused piece of the
+    same pass, which carries the radio's set-up energy and time."""
+    w = m.blocks.get("w")
+    ct = ix.contacts
+    if w is None or ct is None or not len(ct):
+        return
+    p = ix.p
+    T = p.n_steps
+    shared = np.flatnonzero(ct.shared)
+    if not shared.size:
+        return
+    piece_of = ct.index(T, p.n_stations)[ix.o_s, ix.o_t, ix.o_g]
+    local = np.full(len(ct), -1)
+    local[shared] = np.arange(shared.size)
+    o_u = np.where(piece_of >= 0, local[np.maximum(piece_of, 0)], -1)
+    sel = np.flatnonzero(o_u >= 0)
+    u = m.add_var("u", shared.size, 0.0, 1.0, integer=binary)
+    ix.u_piece = shared
+    m.add_rows("contact_use", [(w, _csr(np.arange(sel.size), sel, 1.0, (sel.size, w.size))),
+                               (u, -_csr(np.arange(sel.size), o_u[sel], ix.o_vis[sel], (sel.size, u.size)))], hi=0.0)
+    if cliques:
+        cl, pc = ct.clique_members()
+        keys, cinv = np.unique(cl, return_inverse=True)
+        m.add_rows("contact_clique", [(u, _csr(cinv, local[pc], 1.0, (keys.size, u.size)))], hi=1.0)
+    s_u = ct.satellite[shared]
+    setup_e = p.setup_energy_j.sum(axis=1)[s_u]
+    setup_t = p.setup_time_s[s_u]                                            # (nu, K)
+    later = np.flatnonzero(~ct.first[shared] & ((setup_e > 0) | (setup_t > 0).any(axis=1)))
+    if not later.size:
+        return
+    # the piece before each later piece is the one of the same contact ending at its start
+    prev = {(int(c), int(b)): j for j, (c, b) in enumerate(zip(ct.contact[shared], ct.stop[shared]))}
+    before = np.array([prev[(int(ct.contact[shared[j]]), int(ct.start[shared[j]]))] for j in later])
+    z = m.add_var("z", later.size, 0.0, 1.0)
+    ix.z_piece = shared[later]
+    n = later.size
+    m.add_rows("contact_reacquire", [(z, _eye(n)), (u, -_csr(np.arange(n), later, 1.0, (n, u.size))
+                                                   + _csr(np.arange(n), before, 1.0, (n, u.size)))], lo=0.0)
+    draw = setup_e[later] / KJ / p.discharge_efficiency[s_u[later]]
+    zs, zt = s_u[later], ct.start[shared[later]]
+    ix.extra_draws = (ix.extra_draws or []) + [(z, _csr(zs * T + zt, np.arange(n), draw, (ix.ST, n)))]
+    for k in range(p.n_radios):
+        frac = setup_t[later, k] / p.step_s
+        rows = np.flatnonzero(frac > 0)
+        if not rows.size:
+            continue
+        # the transmit time of radio k in the piece leaves room for a re-acquisition
+        row_of = np.full(u.size, -1)
+        row_of[later[rows]] = np.arange(rows.size)
+        pick = sel[(ix.o_k[sel] == k) & (row_of[o_u[sel]] >= 0)]
+        span = (ct.stop - ct.start)[shared[later[rows]]].astype(float)
+        m.add_rows(f"contact_setup_time_{k}",
+                   [(w, _csr(row_of[o_u[pick]], pick, 1.0, (rows.size, w.size))),
+                    (z, _csr(np.arange(rows.size), rows, frac[rows], (rows.size, n)))], hi=span)
+
+
 def add_shannon(m: LinearModel, ix: Index) -> None:
     """Conic: Mbit ``b <= eta B dt/ln2 * w ln(1 + kappa en / w)`` (Shannon, an
     exponential cone) and ``b <= eta * max rate * dt * w``; transmit energy ``en``."""
@@ -424,6 +495,8 @@ def add_energy(m: LinearModel, ix: Index, perpetual: str, end_energy_j=None) -> 
         setup = p.setup_energy_j[y_s, y_k] / KJ / p.discharge_efficiency[y_s]
         extra.append((m.blocks["y"], _csr(y_s * T + y_t0, np.arange(m.blocks["y"].size), -setup,
                                           (ST, m.blocks["y"].size))))
+    for blk, mat in ix.extra_draws or []:
+        extra.append((blk, -mat))
     if "en" in m.blocks:
         en = m.blocks["en"]
         extra.append((en, _csr(ix.o_st, np.arange(en.size), -1.0 / p.discharge_efficiency[ix.o_s], (ST, en.size))))
@@ -530,27 +603,37 @@ def add_objective(m: LinearModel, ix: Index, station_price=None) -> None:
 
 
 def build_program(p: ScheduleProblem, method: str, *, exclusive: bool, perpetual: str = "cyclic",
-                  end_energy_j=None, one_mode_per_step: bool = False, station_price=None):
+                  end_energy_j=None, one_mode_per_step: bool = False, station_price=None,
+                  exclusivity: str = "step", contacts: Contacts | None = None, cliques: bool = True):
     """``(LinearModel, Index)`` of the program for ``method`` in {lp, milp, conic} on ``p``.
 
     ``p`` is already at its fidelity; ``exclusive`` adds station exclusivity;
     ``perpetual`` one of :data:`PERPETUAL`; ``end_energy_j`` (S,) energy each battery
-    must end with (None: none beyond the perpetuity rule).
+    must end with (None: none beyond the perpetuity rule); ``exclusivity`` one of
+    :data:`EXCLUSIVITY`; ``contacts`` the pieces of ``p``'s satellites (default: found on
+    ``p``; a decomposition passes the fleet's, selected); ``cliques=False`` leaves the
+    clique rows out (the pieces' ``u`` are kept, to be priced).
     """
+    if exclusivity not in EXCLUSIVITY:
+        raise ValueError(f"exclusivity: got {exclusivity!r}; expected one of {', '.join(EXCLUSIVITY)}")
     if perpetual not in PERPETUAL:
         raise ValueError(f"perpetual: got {perpetual!r}; expected one of {', '.join(PERPETUAL)}")
     milp = method == "milp"
     ix = build_index(p, method)
-    ix.exclusive = bool(exclusive)
+    by_contact = exclusivity == "contact" and (exclusive or contacts is not None)
+    ix.exclusive = bool(exclusive) and not by_contact
     m = LinearModel()
     add_duty(m, ix, binary=milp and one_mode_per_step)
     add_links(m, ix)
-    if exclusive:
+    if exclusive and not by_contact:
         add_exclusivity(m, ix)
     add_processing(m, ix)
     add_collection(m, ix)
     if milp:
         add_passes(m, ix)
+    if by_contact:
+        ix.contacts = contacts if contacts is not None else find_contacts(ix.support.any(axis=3))
+        add_contacts(m, ix, binary=milp, cliques=cliques and exclusive)
     if method == "conic":
         add_shannon(m, ix)
     add_energy(m, ix, perpetual, end_energy_j)

@@ -63,6 +63,8 @@ ALPHA = 0.5
 LP_START_SATS = 25
 #: Rounds of a repair that hand the cliques their owners left unused to the next satellite.
 SECOND_CHANCES = 3
+#: Rounds without a better bound or plan after which the iterations stop.
+PATIENCE = 8
 #: Spread (log-normal sigma) of the prices around optimal duals, cycled over the rounds.
 SPREAD = (0.05, 0.1, 0.2, 0.4)
 #: Priced rounds between two solves of the master MIP.
@@ -473,10 +475,19 @@ class _Run:
     master_lp: float | None = None
     lp_mbit: float | None = None
     history: list = field(default_factory=list)
+    plans: list = field(default_factory=list)
     clock: dict = field(default_factory=lambda: {"priced": 0.0, "mip": 0.0, "lp": 0.0, "repair": 0.0})
 
     def gap(self) -> float:
         return (self.bound - self.plan_value) / max(abs(self.bound), 1e-12)
+
+    def stalled(self, rounds: int) -> bool:
+        """Neither the bound nor the plan has moved in the last ``rounds`` rounds."""
+        self.plans.append(float(self.plan_value))
+        if len(self.history) <= rounds:
+            return False
+        return min(self.history[-rounds:]) >= min(self.history[:-rounds]) - 1e-9 \
+            and self.plans[-1] <= self.plans[-rounds - 1] + 1e-9
 
 
 def _priced_round(run, key, price, S, master: Master, st: _Run) -> float:
@@ -548,6 +559,49 @@ def _master_mip(master: Master, st: _Run, time_limit_s) -> None:
     st.clock["mip"] = time.perf_counter() - t0
 
 
+def _iterate(run, key, p, contacts, perpetual, end, master: Master, st: _Run, left, sub_limit, mip_gap,
+             iterations, lp_start_sats, lp_solver, rng, verbose) -> int:
+    """The priced rounds (module docstring); returns how many ran."""
+    S, C = p.n_sat, contacts.n_cliques
+    n_iter = 0
+    price, share = np.zeros(C), None
+    if C and S <= lp_start_sats:
+        ta = time.perf_counter()
+        lp = lp_clique_prices(p, contacts, perpetual, end, lp_solver,
+                              None if not np.isfinite(left()) else 0.5 * left())
+        st.clock["lp"] = time.perf_counter() - ta
+        if lp is not None:
+            st.lp_mbit, price, share = lp
+    while n_iter < iterations:
+        bound = _priced_round(run, key, price, S, master, st)
+        n_iter += 1
+        if not C:
+            break
+        st.master_lp, price_m, share_m = master.solve_lp()
+        if share is not None or n_iter % MIP_EVERY == 0:
+            _repair(run, key, share if share is not None else share_m, master, st, sub_limit())
+            share = None
+            if st.gap() > mip_gap:
+                _master_mip(master, st, min(max(0.25 * left(), 1.0), 60.0))
+        if verbose:
+            print(f"round {n_iter}: L {bound:.3f} bound {st.bound:.3f} master LP {st.master_lp:.3f} "
+                  f"plan {st.plan_value:.3f} ({st.clock['priced']:.1f} s priced, "
+                  f"{st.clock['repair']:.1f} s repair)", flush=True)
+        if st.gap() <= mip_gap:
+            break
+        if left() < 2.0 * st.clock["priced"] + st.clock["mip"] + st.clock["repair"] + 5.0:
+            break
+        if st.stalled(PATIENCE):
+            break
+        if st.lp_mbit is not None:
+            # the duals are optimal: plans at prices scattered around them, for the master MIP
+            sigma = SPREAD[(n_iter - 1) % len(SPREAD)]
+            price = st.center * rng.lognormal(0.0, sigma, C)
+        else:
+            price = ALPHA * st.center + (1.0 - ALPHA) * price_m
+    return n_iter
+
+
 def decompose(problem: ScheduleProblem, *, fidelity: str = "actualized", perpetual: str = "cyclic",
               end_energy_j=None, time_limit_s: float | None = None, mip_gap: float = 1e-3,
               iterations: int = 60, scheduler_address: str | None = None, workers: int | None = None,
@@ -597,39 +651,8 @@ def decompose(problem: ScheduleProblem, *, fidelity: str = "actualized", perpetu
             st.plan_value = float(sum(a["value"] for a in alone))
             build_s = time.perf_counter() - t0
             sub_limit = lambda: None if not np.isfinite(left()) else max(left() / max(np.ceil(S / run.n_workers), 1.0), 1.0)
-            price, share = np.zeros(C), None
-            if C and S <= lp_start_sats:
-                ta = time.perf_counter()
-                lp = lp_clique_prices(p, contacts, perpetual, end, lp_solver,
-                                      None if not np.isfinite(left()) else 0.5 * left())
-                st.clock["lp"] = time.perf_counter() - ta
-                if lp is not None:
-                    st.lp_mbit, price, share = lp
-            while n_iter < iterations:
-                bound = _priced_round(run, key, price, S, master, st)
-                n_iter += 1
-                if not C:
-                    break
-                st.master_lp, price_m, share_m = master.solve_lp()
-                if share is not None or n_iter % MIP_EVERY == 0:
-                    _repair(run, key, share if share is not None else share_m, master, st, sub_limit())
-                    share = None
-                    if st.gap() > mip_gap:
-                        _master_mip(master, st, min(max(0.25 * left(), 1.0), 60.0))
-                if verbose:
-                    print(f"round {n_iter}: L {bound:.3f} bound {st.bound:.3f} master LP {st.master_lp:.3f} "
-                          f"plan {st.plan_value:.3f} ({st.clock['priced']:.1f} s priced, "
-                          f"{st.clock['repair']:.1f} s repair)", flush=True)
-                if st.gap() <= mip_gap:
-                    break
-                if left() < 2.0 * st.clock["priced"] + st.clock["mip"] + st.clock["repair"] + 5.0:
-                    break
-                if st.lp_mbit is not None:
-                    # the duals are optimal: plans at prices scattered around them, for the master MIP
-                    sigma = SPREAD[(n_iter - 1) % len(SPREAD)]
-                    price = st.center * rng.lognormal(0.0, sigma, C)
-                else:
-                    price = ALPHA * st.center + (1.0 - ALPHA) * price_m
+            n_iter = _iterate(run, key, p, contacts, perpetual, end, master, st, left, sub_limit, mip_gap,
+                              iterations, lp_start_sats, lp_solver, rng, verbose)
             if C and st.gap() > mip_gap and left() > 5.0:
                 _master_mip(master, st, min(max(0.5 * left() - 2.0, 1.0), 120.0))
             cliques = [master.cliques[k] for k in st.chosen]

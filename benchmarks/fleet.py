@@ -1,4 +1,4 @@
-"""A QB50-class fleet: scenario generator and the fleet-scale benchmark (issue 15).
+"""A QB50-class fleet: scenario generator and the fleet-scale benchmark.
 
     python benchmarks/fleet.py generate --sats 50 --stations 50 --days 1 --out instances/qb50-1day.yaml
     python benchmarks/fleet.py bench                  # the acceptance table (all rows)
@@ -152,10 +152,11 @@ def _relpath(target: Path, start: Path) -> str:
     return os.path.relpath(target.resolve(), start.resolve())
 
 # ---------------------------------------------------------------------- benchmark
-#: Acceptance (issue 15): the QB50 day within 1 % of its bound in 300 s on 2 cores, the
-#: 12 x 7-day synthetic week of benchmarks/solve.py within 0.5 % in 120 s.
+#: Acceptance: the QB50 day within 1 % of its bound in 300 s on 2 cores, the 12 x 7-day
+#: synthetic week of benchmarks/solve.py within 0.5 % in 120 s, 25 satellites within 1 %,
+#: 100 satellites x 100 stations x 1 day within 2 % in 600 s.
 QB50_TARGET_GAP, WEEK_TARGET_GAP = 0.01, 0.005
-SCALING_SATS = (5, 10, 25, 50)
+SCALING_SATS = (6, 12, 25)
 
 
 def fleet_problem(path: Path, horizon_s: float | None = None):
@@ -174,9 +175,12 @@ def _row(case, name, problem, method, seconds_budget, **kw) -> dict:
     wall = _time.perf_counter() - t0
     tr = simulate(problem, sched)
     bound = sched.bound_bits
+    lp = sched.info.get("lp_relaxation_mbit")
     return dict(case=case, plan=name, status=sched.status, seconds=wall, mbit=tr.downlinked_bits / 1e6,
                 bound_mbit=None if bound is None else bound / 1e6, violations=len(tr.violations),
-                gap=None if bound is None else (bound - tr.utility) / bound,
+                gap=None if bound is None else (bound - tr.utility) / bound, lp_mbit=lp,
+                over_lp=None if lp is None or bound is None else (bound / 1e6 - lp) / lp,
+                under_lp=None if lp is None else (lp - tr.utility / 1e6) / lp,
                 iterations=sched.info.get("iterations"), final_energy_j=tr.final_energy_j)
 
 
@@ -187,7 +191,8 @@ def _print_rows(rows) -> None:
         if r["bound_mbit"] is not None:
             best[r["case"]] = min(best.get(r["case"], np.inf), r["bound_mbit"])
     head = (f"{'case':<24}{'plan':<26}{'status':<11}{'seconds':>9}{'Mbit (replay)':>15}{'bound Mbit':>12}"
-            f"{'gap %':>8}{'vs best bound %':>17}{'viol':>6}{'iter':>6}")
+            f"{'LP Mbit':>10}{'gap %':>8}{'bound>LP %':>11}{'plan<LP %':>10}{'vs best bound %':>17}{'viol':>6}"
+            f"{'iter':>6}")
     print(head)
     print("-" * len(head))
     for r in rows:
@@ -195,7 +200,10 @@ def _print_rows(rows) -> None:
         vs = "-" if not b else f"{100 * (b - r['mbit']) / b:.2f}"
         print(f"{r['case']:<24}{r['plan']:<26}{r['status']:<11}{r['seconds']:>9.1f}{r['mbit']:>15.2f}"
               f"{'-' if r['bound_mbit'] is None else format(r['bound_mbit'], '.2f'):>12}"
-              f"{'-' if r['gap'] is None else format(100 * r['gap'], '.3f'):>8}{vs:>17}{r['violations']:>6}"
+              f"{'-' if r['lp_mbit'] is None else format(r['lp_mbit'], '.2f'):>10}"
+              f"{'-' if r['gap'] is None else format(100 * r['gap'], '.3f'):>8}"
+              f"{'-' if r['over_lp'] is None else format(100 * r['over_lp'], '.3f'):>11}"
+              f"{'-' if r['under_lp'] is None else format(100 * r['under_lp'], '.3f'):>10}{vs:>17}{r['violations']:>6}"
               f"{'-' if r['iterations'] is None else r['iterations']:>6}", flush=True)
 
 

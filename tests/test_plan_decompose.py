@@ -52,6 +52,7 @@ def small_fleet():
     return build(sc, fidelity="actualized", horizon_s=6 * 3600.0).problem
 
 
+@pytest.mark.slow
 def test_decompose_against_the_monolithic_contact_milp_on_a_small_fleet(small_fleet):
     p = small_fleet
     from swarmsched.solvers.decompose import fleet_contacts
@@ -77,6 +78,7 @@ def _cli(capsys, *args):
     return code, out, err
 
 
+@pytest.mark.slow
 def test_cli_decompose_plan_has_its_bound_and_no_violations(capsys):
     import json
     code, out, _ = _cli(capsys, "solve", str(ROOT / "instances" / "qb50-1day.yaml"), "--method", "decompose",
@@ -169,3 +171,10 @@ def test_contact_model_against_the_step_model_on_six_satellites():
     assert contact.status == "optimal" and step.status == "optimal"
     assert contact.objective_bits <= step.objective_bits * (1 + 1e-6) <= step_lp.objective_bits * (1 + 1e-6)
     assert not simulate(p, contact).violations
+
+
+def test_cli_exclusivity_bad_value_is_one_line_exit_2(capsys):
+    code, out, err = _cli(capsys, "solve", str(ROOT / "instances" / "rax-1day.yaml"), "--method", "milp",
+                          "--exclusivity", "per-minute")
+    assert code == 2 and out == ""
+    assert len(err.strip().splitlines()) == 1 and "--exclusivity" in err

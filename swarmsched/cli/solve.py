@@ -222,6 +222,7 @@ def solve(
     mip_gap: Optional[float] = typer.Option(None, "--mip-gap", help="relative MIP gap [fraction], in [0, 1) (default 1e-4)"),
     perpetual: str = typer.Option("cyclic", "--perpetual", help="cyclic (start chosen, end >= start) | from-start | off"),
     one_mode_per_step: bool = typer.Option(False, "--one-mode-per-step", help="milp: one mode per step (binary duty cycles; for short horizons)"),
+    exclusivity: str = typer.Option("step", "--exclusivity", help="lp | milp: station sharing per step (hand-over at any step end) or per contact (hand-over where a pass starts or stops); decompose always uses contacts"),
     orbits: int = typer.Option(2, "--orbits", help="rolling: orbits planned ahead [count]", min=1),
     judge: str = typer.Option("step", "--judge", help="replay that judges the plan: step | fine (1 s, geometry recomputed)"),
     export: Optional[str] = typer.Option(None, "--export", help="also write the LP/MILP as FILE.mps or FILE.lp"),
@@ -241,6 +242,10 @@ def solve(
     if out is not None:
         from swarmsched.files import check_output_dir
         check_output_dir("--out", out, force)
+    if exclusivity not in ("step", "contact"):
+        raise InputError.one("--exclusivity", "", exclusivity, "step or contact")
+    if exclusivity != "step" and method not in ("lp", "milp"):
+        raise InputError.one("--exclusivity", "method", method, "--method lp or milp (decompose always uses contacts)")
     if one_mode_per_step and method != "milp":
         raise InputError.one("--one-mode-per-step", "method", method, "--method milp (binary duty cycles are a MILP)")
     if export is not None and (method not in ("lp", "milp") or Path(export).suffix.lower() not in (".mps", ".lp")):
@@ -251,12 +256,13 @@ def solve(
     if export is not None:
         from swarmsched.solvers import export_model
         export_model(built.problem, export, method, fidelity=fidelity, perpetual=perpetual,
-                     one_mode_per_step=one_mode_per_step)
+                     one_mode_per_step=one_mode_per_step, exclusivity=exclusivity)
     t0 = time.perf_counter()   # the time limit covers the program's build, the solve and the replay
     with phase(f"{method}: build, solve and replay"):
         schedule, trace = plan(built.problem, method, fidelity=fidelity, perpetual=perpetual,
                                time_limit_s=_remaining(time_limit, t0), one_mode_per_step=one_mode_per_step,
                                **({"orbits": orbits} if method == "rolling" else {}),
+                               **({"exclusivity": exclusivity} if method in ("lp", "milp") else {}),
                                **({"scheduler_address": scheduler, "workers": workers} if method == "decompose" else {}),
                                **({"mip_gap": mip_gap} if mip_gap is not None else {}))
     with phase("fine replay at 1 s"):

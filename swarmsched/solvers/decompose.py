@@ -59,6 +59,8 @@ __all__ = ["decompose", "fleet_contacts", "Master", "lp_clique_prices", "Satelli
 
 #: Share of the best-bound prices in the prices handed to pricing (Wentges smoothing).
 ALPHA = 0.5
+#: Share of the time left that the monolithic contact LP may take.
+LP_SHARE = 0.7
 #: Fleets up to this many satellites start from the duals of the monolithic contact LP.
 LP_START_SATS = 25
 #: Rounds of a repair that hand the cliques their owners left unused to the next satellite.
@@ -407,12 +409,13 @@ class Master:
 
 
 def lp_clique_prices(p: ScheduleProblem, contacts: Contacts, perpetual: str, end_energy_j=None,
-                     solver: str = "choose", time_limit_s: float | None = None):
+                     solver: str = "simplex", time_limit_s: float | None = None):
     """``(value [Mbit], price (n_cliques,), share (S, n_cliques))``: the monolithic contact
     LP of the fleet, the duals of its clique rows and each satellite's use of each clique
     (None if it does not solve in ``time_limit_s``).
 
-    ``solver`` is HiGHS's LP solver (``choose``, ``simplex``, ``ipm``, ``hipo``, ``pdlp``)."""
+    ``solver`` is HiGHS's LP solver (``simplex``: the parallel dual simplex, which measured
+    fastest on these programs, ``benchmarks/fleet.py solvers``; ``ipx``, ``hipo``, ``pdlp``)."""
     import highspy
     model, ix = build_program(p, "lp", exclusive=True, perpetual=perpetual, end_energy_j=end_energy_j,
                               exclusivity="contact", contacts=contacts)
@@ -420,6 +423,8 @@ def lp_clique_prices(p: ScheduleProblem, contacts: Contacts, perpetual: str, end
         h = highspy.Highs()
     h.setOptionValue("output_flag", False)
     h.setOptionValue("solver", solver)
+    if solver == "simplex":
+        h.setOptionValue("parallel", "on")
     if time_limit_s is not None:
         h.setOptionValue("time_limit", float(max(time_limit_s, 1.0)))
     with _quiet_stdout(True):
@@ -568,7 +573,7 @@ def _iterate(run, key, p, contacts, perpetual, end, master: Master, st: _Run, le
     if C and S <= lp_start_sats:
         ta = time.perf_counter()
         lp = lp_clique_prices(p, contacts, perpetual, end, lp_solver,
-                              None if not np.isfinite(left()) else 0.5 * left())
+                              None if not np.isfinite(left()) else LP_SHARE * left())
         st.clock["lp"] = time.perf_counter() - ta
         if lp is not None:
             st.lp_mbit, price, share = lp
@@ -578,7 +583,7 @@ def _iterate(run, key, p, contacts, perpetual, end, master: Master, st: _Run, le
         if not C:
             break
         st.master_lp, price_m, share_m = master.solve_lp()
-        if share is not None or n_iter % MIP_EVERY == 0:
+        if share is not None or n_iter == 1 or n_iter % MIP_EVERY == 0:
             _repair(run, key, share if share is not None else share_m, master, st, sub_limit())
             share = None
             if st.gap() > mip_gap:
@@ -605,7 +610,7 @@ def _iterate(run, key, p, contacts, perpetual, end, master: Master, st: _Run, le
 def decompose(problem: ScheduleProblem, *, fidelity: str = "actualized", perpetual: str = "cyclic",
               end_energy_j=None, time_limit_s: float | None = None, mip_gap: float = 1e-3,
               iterations: int = 60, scheduler_address: str | None = None, workers: int | None = None,
-              lp_start_sats: int = LP_START_SATS, lp_solver: str = "choose", seed: int = 0,
+              lp_start_sats: int = LP_START_SATS, lp_solver: str = "simplex", seed: int = 0,
               verbose: bool = False) -> Schedule:
     """The fleet plan of ``problem`` by column generation over contacts (module docstring).
 

@@ -31,6 +31,7 @@ RUNS = [
     ("solve", ["solve", FLEET, "--method", "greedy", "--json"]),
     ("compare", ["compare", FLEET, "--step", "120", "--json"]),
     ("bound", ["bound", RAX, "--json"]),
+    ("check", ["check", "PLAN_DIR", "--json"]),
     ("drag", ["drag", SWARMEX, "--json"]),
     ("conops", ["conops", SWARMEX, "--days", "1", "--method", "greedy", "--json"]),
     ("montecarlo", ["montecarlo", FLEET, "--runs", "3", "--json"]),
@@ -48,11 +49,24 @@ def _run_json(argv: list[str]) -> dict:
     out = io.StringIO()
     with contextlib.redirect_stdout(out):
         assert main(argv) == 0
-    return json.loads(out.getvalue())
+
+    def refuse(constant):      # NaN / Infinity: no JSON parser outside Python reads them
+        raise ValueError(f"{argv[0]} --json writes {constant}")
+    return json.loads(out.getvalue(), parse_constant=refuse)
+
+
+@pytest.fixture(scope="module")
+def plan_dir(tmp_path_factory):
+    """A plan folder written by ``solve --out`` (what ``check`` reads)."""
+    out = tmp_path_factory.mktemp("schema") / "plan"
+    assert main(["solve", RAX, "--method", "milp", "--horizon", "6h", "--out", str(out)]) == 0
+    return str(out)
 
 
 @pytest.mark.parametrize("name, argv", RUNS, ids=[f"{n}-{k}" for k, (n, _) in enumerate(RUNS)])
-def test_json_output_matches_its_schema(name, argv):
+def test_json_output_matches_its_schema(name, argv, request):
+    if "PLAN_DIR" in argv:
+        argv = [request.getfixturevalue("plan_dir") if a == "PLAN_DIR" else a for a in argv]
     document = _run_json(argv)
     assert document["schema_version"] == SCHEMA_VERSION
     schema = _schema(name)
@@ -71,7 +85,8 @@ def test_every_json_command_has_a_schema_and_one_version():
     command = typer.main.get_command(app)
     with_json = {name for name, cmd in command.commands.items() if any(p.name in ("as_json", "json_out")
                  or "--json" in getattr(p, "opts", []) for p in cmd.params)}
-    documented = {n.split("-")[0] for n, _ in RUNS}
+    # replay reads a plan folder: tests/test_ops_loop.py validates its document against replay.json
+    documented = {n.split("-")[0] for n, _ in RUNS} | {"replay"}
     assert with_json <= documented, with_json - documented
     for path in SCHEMAS.glob("*.json"):
         assert json.loads(path.read_text())["properties"]["schema_version"]["const"] == SCHEMA_VERSION, path

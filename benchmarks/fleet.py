@@ -234,11 +234,11 @@ def bench_week(time_limit_s: float = 120.0) -> list[dict]:
     return _fleet_rows("synthetic 12x2x7d", synthetic(12, 7), time_limit_s, ("greedy",), WEEK_TARGET_GAP / 2)
 
 
-def bench_scaling(time_limit_s: float) -> list[dict]:
+def bench_scaling(time_limit_s: float, sizes=SCALING_SATS) -> list[dict]:
     """Decomposition time to a 1 % gap against fleet size (subsets of the QB50 day)."""
     p = fleet_problem(ROOT / "instances" / "qb50-1day.yaml")
     rows = []
-    for n in SCALING_SATS:
+    for n in sizes:
         sub = p.select(np.unique(np.linspace(0, p.n_sat - 1, n).round().astype(int)))
         rows.append(_row(f"scaling {sub.n_sat} sats", "decompose (2 workers)", sub, "decompose", time_limit_s,
                          perpetual="off", mip_gap=QB50_TARGET_GAP, workers=2))
@@ -361,7 +361,7 @@ def bench(which: list[str], time_limit_s: float, scaling_s: float = 300.0) -> in
     rows = []
     runs = {"qb50": lambda: bench_qb50(time_limit_s), "qb50-decompose": lambda: bench_qb50(time_limit_s, with_milp=False),
             "week": lambda: bench_week(120.0),
-            "scaling": lambda: bench_scaling(scaling_s), "cluster": lambda: bench_cluster(scaling_s)}
+            "scaling": lambda: bench_scaling(scaling_s), "small": lambda: bench_scaling(scaling_s, (6, 12)), "cluster": lambda: bench_cluster(scaling_s)}
     for name in which:
         if name not in runs:
             raise SystemExit(f"--rows: got {name!r}; expected names among {', '.join(runs)}")

@@ -74,6 +74,8 @@ MIP_EVERY = 3
 #: Cost [Mbit] of a unit of piece use in the satellite programs (a tie-breaker, added
 #: back to every bound).
 USE_WEIGHT = 1e-7
+#: Time limit [s] of a satellite's MILP where its relaxed plan does not round.
+MILP_PRICING_S = 5.0
 #: Tolerance for an integer column to count as used, and for a rounded plan's rows.
 INT_TOL = 1e-7
 ROW_TOL = 1e-6
@@ -185,7 +187,7 @@ class SatelliteProgram:
         out = self.column(x)
         xr = self.rounded(x)
         if xr is None:          # the rounding breaks a row: the MILP itself
-            res = self._milp(price)
+            res = self._milp(price, time_limit_s=MILP_PRICING_S)
             if res.x is not None:
                 xr = res.x
                 bound = min(bound, float(res.bound if res.bound is not None else bound))

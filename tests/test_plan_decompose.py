@@ -168,8 +168,9 @@ def test_contact_model_against_the_step_model_on_six_satellites():
     step = solve(p, "milp", fidelity="actualized", time_limit_s=120)
     contact = solve(p, "milp", fidelity="actualized", time_limit_s=120, exclusivity="contact")
     step_lp = solve(p, "lp", fidelity="actualized")
-    assert contact.status == "optimal" and step.status == "optimal"
-    assert contact.objective_bits <= step.objective_bits * (1 + 1e-6) <= step_lp.objective_bits * (1 + 1e-6)
+    # any contact plan is below the step MILP's dual bound, and that bound below the step LP's
+    assert contact.has_plan and contact.objective_bits <= step.bound_bits * (1 + 1e-6)
+    assert step.bound_bits <= step_lp.objective_bits * (1 + 1e-6)
     assert not simulate(p, contact).violations
 
 

@@ -53,7 +53,9 @@ def small_fleet():
 
 
 @pytest.mark.slow
-def test_decompose_against_the_monolithic_contact_milp_on_a_small_fleet(small_fleet):
+def test_decompose_against_the_monolithic_contact_milp_on_a_small_fleet(small_fleet, request):
+    if "slow" not in (request.config.option.markexpr or ""):
+        pytest.skip("slow: run with pytest -m slow")
     p = small_fleet
     from swarmsched.solvers.decompose import fleet_contacts
     assert fleet_contacts(p).n_cliques > 0          # the satellites do compete for stations
@@ -79,7 +81,9 @@ def _cli(capsys, *args):
 
 
 @pytest.mark.slow
-def test_cli_decompose_plan_has_its_bound_and_no_violations(capsys):
+def test_cli_decompose_plan_has_its_bound_and_no_violations(capsys, request):
+    if "slow" not in (request.config.option.markexpr or ""):
+        pytest.skip("slow: run with pytest -m slow")
     import json
     code, out, _ = _cli(capsys, "solve", str(ROOT / "instances" / "qb50-1day.yaml"), "--method", "decompose",
                         "--fidelity", "actualized", "--horizon", "1h", "--workers", "0", "--perpetual", "off",
@@ -156,11 +160,13 @@ def test_contact_milp_is_the_step_milp_without_mid_piece_hand_overs():
 
 
 @pytest.mark.slow
-def test_contact_model_against_the_step_model_on_six_satellites():
+def test_contact_model_against_the_step_model_on_six_satellites(request):
     """benchmarks/solve.py's synthetic fleet: every pass shared by up to four satellites two
     minutes apart (the worst case for hand-overs at pass events only).  The contact MILP is
     a restriction of the step MILP (no mid-piece hand-over, a set-up at each re-acquisition),
     so it is at most the step optimum, which is at most the step LP; its plans replay clean."""
+    if "slow" not in (request.config.option.markexpr or ""):
+        pytest.skip("slow: run with pytest -m slow")
     import sys
     sys.path.insert(0, str(ROOT / "benchmarks"))
     from solve import synthetic

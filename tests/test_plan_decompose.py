@@ -59,10 +59,11 @@ def test_decompose_against_the_monolithic_contact_milp_on_a_small_fleet(small_fl
     p = small_fleet
     from swarmsched.solvers.decompose import fleet_contacts
     assert fleet_contacts(p).n_cliques > 0          # the satellites do compete for stations
-    milp = solve(p, "milp", fidelity="actualized", mip_gap=1e-6, time_limit_s=120, exclusivity="contact")
+    milp = solve(p, "milp", fidelity="actualized", perpetual="cyclic", mip_gap=1e-6, time_limit_s=120,
+                 exclusivity="contact")
     assert milp.status == "optimal"
     opt_mbit = milp.info["objective_utility_mbit"]
-    d = solve(p, "decompose", fidelity="actualized", mip_gap=1e-4, time_limit_s=120, workers=2)
+    d = solve(p, "decompose", fidelity="actualized", perpetual="cyclic", mip_gap=1e-4, time_limit_s=120, workers=2)
     value_mbit = d.info["objective_utility_mbit"]
     # the bound is the monolithic contact LP's (the duals start there), above the MILP optimum
     assert d.info["lp_relaxation_mbit"] == pytest.approx(d.bound_bits / 1e6, rel=1e-6)

@@ -21,6 +21,7 @@ import typer
 
 from swarmsched.cli.app import app
 from swarmsched.errors import InputError
+from swarmsched.comms.rainfade import CONFIDENCE_RANGE
 from swarmsched.jsonout import dumps
 
 _DURATION = re.compile(r"^\s*([0-9]*\.?[0-9]+(?:[eE][+-]?[0-9]+)?)\s*([smhd]?)\s*$")
@@ -52,7 +53,7 @@ def parse_duration(text: str, option: str = "--horizon") -> float:
     return value
 
 
-def _check_options(method, fidelity, horizon, step, f_dr, time_limit, mip_gap, perpetual="cyclic", judge="step"):
+def _check_options(method, fidelity, horizon, step, f_dr, time_limit, mip_gap, perpetual="sustain", judge="auto"):
     from swarmsched.problem import FIDELITIES
     from swarmsched.solvers import METHODS, PERPETUAL
     if method is not None and method not in METHODS:
@@ -77,13 +78,14 @@ def _check_options(method, fidelity, horizon, step, f_dr, time_limit, mip_gap, p
     return horizon_s
 
 
-#: Which replay judges the plan and gives the headline figures: the step replay (the
-#: problem's arrays) or the fine replay (1 s, geometry recomputed; its work estimate
-#: refuses horizons beyond its limit).
-JUDGES = ("step", "fine")
+#: Which replay judges the plan and gives the headline figures: ``auto`` (the fine replay
+#: where its work estimate allows, else the step replay), the step replay (the problem's
+#: arrays) or the fine replay (1 s, geometry recomputed; its work estimate refuses horizons
+#: beyond its limit).
+JUDGES = ("auto", "step", "fine")
 
 
-def _load(instance: str, horizon_s, step, f_dr, fidelity="topological"):
+def _load(instance: str, horizon_s, step, f_dr, fidelity="topological", link_confidence=None):
     from swarmsched.problem.build import build
     from swarmsched.scenario import load_scenario
     if not Path(instance).is_file():
@@ -92,7 +94,7 @@ def _load(instance: str, horizon_s, step, f_dr, fidelity="topological"):
     dur = horizon_s if horizon_s is not None else float(sc.duration_s)
     if step is not None and step > dur:
         raise InputError.one("--step", "step", step, f"seconds in (0, horizon = {dur:g} s]")
-    return build(sc, fidelity=fidelity, horizon_s=horizon_s, step_s=step, f_dr=f_dr)
+    return build(sc, fidelity=fidelity, horizon_s=horizon_s, step_s=step, f_dr=f_dr, link_confidence=link_confidence)
 
 
 #: Help texts of the daily-loop options ``solve``, ``compare`` and ``conops`` share.
@@ -104,7 +106,7 @@ TLE_FILE_HELP = "TLE / 3LE or OMM (.json/.csv/.xml) file replacing every orbit o
 
 
 def _load_day(instance, horizon, step, f_dr, fidelity, start=None, state=None, state_max_age=None,
-              tle_file=None, keep=None, freeze=None):
+              tle_file=None, keep=None, freeze=None, link_confidence=None):
     """The day's problem (:func:`swarmsched.ops.day.prepare_day`) from the command-line options."""
     from swarmsched.ops.day import prepare_day
     from swarmsched.ops.inputs import parse_utc
@@ -113,7 +115,7 @@ def _load_day(instance, horizon, step, f_dr, fidelity, start=None, state=None, s
                        step_s=step, f_dr=f_dr, start_utc=parse_utc(start) if start else None, element_file=tle_file,
                        state_file=state, keep=keep, freeze_s=parse_duration(freeze, "--freeze") if freeze else None,
                        state_max_age_s=parse_duration(state_max_age, "--state-max-age") if state_max_age
-                       else STATE_MAX_AGE_S)
+                       else STATE_MAX_AGE_S, link_confidence=link_confidence)
 
 
 def _assumed(summ: dict, day, perpetual: str) -> dict:
@@ -125,18 +127,12 @@ def _assumed(summ: dict, day, perpetual: str) -> dict:
 
 
 def _fine(built, schedule, judge: str):
-    """The fine replay's summary, or None when ``judge`` is step; a plan the fine replay
-    finds violating gets status ``violates`` (the judge is the fine replay then)."""
-    if judge == "step":
+    """The fine replay's summary, or None when the judge is the step replay (``auto``: the
+    fine replay where it applies, :func:`swarmsched.judge.fine.resolve_judge`)."""
+    from swarmsched.judge.fine import fine_judge, resolve_judge
+    if resolve_judge(judge, built, schedule) == "step":
         return None
-    from swarmsched.judge.fine import fine_replay
-    ft = fine_replay(built, schedule)
-    if ft.violations and schedule.has_plan:
-        kinds = sorted({v["kind"] for v in ft.violations})
-        schedule.info["status_before_fine_replay"] = schedule.status
-        schedule.status = "violates"
-        schedule.reason = f"the fine replay (1 s) finds {len(ft.violations)} violation(s): {', '.join(kinds)}"
-    return ft.summary()
+    return fine_judge(built, schedule).summary()
 
 
 def _console():
@@ -156,8 +152,9 @@ def _print_summary(summ: dict, schedule, trace, built, out_dir=None) -> None:
 
     from swarmsched.report.tables import pass_rows
     con = _console()
-    t = Table(title=escape(f"{summ['instance']}: {summ['method']} / {summ['fidelity']} / perpetual "
-                           f"{summ['perpetual']} -> {summ['status']}"))
+    kind = " (relaxation: a bound, not a plan to fly)" if summ.get("relaxation") else ""
+    t = Table(title=escape(f"{summ['instance']}: {summ['method']}{kind} / {summ['fidelity']} / "
+                           f"{summ['perpetual_label']} -> {summ['status']}"))
     for c in ("satellite", "downlinked [Mbit]", "collected [Mbit]", "on board at end [Mbit]", "start SoC [%]",
               "min SoC [%]", "final SoC [%]", "passes used"):
         t.add_column(escape(c), justify="left" if c == "satellite" else "right")
@@ -172,7 +169,8 @@ def _print_summary(summ: dict, schedule, trace, built, out_dir=None) -> None:
     bound = summ["bound_bits"]
     con.print(f"downlinked ({summ['judge']} replay): {summ['downlinked_bits'] / 1e6:.3f} Mbit; utility "
               f"{summ['utility'] / 1e6:.3f} Mbit"
-              + (f"; solver bound {bound / 1e6:.3f} Mbit" if bound is not None else "")
+              + (f"; solver bound{' (on the guaranteed utility)' if summ.get('robust') else ''} {bound / 1e6:.3f} Mbit"
+                 if bound is not None else "")
               + (f"; MIP gap {summ['mip_gap']:.2e}" if summ["mip_gap"] is not None else ""))
     fine = summ.get("fine")
     if fine:
@@ -191,13 +189,27 @@ def _print_summary(summ: dict, schedule, trace, built, out_dir=None) -> None:
         con.print(escape(f"  {v['kind']}: {v['satellite']} {v['utc']}: {v['amount']:.6g} {v['unit']}"))
     if schedule.reason:
         con.print(escape(f"reason: {schedule.reason}"))
+    if summ.get("relaxation"):
+        con.print(escape(f"relaxation: {summ['relaxation']}; a bound on what the MILP can plan: no commands.csv "
+                         "or passes.ics"))
+    for fade in (summ.get("link_confidence") or {}).get("fades", []):
+        con.print(escape(f"link confidence {100 * summ['link_confidence']['confidence']:g} %: {fade['radio']} to "
+                         f"{fade['station']} holds {fade['fade_db_at_mask']:.2f} dB of rain fade at its mask, "
+                         f"{fade['fade_db_at_zenith']:.2f} dB at zenith (ITU-R P.618, exceeded "
+                         f"{fade['exceedance_percent']:.3g} % of the year)"))
+    rob = summ.get("robust")
+    if rob:
+        con.print(escape(f"if any {rob['budget']} pass(es) are lost: nominal {rob['nominal_bits'] / 1e6:.3f} Mbit, "
+                         f"guaranteed {rob['guaranteed_bits'] / 1e6:.3f} Mbit; {rob['patterns']} of "
+                         f"{rob['patterns_total']} loss patterns replayed, {rob['violating_patterns']} with a violation, "
+                         f"min SoC {_pct(rob['min_soc'])} %, at most {rob['max_onboard_end_bits'] / 1e6:.3f} Mbit on board at the end"))
     if summ.get("assumptions"):
         from swarmsched.ops.assumptions import assumption_lines
         for line in assumption_lines(summ["assumptions"]):
             con.print(escape(f"assumed: {line}"))
     if out_dir is not None:
         con.print(f"written: {out_dir}/ (schedule.csv, passes.csv, timeline.csv, summary.json, problem.npz, "
-                  "schedule.npz, commands.csv, passes.ics, report.html)")
+                  "schedule.npz, " + ("report.html)" if summ.get("relaxation") else "commands.csv, passes.ics, report.html)"))
 
 
 def _write_outputs(out: Path, built, schedule, trace, summ, plot: bool, force: bool = False,
@@ -237,8 +249,8 @@ def _write_outputs(out: Path, built, schedule, trace, summ, plot: bool, force: b
 
 
 def _exit_for(schedule) -> None:
-    from swarmsched.judge.status import EXIT_CODES
-    if schedule.status not in ("optimal", "heuristic") and schedule.reason:
+    from swarmsched.judge.status import EXIT_CODES, is_clean
+    if not is_clean(schedule.status) and schedule.reason:
         print(f"status {schedule.status}: {schedule.reason}", file=sys.stderr)
     code = EXIT_CODES.get(schedule.status, 1)
     if code:
@@ -254,18 +266,18 @@ def _remaining(time_limit, t0):
 @app.command()
 def solve(
     instance: str = typer.Argument(..., help="scenario file (instances/*.yaml)"),
-    method: str = typer.Option("lp", "--method", help="lp | milp | conic | greedy | energy-aware | rolling | decompose"),
+    method: str = typer.Option("milp", "--method", help="milp (default: discrete rates, set-up, minimum pass) | lp (the relaxation: a bound, no commands) | conic | greedy | energy-aware | rolling | decompose"),
     fidelity: str = typer.Option("topological", "--fidelity", help="maximum | topological | actualized"),
     horizon: Optional[str] = typer.Option(None, "--horizon", help="horizon: 86400, 86400s, 90m, 24h, 1d (default: the scenario's)"),
     step: Optional[float] = typer.Option(None, "--step", help="step [s] (default: the scenario's)"),
     f_dr: Optional[float] = typer.Option(None, "--f-dr", help="data-rate factor for every radio [ratio] (replaces the scenario's)"),
     time_limit: Optional[float] = typer.Option(None, "--time-limit", help="wall-clock budget of the program's build, the solve and the replay [s]"),
     mip_gap: Optional[float] = typer.Option(None, "--mip-gap", help="relative MIP gap [fraction], in [0, 1) (default 1e-4)"),
-    perpetual: str = typer.Option("cyclic", "--perpetual", help="cyclic (start chosen, end >= start) | from-start | off"),
+    perpetual: str = typer.Option("sustain", "--perpetual", help="sustain (default: start from the scenario's state, end with at least the lower of the start energy and the steady-state level) | cyclic (the steady state: start chosen, end >= start) | from-start | off"),
     one_mode_per_step: bool = typer.Option(False, "--one-mode-per-step", help="milp: one mode per step (binary duty cycles; for short horizons)"),
     exclusivity: str = typer.Option("step", "--exclusivity", help="lp | milp: station sharing per step (hand-over at any step end) or per contact (hand-over where a pass starts or stops); decompose always uses contacts"),
     orbits: int = typer.Option(2, "--orbits", help="rolling: orbits planned ahead [count]", min=1),
-    judge: str = typer.Option("step", "--judge", help="replay that judges the plan: step | fine (1 s, geometry recomputed)"),
+    judge: str = typer.Option("auto", "--judge", help="replay that judges the plan: auto (default: fine where its work estimate allows, a week of ten satellites; else step) | step | fine (1 s, geometry recomputed)"),
     export: Optional[str] = typer.Option(None, "--export", help="also write the LP/MILP as FILE.mps or FILE.lp"),
     scheduler: Optional[str] = typer.Option(None, "--scheduler", help="decompose: address of an existing Dask scheduler (tcp://host:8786)"),
     workers: Optional[int] = typer.Option(None, "--workers", help="decompose: LocalCluster worker processes [count] (default 2; 0: serial)", min=0),
@@ -279,6 +291,8 @@ def solve(
     tle_file: Optional[str] = typer.Option(None, "--tle-file", help=TLE_FILE_HELP),
     keep: Optional[str] = typer.Option(None, "--keep", help="a solve --out folder whose commands fly unchanged over --freeze"),
     freeze: Optional[str] = typer.Option(None, "--freeze", help="span from --start kept from --keep (90m, 3h; whole steps)"),
+    robust_passes: int = typer.Option(0, "--robust-passes", help="lp/milp: plan for the most data guaranteed if any G passes are lost (a pass-loss budget) [count]; the summary gives nominal and guaranteed figures", min=0),
+    link_confidence: Optional[float] = typer.Option(None, "--link-confidence", help="each X/Ka-band link's rate closes with this probability [fraction] (ITU-R P.618 rain fade at 1 - confidence)"),
 ) -> None:
     """Plan an instance and replay the plan; every figure comes from the replay."""
     from swarmsched.ops.day import plan_day
@@ -293,13 +307,19 @@ def solve(
         raise InputError.one("--exclusivity", "", exclusivity, "step or contact")
     if exclusivity != "step" and method not in ("lp", "milp"):
         raise InputError.one("--exclusivity", "method", method, "--method lp or milp (decompose always uses contacts)")
+    if robust_passes and method not in ("lp", "milp"):
+        raise InputError.one("--robust-passes", "method", method, "--method lp or milp (the budget is a linear program's rows)")
+    if link_confidence is not None and not CONFIDENCE_RANGE[0] <= link_confidence <= CONFIDENCE_RANGE[1]:
+        raise InputError.one("--link-confidence", "", link_confidence,
+                             "a probability in [0.95, 0.99999] (ITU-R P.618 exceedances 0.001-5 %), e.g. 0.99")
     if one_mode_per_step and method != "milp":
         raise InputError.one("--one-mode-per-step", "method", method, "--method milp (binary duty cycles are a MILP)")
     if export is not None and (method not in ("lp", "milp") or Path(export).suffix.lower() not in (".mps", ".lp")):
         raise InputError.one("--export", "model file", export, "FILE.mps or FILE.lp with --method lp or milp")
     from swarmsched.cli.display import phase
     with phase("geometry, power and the problem's arrays"):
-        day = _load_day(instance, horizon, step, f_dr, fidelity, start, state, state_max_age, tle_file, keep, freeze)
+        day = _load_day(instance, horizon, step, f_dr, fidelity, start, state, state_max_age, tle_file, keep, freeze,
+                        link_confidence)
         built = day.built
     if export is not None:
         from swarmsched.solvers import export_model
@@ -312,17 +332,25 @@ def solve(
                                **({"orbits": orbits} if method == "rolling" else {}),
                                **({"exclusivity": exclusivity} if method in ("lp", "milp") else {}),
                                **({"scheduler_address": scheduler, "workers": workers} if method == "decompose" else {}),
-                               **({"mip_gap": mip_gap} if mip_gap is not None else {}))
-    with phase("fine replay at 1 s"):
+                               **({"mip_gap": mip_gap} if mip_gap is not None else {}),
+                               **({"robust_passes": robust_passes} if robust_passes else {}))
+    with phase("the judge's replay"):
         fine = _fine(built, schedule, judge)
     summ = _assumed(summary(instance, built, schedule, trace, judge="fine" if fine else "step", fine=fine), day,
                     schedule.perpetual)
+    if robust_passes and schedule.has_plan:
+        from swarmsched.uncertainty.passloss import guaranteed
+        with phase(f"replays through the loss patterns of {robust_passes} lost passes"):
+            summ["robust"] = guaranteed(built.problem, schedule, robust_passes)
+    if link_confidence is not None:
+        summ["link_confidence"] = {k: v for k, v in built.link_margin.items() if k != "fade_db"}
     if out is not None:
         with phase("report: tables, products and figures"):
                 _write_outputs(Path(out), built, schedule, trace, summ, plot, force,
                            dict(method=method, fidelity=fidelity, f_dr=f_dr, time_limit=time_limit, mip_gap=mip_gap,
                                 perpetual=perpetual, one_mode_per_step=one_mode_per_step, orbits=orbits, judge=judge,
-                                plot=plot, start=start, state_max_age=state_max_age, freeze=freeze), day)
+                                plot=plot, start=start, state_max_age=state_max_age, freeze=freeze, robust_passes=robust_passes,
+                                link_confidence=link_confidence), day)
     if as_json:
         print(dumps(summ, allow_nan=False))
     else:
@@ -352,7 +380,7 @@ def compare(
     time_limit: Optional[float] = typer.Option(None, "--time-limit", help="solver time limit per plan [s]"),
     mip_gap: Optional[float] = typer.Option(None, "--mip-gap", help="relative MIP gap [fraction], in [0, 1)"),
     orbits: int = typer.Option(2, "--orbits", help="rolling: orbits planned ahead [count]", min=1),
-    judge: str = typer.Option("step", "--judge", help="replay that judges every plan: step | fine (1 s, geometry recomputed)"),
+    judge: str = typer.Option("auto", "--judge", help="replay that judges every plan: auto (default: fine where its work estimate allows; else step) | step | fine (1 s, geometry recomputed)"),
     as_json: bool = typer.Option(False, "--json", help="print {schema_version, instance, rows: [...]}"),
     start: Optional[str] = typer.Option(None, "--start", help=START_HELP),
     state: Optional[str] = typer.Option(None, "--state", help=STATE_HELP),
@@ -360,7 +388,7 @@ def compare(
     tle_file: Optional[str] = typer.Option(None, "--tle-file", help=TLE_FILE_HELP),
 ) -> None:
     """Every baseline (greedy, energy-aware, rolling) beside the LP bound and the MILP,
-    from the heuristics' start and as the repeatable (cyclic) plan."""
+    from the scenario's state and as the steady state (cyclic)."""
     from rich.markup import escape
     from rich.table import Table
 
@@ -379,7 +407,7 @@ def compare(
         print(dumps(doc, allow_nan=False))
         return
     t = Table(title=escape(f"{instance}: {fidelity}"))
-    fine_col = judge == "fine"
+    fine_col = any("fine" in sm for sm in doc["rows"])
     for c in ("plan", "kind", "status", "downlinked [Mbit]") + (("step replay [Mbit]",) if fine_col else ()) + (
               "vs greedy", "vs best heuristic", "collected [Mbit]",
               "on board at end [Mbit]", "start SoC [%]", "min SoC [%]", "final SoC [%]", "passes used",

@@ -17,6 +17,7 @@ from datetime import datetime, timezone
 import numpy as np
 
 from swarmsched.constants import J_PER_WH
+from swarmsched.judge.status import is_clean
 
 __all__ = ["report_html", "COMMAND_ORDER_NOTE"]
 
@@ -80,14 +81,22 @@ def figure_png_base64(fig, dpi: int = 100) -> str:
 
 def _summary_section(summ: dict, trace, pass_rows: list[dict]) -> str:
     status = summ["status"]
-    cls = "ok" if status in ("optimal", "heuristic") and summ["violations"] == 0 else "bad"
+    cls = "ok" if is_clean(status) and summ["violations"] == 0 and not summ.get("relaxation") else "bad"
     kpis = [("downlinked", f"{summ['downlinked_bits'] / 1e6:,.3f} Mbit"),
             ("status", f'<span class="{cls}">{_esc(status)}</span>'),
             ("min SoC", f"{100 * summ['min_soc']:.2f} %"), ("final SoC", f"{100 * summ['final_soc']:.2f} %"),
             ("violations", str(summ["violations"])),
             ("passes used", f"{sum(r['used'] for r in pass_rows)} / {len(pass_rows)}")]
     if summ.get("bound_bits") is not None:
-        kpis.insert(1, ("solver bound", f"{summ['bound_bits'] / 1e6:,.3f} Mbit"))
+        kpis.insert(1, ("solver bound" + (" (guaranteed)" if summ.get("robust") else ""),
+                        f"{summ['bound_bits'] / 1e6:,.3f} Mbit"))
+    rob = summ.get("robust")
+    if rob:
+        kpis.insert(1, (f"guaranteed if any {rob['budget']} passes are lost",
+                        f"{rob['guaranteed_bits'] / 1e6:,.3f} Mbit"))
+        kpis.insert(1, ("nominal", f"{rob['nominal_bits'] / 1e6:,.3f} Mbit"))
+    if summ.get("relaxation"):
+        kpis.insert(1, ("plan", '<span class="bad">relaxation: a bound, not a plan to fly</span>'))
     top = "".join(f'<div class="kpi">{_esc(k)}<b>{v}</b></div>' for k, v in kpis)
     rows = []
     for name, v in summ["per_satellite"].items():
@@ -180,9 +189,22 @@ def plan_notes(built, schedule, trace, summ: dict, command_rows: list[dict] | No
     notes = [f"scenario {sc.name}: {getattr(sc, 'description', '') or ''}".rstrip(": "),
              f"horizon {p.horizon_s / 3600:g} h from {built.times_utc[0]:%Y-%m-%d %H:%M:%S} UTC in {p.n_steps} steps "
              f"of {p.step_s:g} s",
-             f"method {schedule.method}, fidelity {schedule.fidelity}, status {summ['status']}"]
-    for e in sc.spacecraft:
-        notes.append(f"{e.name}: model {e.model.name} ({e.model_path}), initial SoC {100 * e.soc0:.1f} %")
+             f"method {schedule.method}, fidelity {schedule.fidelity}, status {summ['status']}",
+             f"perpetuity: {summ.get('perpetual_label', schedule.perpetual)}"]
+    if summ.get("relaxation"):
+        notes.append(f"relaxation: {summ['relaxation']}; a bound, not a plan to fly (no commands.csv or passes.ics)")
+    if getattr(schedule, "end_energy_j", None) is not None:
+        need = np.asarray(schedule.end_energy_j, float) / built.problem.battery_capacity_j
+        steady = (getattr(schedule, "info", {}) or {}).get("steady_state_energy_j")
+        notes.append("end energy at least " + ", ".join(f"{100 * x:.1f} %" for x in need) + " SoC"
+                     + ("" if steady is None else " (the lower of the start and the steady-state level "
+                        + ", ".join(f"{100 * e / c:.1f} %" for e, c in zip(steady, built.problem.battery_capacity_j))
+                        + ")"))
+    start_soc = trace.energy_j[:, 0] / built.problem.battery_capacity_j
+    for s, e in enumerate(sc.spacecraft):
+        given = f"; the scenario's state is {100 * e.soc0:.1f} %" if abs(start_soc[s] - e.soc0) > 5e-4 else ""
+        notes.append(f"{e.name}: model {e.model.name} ({e.model_path}), initial SoC {100 * start_soc[s]:.1f} %"
+                     + (f" (the {summ.get('perpetual_label')} start{given})" if given else ""))
     notes.append("data-rate factor per radio: " + ", ".join(f"{k} {v:g}" for k, v in built.f_dr.items()))
     notes += list(built.notes)
     notes += [n for n in summ.get("notes", []) if n.startswith("link law:")]

@@ -9,11 +9,15 @@
 * ``report.html``: the self-contained report (:mod:`swarmsched.report.html`), with the
   flyable verdict of ``swarmsched check`` on the commands (:mod:`swarmsched.judge.check`).
 
-Each file is written atomically (:func:`swarmsched.files.write_atomic`).
+A relaxation (``lp``, a bound: :func:`swarmsched.judge.status.relaxation_of`) is not a plan
+to fly: its folder has ``report.html`` (which says so) and no ``commands.csv`` or
+``passes.ics``.  Each file is written atomically (:func:`swarmsched.files.write_atomic`).
 """
 from __future__ import annotations
 
 from pathlib import Path
+
+from swarmsched.judge.status import relaxation_of
 
 __all__ = ["write_plan_products", "PRODUCT_NAMES"]
 
@@ -23,7 +27,8 @@ PRODUCT_NAMES = ("commands.csv", "passes.ics", "report.html")
 
 def write_plan_products(out_dir: str | Path, built, schedule, trace, summ: dict,
                         compare_rows: list[dict] | None = None) -> list[str]:
-    """Write :data:`PRODUCT_NAMES` into ``out_dir`` (created if missing); returns their paths.
+    """Write :data:`PRODUCT_NAMES` into ``out_dir`` (created if missing; a relaxation: only
+    ``report.html``); returns their paths.
 
     Parameters
     ----------
@@ -42,13 +47,14 @@ def write_plan_products(out_dir: str | Path, built, schedule, trace, summ: dict,
     out.mkdir(parents=True, exist_ok=True)
     from swarmsched.judge.check import check_built_plan
     passes = pass_rows(built, schedule, trace)
-    commands = command_rows(built, schedule, trace)
+    relaxed = relaxation_of(schedule) is not None
+    commands = [] if relaxed else command_rows(built, schedule, trace)
     command_csv = rows_to_csv(commands)
     check = check_built_plan(built, schedule, trace, command_csv) if commands else None
-    texts = {"commands.csv": command_csv,
-             "passes.ics": passes_calendar(passes, f"{summ['instance']} {summ['method']}"),
-             "report.html": report_html(built, schedule, trace, summ, passes, timeline_rows(built, schedule, trace),
-                                        compare_rows, command_rows=commands, check=check)}
+    texts = {} if relaxed else {"commands.csv": command_csv,
+                                "passes.ics": passes_calendar(passes, f"{summ['instance']} {summ['method']}")}
+    texts["report.html"] = report_html(built, schedule, trace, summ, passes, timeline_rows(built, schedule, trace),
+                                       compare_rows, command_rows=commands, check=check)
     paths = []
     for name, text in texts.items():
         write_atomic(out / name, text)

@@ -22,7 +22,7 @@ from swarmsched.judge.simulate import simulate
 from swarmsched.judge.status import map_status
 from swarmsched.problem.fidelity import at_fidelity, is_exclusive
 from swarmsched.problem.infeasibility import infeasibility_reason
-from swarmsched.problem.problem import ScheduleProblem, find_passes
+from swarmsched.problem.problem import ScheduleProblem
 from swarmsched.problem.schedule import Schedule
 from swarmsched.solvers.model import (
     HighsResult,
@@ -34,7 +34,8 @@ from swarmsched.solvers.model import (
 )
 from swarmsched.solvers.program import KJ, MBIT, PERPETUAL, Index, build_program
 
-__all__ = ["solve_optimal", "OPTIMAL_METHODS", "CONIC_ATTEMPTS", "export_model", "PERPETUAL", "perpetual_rule"]
+__all__ = ["solve_optimal", "OPTIMAL_METHODS", "CONIC_ATTEMPTS", "export_model", "PERPETUAL", "perpetual_rule",
+           "steady_state_energy_j", "sustain_end_energy_j"]
 
 OPTIMAL_METHODS = ("lp", "milp", "conic")
 
@@ -72,18 +73,44 @@ def perpetual_rule(perpetual) -> str:
     return perpetual
 
 
+def steady_state_energy_j(problem: ScheduleProblem, method: str = "milp", *, fidelity: str = "topological",
+                          time_limit_s: float | None = None, mip_gap: float = 1e-4) -> np.ndarray | None:
+    """(S,) [J]: the steady-state level, the start energy of the ``cyclic`` optimum of
+    ``method`` with the start energy and buffers free (the plan that repeats, whatever the
+    state now; None when that optimum has no plan)."""
+    free = problem.copy(fix_initial_energy=np.zeros(problem.n_sat, bool), fix_initial_buffers=np.zeros(problem.n_sat, bool))
+    cyc = solve_optimal(free, method, fidelity=fidelity, perpetual="cyclic", time_limit_s=time_limit_s,
+                        mip_gap=mip_gap)
+    if not cyc.has_plan or cyc.initial_energy_j is None:
+        return None
+    return np.asarray(cyc.initial_energy_j, float)
+
+
+def sustain_end_energy_j(problem: ScheduleProblem, steady_j, end_energy_j=None) -> np.ndarray:
+    """(S,) [J] a ``sustain`` plan must end with: the lower of the start energy and the
+    steady-state level ``steady_j`` (the start energy where it is None), and at least
+    ``end_energy_j`` where given."""
+    start = np.asarray(problem.battery_initial_j, float)
+    need = start if steady_j is None else np.minimum(start, np.asarray(steady_j, float))
+    if end_energy_j is not None:
+        need = np.maximum(need, np.broadcast_to(np.asarray(end_energy_j, float), need.shape))
+    return np.minimum(need, problem.battery_capacity_j)
+
+
 def solve_optimal(problem: ScheduleProblem, method: str = "milp", *, fidelity: str = "topological",
-          perpetual: str = "cyclic", end_energy_j=None, time_limit_s: float | None = None,
+          perpetual: str = "sustain", end_energy_j=None, time_limit_s: float | None = None,
           mip_gap: float = 1e-4, one_mode_per_step: bool = False, start: Schedule | None = None,
           station_price=None, backend: str = "highs", verbose: bool = False,
+          robust_passes: int = 0, end_raw_bits=None, end_downlink_bits=None,
           exclusivity: str = "step") -> Schedule:
     """The optimal plan of ``problem`` by ``method`` (lp | milp | conic).
 
     Parameters
     ----------
     fidelity : maximum | topological | actualized (seed 002 Sec. III)
-    perpetual : cyclic | from-start | off (seed 002 Eq. 12; see
-        :data:`swarmsched.solvers.program.PERPETUAL`)
+    perpetual : sustain | cyclic | from-start | off (seed 002 Eq. 12; see
+        :data:`swarmsched.solvers.program.PERPETUAL`); ``sustain`` solves the ``cyclic``
+        program first for the steady-state level
     end_energy_j : (S,) or scalar [J], energy each battery must end with, on top of
         the perpetuity rule (``compare`` passes greedy's replayed end energy)
     time_limit_s : wall-clock budget [s] of the build and the solve
@@ -94,6 +121,10 @@ def solve_optimal(problem: ScheduleProblem, method: str = "milp", *, fidelity: s
     station_price : (T, G) [Mbit per unit of station time share] subtracted from the
         objective (the multipliers of a Lagrangian decomposition)
     backend : highs (LP/MILP straight to HiGHS) | cvxpy (the same model through cvxpy)
+    robust_passes : the pass-loss budget G (:mod:`swarmsched.solvers.robust`): maximise
+        the utility guaranteed if any G passes are lost, with buffer room for their data
+        (0: the nominal plan)
+    end_raw_bits, end_downlink_bits : (S,) or scalar [bit], the least each buffer ends with
     exclusivity : step | contact: how station exclusivity is written
         (:data:`swarmsched.solvers.program.EXCLUSIVITY`)
 
@@ -103,7 +134,27 @@ def solve_optimal(problem: ScheduleProblem, method: str = "milp", *, fidelity: s
     if method not in OPTIMAL_METHODS:
         raise ValueError(f"method: got {method!r}; expected one of {', '.join(OPTIMAL_METHODS)}")
     perpetual = perpetual_rule(perpetual)
+    robust_passes = _budget(robust_passes)
     t0 = time.perf_counter()
+    if perpetual == "sustain" and fidelity == "maximum":
+        # the maximum model's battery is sized never to bind: its steady state is any start,
+        # and its perpetuity is Eq. 12's (end with the start energy)
+        perpetual = "from-start"
+    if perpetual == "sustain":
+        # the steady state takes at most half of a time limit; the plan from the state, the rest
+        steady = steady_state_energy_j(problem, method, fidelity=fidelity, mip_gap=mip_gap,
+                                       time_limit_s=None if time_limit_s is None else 0.5 * float(time_limit_s))
+        end_energy_j = sustain_end_energy_j(at_fidelity(problem, fidelity), steady, end_energy_j)
+        if time_limit_s is not None:
+            time_limit_s = max(float(time_limit_s) - (time.perf_counter() - t0), 1e-3)
+        sched = solve_optimal(problem, method, fidelity=fidelity, perpetual="off", end_energy_j=end_energy_j,
+                              time_limit_s=time_limit_s, mip_gap=mip_gap, one_mode_per_step=one_mode_per_step,
+                              start=start, station_price=station_price, backend=backend, verbose=verbose,
+                              robust_passes=robust_passes, end_raw_bits=end_raw_bits,
+                              end_downlink_bits=end_downlink_bits)
+        sched.perpetual = "sustain"
+        sched.info["steady_state_energy_j"] = None if steady is None else [float(v) for v in steady]
+        return sched
     p = at_fidelity(problem, fidelity)
     if end_energy_j is not None:
         end_energy_j = np.minimum(np.broadcast_to(np.asarray(end_energy_j, float), (p.n_sat,)), p.battery_capacity_j)
@@ -131,7 +182,9 @@ def solve_optimal(problem: ScheduleProblem, method: str = "milp", *, fidelity: s
                             "its start plan left too little of the budget for the solver")
     model, ix = build_program(p, method, exclusive=is_exclusive(fidelity), perpetual=perpetual,
                               end_energy_j=end_energy_j, one_mode_per_step=one_mode_per_step,
-                              station_price=station_price, exclusivity=exclusivity)
+                              station_price=station_price, robust_passes=robust_passes,
+                              end_raw_bits=end_raw_bits, end_downlink_bits=end_downlink_bits,
+                              exclusivity=exclusivity)
     build_s = time.perf_counter() - t0
     if budget is not None and fallback is not None and build_s >= budget:
         return _out_of_time(fallback, method, fidelity, build_s, "the program's build took the budget")
@@ -144,6 +197,10 @@ def solve_optimal(problem: ScheduleProblem, method: str = "milp", *, fidelity: s
         res = solve_highs(model, time_limit_s=left, mip_gap=mip_gap, verbose=verbose,
                           start=_mip_start(model, ix, start) if method == "milp" and left is None else None)
     sched = _schedule_from(p, model, ix, res, method, fidelity, perpetual, build_s, fallback)
+    if end_energy_j is not None:
+        sched.end_energy_j = np.asarray(end_energy_j, float).copy()
+    if robust_passes:
+        sched.info["robust_passes"] = robust_passes
     if method == "milp" and res.status == "time_limit" and fallback is not None and fallback.has_plan \
             and sched.method == method and sched.info.get("plan_from") is None:
         if simulate(problem, fallback).utility > simulate(problem, sched).utility:
@@ -158,6 +215,13 @@ def solve_optimal(problem: ScheduleProblem, method: str = "milp", *, fidelity: s
         if sched.info.get("cut_at_step") is not None and not np.any(sched.bits):
             return _out_of_time(sched, method, fidelity, time.perf_counter() - t0, "the solver found nothing better")
     return sched
+
+
+def _budget(robust_passes) -> int:
+    """``robust_passes`` checked: a whole number of passes >= 0."""
+    if isinstance(robust_passes, bool) or not isinstance(robust_passes, (int, np.integer)) or robust_passes < 0:
+        raise ValueError(f"robust_passes: got {robust_passes!r}; expected a whole number of passes >= 0")
+    return int(robust_passes)
 
 
 def _bound_words(bound_bits) -> str:
@@ -292,9 +356,10 @@ def _mip_start(model: LinearModel, ix: Index, start: Schedule | None) -> dict | 
         return None
     out = {}
     tx = np.asarray(start.tx_time, float)
-    if ix.y_info is not None:
-        y_s, y_t0, y_g, y_k, y_pass, y_j = ix.y_info
-        passes = find_passes(ix.support.any(axis=3).astype(float))
+    if ix.y_vars is not None:
+        yv = ix.y_vars
+        y_s, y_g, y_k, y_pass, y_j = yv.satellite, yv.station, yv.radio, yv.pass_id, yv.rate_option
+        passes = ix.p.link_passes
         used = np.array([tx[s, passes.start[i]:passes.stop[i], g, k].sum() > 1e-9
                          for s, g, k, i in zip(y_s, y_g, y_k, y_pass)], bool)
         rates = ix.p.rates_bps
@@ -311,10 +376,8 @@ def _mip_start(model: LinearModel, ix: Index, start: Schedule | None) -> dict | 
         pc = cells[s_, t_, g_]
         used_piece[pc[pc >= 0]] = True
         out["u"] = used_piece[ix.u_piece].astype(float)
-    if ix.v_info is not None:
-        key, v_s = ix.v_info
-        G = ix.p.n_stations
-        v_t, v_g = key // G, key % G
+    if ix.v_vars is not None:
+        v_s, v_t, v_g = ix.v_vars.satellite, ix.v_vars.step, ix.v_vars.station
         out["v"] = (tx[v_s, v_t, v_g, :].sum(axis=-1) > 1e-9).astype(float)
     if model.blocks["x"].integer:
         duty = np.asarray(start.duty, float).reshape(-1)[ix.ax]
@@ -352,12 +415,11 @@ def _decode(p: ScheduleProblem, model: LinearModel, ix: Index, xv: np.ndarray) -
         else:
             np.add.at(bits, idx, ix.bits_coef * w * MBIT)
     used = np.zeros((S, T, G, K), bool)
-    if "y" in model.blocks:
-        y_s, y_t0, y_g, y_k, _, _ = ix.y_info
+    if ix.y_vars is not None:
+        yv = ix.y_vars
         on = model.value(xv, "y") > 0.5
-        if ix.y_paid is not None:   # a pass set up before the horizon is not set up again
-            on &= ~ix.y_paid
-        used[y_s[on], y_t0[on], y_g[on], y_k[on]] = True
+        on &= ~yv.paid              # a pass set up before the horizon is not set up again
+        used[yv.satellite[on], yv.first_step[on], yv.station[on], yv.radio[on]] = True
     if "z" in model.blocks:
         # a re-acquisition mid-pass: the set-up of each radio that transmits in the piece
         ct, zp = ix.contacts, ix.z_piece
@@ -388,9 +450,14 @@ def _schedule_from(p, model, ix, res: HighsResult, method, fidelity, perpetual, 
         info["attempts"] = res.attempts
     if res.inaccurate:
         info["inaccurate"] = True   # the replay's violations say how much
-    if method in ("lp", "conic") and (any(len(r) > 1 for r in p.rates_bps) or np.any(p.setup_energy_j > 0) or np.any(p.setup_time_s > 0)):
-        # the relaxation ignores pass overheads and discrete rates: a bound, replayed
-        # under its own rules (simulate skips the overhead checks for it)
+    if method == "lp":
+        # the relaxation of the MILP: a bound, replayed under its own rules (the judges skip
+        # the set-up checks for it); it writes no commands
+        info["relaxation"] = ("LP relaxation: continuous rates, no pass set-up energy or time, no minimum pass"
+                              if p.has_pass_decisions or np.any(p.min_pass_s > 0) else
+                              "LP relaxation (no discrete rates or pass overheads here: its value is the MILP's)")
+    elif method == "conic" and (any(len(r) > 1 for r in p.rates_bps) or np.any(p.setup_energy_j > 0)
+                                or np.any(p.setup_time_s > 0)):
         info["relaxation"] = "no pass set-up energy or time, continuous rates"
     common = dict(fidelity=fidelity, build_seconds=build_s, solve_seconds=res.seconds, info=info,
                   perpetual=perpetual)

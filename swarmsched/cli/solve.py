@@ -275,6 +275,7 @@ def solve(
     mip_gap: Optional[float] = typer.Option(None, "--mip-gap", help="relative MIP gap [fraction], in [0, 1) (default 1e-4)"),
     perpetual: str = typer.Option("sustain", "--perpetual", help="sustain (default: start from the scenario's state, end with at least the lower of the start energy and the steady-state level) | cyclic (the steady state: start chosen, end >= start) | from-start | off"),
     one_mode_per_step: bool = typer.Option(False, "--one-mode-per-step", help="milp: one mode per step (binary duty cycles; for short horizons)"),
+    exclusivity: str = typer.Option("step", "--exclusivity", help="lp | milp: station sharing per step (hand-over at any step end) or per contact (hand-over where a pass starts or stops); decompose always uses contacts"),
     orbits: int = typer.Option(2, "--orbits", help="rolling: orbits planned ahead [count]", min=1),
     judge: str = typer.Option("auto", "--judge", help="replay that judges the plan: auto (default: fine where its work estimate allows, a week of ten satellites; else step) | step | fine (1 s, geometry recomputed)"),
     export: Optional[str] = typer.Option(None, "--export", help="also write the LP/MILP as FILE.mps or FILE.lp"),
@@ -301,6 +302,10 @@ def solve(
         raise InputError.one("--plot", "output directory", None, "--out DIR (the figures go there)")
     if out is not None:
         check_output_dir("--out", out, force)
+    if exclusivity not in ("step", "contact"):
+        raise InputError.one("--exclusivity", "", exclusivity, "step or contact")
+    if exclusivity != "step" and method not in ("lp", "milp"):
+        raise InputError.one("--exclusivity", "method", method, "--method lp or milp (decompose always uses contacts)")
     if robust_passes and method not in ("lp", "milp"):
         raise InputError.one("--robust-passes", "method", method, "--method lp or milp (the budget is a linear program's rows)")
     if link_confidence is not None and not CONFIDENCE_RANGE[0] <= link_confidence <= CONFIDENCE_RANGE[1]:
@@ -317,12 +322,13 @@ def solve(
     if export is not None:
         from swarmsched.solvers import export_model
         export_model(built.problem, export, method, fidelity=fidelity, perpetual=perpetual,
-                     one_mode_per_step=one_mode_per_step)
+                     one_mode_per_step=one_mode_per_step, exclusivity=exclusivity)
     t0 = time.perf_counter()   # the time limit covers the program's build, the solve and the replay
     with phase(f"{method}: build, solve and replay"):
         schedule, trace = plan_day(day, method, fidelity=fidelity, perpetual=perpetual,
                                time_limit_s=_remaining(time_limit, t0), one_mode_per_step=one_mode_per_step,
                                **({"orbits": orbits} if method == "rolling" else {}),
+                               **({"exclusivity": exclusivity} if method in ("lp", "milp") else {}),
                                **({"scheduler_address": scheduler, "workers": workers} if method == "decompose" else {}),
                                **({"mip_gap": mip_gap} if mip_gap is not None else {}),
                                **({"robust_passes": robust_passes} if robust_passes else {}))

@@ -4,14 +4,19 @@ Thin layer over :mod:`swarmsched.conops`.
 """
 from __future__ import annotations
 
-import json
 from typing import List, Optional
 
 import typer
 
 from swarmsched.cli.app import app
 from swarmsched.cli.budget import _load_instance, _pick, _timelines_of
+from swarmsched.cli.solve import parse_duration
+from swarmsched.errors import InputError
+from swarmsched.files import check_output_dir, run_folder, write_atomic
 from swarmsched.jsonout import SCHEMA_VERSION, dumps
+from swarmsched.ops.assumptions import assumption_lines, plan_assumptions
+from swarmsched.ops.inputs import load_plan_scenario, parse_utc
+from swarmsched.ops.state import STATE_MAX_AGE_S, start_state
 
 
 @app.command()
@@ -72,17 +77,9 @@ def conops_cmd(
     from pathlib import Path
 
     from swarmsched.conops import conops, orbit_rows, summary_rows, to_csv, to_markdown
-    from swarmsched.errors import InputError
-    from swarmsched.files import write_atomic
-    from swarmsched.scenario import load_scenario
-
-    from swarmsched.files import check_output_dir, run_folder
-    from swarmsched.ops.inputs import load_plan_scenario, parse_utc
     if out is not None:
         check_output_dir("--out", out, force)
     seq = [x.strip() for x in sequence.split(",") if x.strip()] if sequence else None
-    from swarmsched.cli.solve import parse_duration
-    from swarmsched.ops.state import STATE_MAX_AGE_S, start_state
     if horizon is not None and days is not None:
         raise InputError.one("--horizon", "horizon", horizon, "--horizon or --days, not both")
     if horizon is not None:
@@ -102,7 +99,6 @@ def conops_cmd(
     rows = orbit_rows(cp, result)
     totals = summary_rows(rows)
     md, data = to_markdown(rows, totals), _plan_json(cp, result, rows, totals)
-    from swarmsched.ops.assumptions import assumption_lines, plan_assumptions
     data["assumptions"] = plan_assumptions(scenario, perpetual="from-start" if state0 is not None else "cyclic",
                                            judge="step (actualized)", state=state0)
     data["notes"] = list(cp.notes)

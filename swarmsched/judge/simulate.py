@@ -23,6 +23,7 @@ from datetime import timedelta
 
 import numpy as np
 
+from swarmsched.geometry.timegrid import iso_utc
 from swarmsched.power.battery import replay_energy, slice_changes_j
 from swarmsched.problem.fidelity import at_fidelity, is_exclusive
 from swarmsched.problem.problem import ScheduleProblem
@@ -65,7 +66,6 @@ class Violation:
         utc = None
         at_s = self.at_s if self.at_s is not None else (self.step * problem.step_s if self.step >= 0 else None)
         if problem.start_utc is not None and at_s is not None:
-            from swarmsched.geometry.timegrid import iso_utc
             utc = iso_utc(problem.start_utc + timedelta(seconds=float(at_s)))
         out = {"kind": self.kind, "satellite": sat, "utc": utc, "step": self.step,
                "amount": float(self.excess), "unit": self.unit}
@@ -302,9 +302,11 @@ def _energy(p, schedule, duty, proc_slices, tx_energy, E0, rec):
         keyed = np.einsum("stm,smk,sk->stm", duty, p.mode_radio.astype(float), p.tx_power_w) * dt
         slice_net = slice_net + keyed
         extra = extra + tx_energy.sum(axis=(2, 3))
-    draw, gain = slice_changes_j(slice_net, p.charge_efficiency[:, None], p.discharge_efficiency[:, None])
+    draw, gain = slice_changes_j(slice_net, charge_efficiency=p.charge_efficiency[:, None],
+                                 discharge_efficiency=p.discharge_efficiency[:, None])
     draw = draw - extra / p.discharge_efficiency[:, None]
-    rep = replay_energy(E0, draw, gain, p.battery_capacity_j, 0.0, p.discharge_efficiency, p.charge_efficiency)
+    rep = replay_energy(E0, draw, gain, p.battery_capacity_j, 0.0, charge_efficiency=p.charge_efficiency,
+                        discharge_efficiency=p.discharge_efficiency)
     tol = (REL_TOL * p.battery_capacity_j + ABS_TOL_J)[:, None]
     unclamped = rep.energy_j[:, :-1] + draw
     below = p.battery_min_j[:, None] - unclamped

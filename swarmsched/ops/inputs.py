@@ -15,7 +15,15 @@ from datetime import datetime, timezone
 from pathlib import Path
 
 from swarmsched.errors import InputError
-from swarmsched.scenario.sources import OMM_SUFFIXES, read_omm_records, read_text_file, read_tle_text
+from swarmsched.scenario.load import problems_of_scenario
+from swarmsched.scenario.orbit_spec import StaleElementsWarning
+from swarmsched.scenario.sources import (
+    OMM_SUFFIXES,
+    read_omm_records,
+    read_text_file,
+    read_tle_text,
+)
+from swarmsched.scenario.yamlio import read_yaml
 
 __all__ = ["parse_utc", "load_plan_scenario", "UTC_HELP"]
 
@@ -63,9 +71,6 @@ def load_plan_scenario(instance: str, *, start_utc: datetime | None = None, hori
     InputError
         The scenario's problems, a missing element file, or a stale element set at the new start.
     """
-    from swarmsched.scenario.load import problems_of_scenario
-    from swarmsched.scenario.yamlio import read_yaml
-
     path = Path(instance)
     if not path.is_file():
         raise InputError.one(instance, "", instance, "an existing scenario YAML file (instances/*.yaml)")
@@ -86,7 +91,6 @@ def load_plan_scenario(instance: str, *, start_utc: datetime | None = None, hori
         one = _record_count(target) == 1
         raw["spacecraft"] = [dict(e, orbit=_orbit_from(e.get("orbit"), e.get("name"), target, one))
                              if isinstance(e, dict) else e for e in entries]
-    from swarmsched.scenario.orbit_spec import StaleElementsWarning
     scenario, problems = problems_of_scenario(path, raw, allow_stale=allow_stale)
     if problems:
         raise InputError(problems)

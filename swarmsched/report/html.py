@@ -16,8 +16,12 @@ from datetime import datetime, timezone
 
 import numpy as np
 
+from swarmsched import __version__
 from swarmsched.constants import J_PER_WH
+from swarmsched.judge.check import verdict_text
 from swarmsched.judge.status import is_clean
+from swarmsched.ops.assumptions import assumption_lines
+from swarmsched.report.figures import plan_figures
 
 __all__ = ["report_html", "COMMAND_ORDER_NOTE"]
 
@@ -125,14 +129,12 @@ def _assumptions_section(summ: dict) -> str:
     a = summ.get("assumptions")
     if not a:
         return ""
-    from swarmsched.ops.assumptions import assumption_lines
     items = "".join((f"<li><strong>{_esc(x)}</strong></li>" if x.startswith("WARNING") or "PAST THE" in x
                      else f"<li>{_esc(x)}</li>") for x in assumption_lines(a))
     return f"<h2>What this plan assumed</h2><ul class='notes'>{items}</ul>"
 
 
 def _figures_section(built, schedule, trace) -> str:
-    from swarmsched.report.figures import plan_figures
     titles = {"modes.png": "Modes flown (UTC), eclipses and passes shaded",
               "energy.png": "Battery: energy [Wh] and state of charge [%]",
               "data.png": "Data: raw and downlink buffers, downlinked [Mbit]",
@@ -177,7 +179,6 @@ def _flyable_note(check, checked: bool) -> str:
     """The flyable verdict of ``swarmsched check`` (:mod:`swarmsched.judge.check`)."""
     if not checked:
         return ""
-    from swarmsched.judge.check import verdict_text
     return verdict_text(check)
 
 
@@ -247,7 +248,6 @@ def report_html(built, schedule, trace, summ: dict, pass_rows: list[dict], timel
     verdict = _flyable_note(check, bool(command_rows))
     css = "sub" if check is None else ("ok" if check.flyable else "bad")
     verdict_html = f"<p class='{css}'>{_esc(verdict)}</p>" if verdict else ""
-    from swarmsched import __version__
     return (f"<!DOCTYPE html><html lang='en'><head><meta charset='utf-8'>"
             f"<meta name='viewport' content='width=device-width, initial-scale=1'>"
             f"<title>{_esc(title)}</title><style>{_CSS}</style></head><body>"

@@ -13,8 +13,11 @@ import json
 import numpy as np
 
 from swarmsched.constants import J_PER_WH
-from swarmsched.jsonout import SCHEMA_VERSION
+from swarmsched.geometry.timegrid import iso_utc, iso_utc_ms
+from swarmsched.jsonout import SCHEMA_VERSION, strict
 from swarmsched.judge.status import relaxation_of
+from swarmsched.problem.fidelity import at_fidelity
+from swarmsched.report.passes import pass_margin_db, window_look_angles
 from swarmsched.solvers.program import PERPETUAL_LABELS
 
 __all__ = ["SCHEMA_VERSION", "summary", "schedule_rows", "pass_rows", "timeline_rows", "ascending_node_orbits",
@@ -34,18 +37,15 @@ SHANNON_NOTE = ("link law: Shannon (B log2(1 + c P / B), transmit power a decisi
 
 
 def _iso(dt) -> str:
-    from swarmsched.geometry.timegrid import iso_utc
     return iso_utc(dt)
 
 
 def _iso_ms(dt) -> str:
-    from swarmsched.geometry.timegrid import iso_utc_ms
     return iso_utc_ms(dt)
 
 
 def _seen(built, schedule):
     """The problem as the schedule's fidelity sees it (the maximum model averages power)."""
-    from swarmsched.problem.fidelity import at_fidelity
     return at_fidelity(built.problem, schedule.fidelity)
 
 
@@ -165,8 +165,6 @@ def pass_rows(built, schedule, trace) -> list[dict]:
     Eb/N0 margin at the rate flown, :func:`swarmsched.report.passes.pass_margin_db`; empty
     for an unused pass or a fixed-rate station).
     """
-    from swarmsched.report.passes import pass_margin_db, window_look_angles
-
     p = _seen(built, schedule)
     dt = p.step_s
     start = built.times_utc[0]
@@ -252,5 +250,4 @@ def rows_to_csv(rows: list[dict]) -> str:
 
 
 def dumps(obj) -> str:
-    from swarmsched.jsonout import strict
     return json.dumps(strict(obj), indent=2, allow_nan=False)

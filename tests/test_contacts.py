@@ -1,4 +1,4 @@
-"""The contact model of station sharing (swarmsched.solvers.contacts): a satellite's pass
+"""The contact model of station sharing (swarmsched.problem.contacts): a satellite's pass
 over a station cut where passes overlap, one clique row per elementary interval, against
 hand-solved cases and the step model."""
 from __future__ import annotations
@@ -10,7 +10,7 @@ import pytest
 
 from swarmsched import ScheduleProblem, simulate, solve
 from swarmsched.cli import main
-from swarmsched.solvers.contacts import find_contacts
+from swarmsched.problem.contacts import find_contacts
 
 ROOT = Path(__file__).resolve().parents[1]
 

@@ -10,7 +10,7 @@
   (station, radio) by its mean over in-view samples, efficiencies 1, battery floor 0
   and capacity large enough never to bind, unlimited data on board (the raw buffer is
   fixed at its start: a cyclic plan need not refill it).  Its LP optimum
-  with perpetuity is the Eq. 16 bound (`swarmsched.solvers.bound`).
+  with perpetuity is the Eq. 16 bound (`swarmsched.problem.bound`).
 """
 from __future__ import annotations
 

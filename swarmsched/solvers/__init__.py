@@ -11,7 +11,7 @@
     cmax_bits(problem), eq16_cmax_bits(...)       seed 002 Eq. 16 (bound.py)
     export_model(problem, path)                   MPS / LP with named rows and columns
 """
-from swarmsched.solvers.bound import cmax_bits, eq16_cmax_bits, implied_net_power_w
+from swarmsched.problem.bound import cmax_bits, eq16_cmax_bits, implied_net_power_w
 from swarmsched.solvers.compare import compare_plans, plan
 from swarmsched.solvers.methods import (
            FLEET_METHODS,

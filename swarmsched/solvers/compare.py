@@ -22,7 +22,7 @@ import numpy as np
 from swarmsched.judge.simulate import Trace, simulate
 from swarmsched.judge.verdict import judge
 from swarmsched.problem.schedule import Schedule
-from swarmsched.solvers.bound import eq16_cmax_bits
+from swarmsched.problem.bound import eq16_cmax_bits
 from swarmsched.solvers.methods import HEURISTIC_METHODS, solve
 
 __all__ = ["plan", "compare_plans", "PlanRow", "bound_terms", "ROW_ASSUMPTIONS"]

@@ -36,7 +36,7 @@ import numpy as np
 import scipy.sparse as sp
 
 from swarmsched.problem.problem import ScheduleProblem, link_support
-from swarmsched.solvers.contacts import Contacts, find_contacts
+from swarmsched.problem.contacts import Contacts, find_contacts
 from swarmsched.solvers.model import ExpCone, LinearModel
 from swarmsched.solvers.robust import RobustRows, add_pass_loss_budget
 
@@ -62,7 +62,7 @@ PERPETUAL_LABELS = {"sustain": "from the spacecraft's state, ends sustainably", 
 #: How station exclusivity is written.  ``step``: one row per shared (step, station) and,
 #: in the MILP, an owner binary per satellite in each (hand-over at any step end);
 #: ``contact``: one use binary per piece of a contact and one row per clique of
-#: overlapping pieces (:mod:`swarmsched.solvers.contacts`; hand-over where a pass starts
+#: overlapping pieces (:mod:`swarmsched.problem.contacts`; hand-over where a pass starts
 #: or stops, with the radio's set-up at a re-acquisition).
 EXCLUSIVITY = ("step", "contact")
 
@@ -481,7 +481,7 @@ def add_setup_keyed(m: LinearModel, ix: Index) -> None:
 
 
 def add_contacts(m: LinearModel, ix: Index, binary: bool, cliques: bool = True) -> None:
-    """Contact exclusivity (:mod:`swarmsched.solvers.contacts`): ``u`` the use of each
+    """Contact exclusivity (:mod:`swarmsched.problem.contacts`): ``u`` the use of each
     piece of a shared contact (binary in the MILP), ``w <= visible * u`` on its steps, one
     row ``sum u <= 1`` per clique of overlapping pieces (``cliques``; a decomposition
     prices them instead); ``z >= u - u_prev`` a re-acquisition after an unused piece of the

@@ -10,13 +10,13 @@ import typer
 from swarmsched.cli.app import app
 from swarmsched.errors import InputError
 from swarmsched.files import check_output_path, write_atomic
-from swarmsched.jsonout import dumps
+from swarmsched.geometry import compute_geometry, geometry_frame
+from swarmsched.geometry.timegrid import iso_utc
+from swarmsched.jsonout import dumps, versioned
+from swarmsched.scenario import load_scenario
 
 
 def _load_geometry(instance: str):
-    from swarmsched.geometry import compute_geometry
-    from swarmsched.scenario import load_scenario
-
     scenario = load_scenario(instance)
     return scenario, compute_geometry(scenario, progress=True)
 
@@ -28,8 +28,6 @@ WINDOW_COLUMNS = ("satellite", "station", "aos_utc", "los_utc", "duration_s", "m
 
 
 def _window_row(w) -> dict:
-    from swarmsched.geometry.timegrid import iso_utc
-
     return {"satellite": w.satellite, "station": w.station, "aos_utc": iso_utc(w.aos_utc),
             "los_utc": iso_utc(w.los_utc), "duration_s": round(w.duration_s, 1),
             "max_elevation_deg": round(w.max_elevation_deg, 3),
@@ -42,9 +40,6 @@ def _window_row(w) -> dict:
 
 def access_report(geo) -> dict:
     """The ``--json`` document of ``swarmsched access`` (docs/json-schema/access.json)."""
-    from swarmsched.geometry.timegrid import iso_utc
-    from swarmsched.jsonout import versioned
-
     beta = {}
     for i, name in enumerate(geo.satellite_names):
         b = geo.beta_deg[i]
@@ -121,10 +116,10 @@ def access(
 ) -> None:
     """Access windows (AOS, LOS, max elevation, azimuths, sunlight), eclipses, target passes, beta.
 
-    ``--json`` prints ``{schema_version, start_utc, end_utc, satellites: [{name, tle}],
-    stations, windows, eclipses, target_passes, beta_deg: {SAT: {min, max}}}``; each TLE is
-    the one propagated.  A window's azimuths are from North through East at AOS, maximum
-    elevation and LOS; ``sunlit`` says whether the satellite is in sunlight at the maximum.
+    --json prints one document {schema_version, start_utc, end_utc, satellites: [{name, tle}],
+    stations, windows, eclipses, target_passes, beta_deg: {SAT: {min, max}}}; each TLE is
+    the one propagated. A window's azimuths are from North through East at AOS, maximum
+    elevation and LOS; sunlit says whether the satellite is in sunlight at the maximum.
     """
     if as_json and csv is not None:
         raise InputError.one("--csv", "", str(csv), "either --json or --csv, not both")
@@ -154,15 +149,14 @@ def geometry(
 ) -> None:
     """Write the per-step geometry (states, ground track, Sun, shadow, beta, look angles, zones).
 
-    One row per satellite and step; ``time_utc`` is ISO 8601 UTC with ``Z``; the ground
-    track is ``lat_deg, lon_deg, alt_km`` (WGS-84 geodetic); per-station and per-target
-    columns are suffixed with the name (``elevation_deg.ann-arbor``).
+    One row per satellite and step; time_utc is ISO 8601 UTC with Z; the ground track is
+    lat_deg, lon_deg, alt_km (WGS-84 geodetic); per-station and per-target columns are
+    suffixed with the name (elevation_deg.ann-arbor).
     """
     kind = out.suffix.lower()
     if kind not in (".csv", ".parquet"):
         raise InputError.one("--out", "", str(out), "a file name ending in .csv or .parquet")
     check_output_path("--out", out)
-    from swarmsched.geometry import geometry_frame
 
     _, geo = _load_geometry(instance)
     frame = geometry_frame(geo)

@@ -7,7 +7,9 @@ from typing import Optional
 import typer
 
 from swarmsched.cli.app import app
+from swarmsched.cli.solve import _console
 from swarmsched.jsonout import dumps
+from swarmsched.ops.inputs import load_plan_scenario
 
 
 @app.command()
@@ -20,9 +22,7 @@ def check(
     minimum pass, AOS..LOS, one radio and one satellite per station, battery."""
     from rich.markup import escape
 
-    from swarmsched.cli.solve import _console
     from swarmsched.judge.check import check_plan
-    from swarmsched.ops.inputs import load_plan_scenario
     result = check_plan(plan_dir, scenario=scenario,
                         loader=lambda path, **kw: load_plan_scenario(path, allow_stale=True, **kw))
     doc = result.as_dict()

@@ -7,7 +7,9 @@ from typing import Optional
 import typer
 
 from swarmsched.cli.app import app
+from swarmsched.cli.solve import _console, parse_duration
 from swarmsched.errors import InputError
+from swarmsched.files import check_output_path
 from swarmsched.jsonout import dumps
 
 
@@ -25,10 +27,8 @@ def replay(
     span: Optional[str] = typer.Option(None, "--span", help="--export-telemetry: only the plan's first span (1d; default: all of it)"),
 ) -> None:
     """Compare a plan's predicted SoC and buffers with telemetry: max, RMS, bias, first excess."""
-    from swarmsched.cli.solve import _console, parse_duration
     from swarmsched.ops import replay as rp
     if export_telemetry is not None:
-        from swarmsched.files import check_output_path
         check_output_path("--export-telemetry", export_telemetry)
         n = rp.export_telemetry(plan_dir, export_telemetry, parse_duration(every, "--every"), soc_offset, soc_drift,
                                 parse_duration(span, "--span") if span else None)
@@ -40,7 +40,6 @@ def replay(
     if not (threshold > 0):
         raise InputError.one("--threshold", "threshold", threshold, "SoC points > 0")
     if plot is not None:
-        from swarmsched.files import check_output_path
         check_output_path("--plot", plot)
     doc, series = rp.compare_telemetry(plan_dir, telemetry, threshold)
     if plot is not None:

@@ -20,9 +20,16 @@ import numpy as np
 import typer
 
 from swarmsched.cli.app import app
-from swarmsched.errors import InputError
+from swarmsched.cli.display import phase
 from swarmsched.comms.rainfade import CONFIDENCE_RANGE
+from swarmsched.errors import InputError
+from swarmsched.files import check_output_dir, run_folder, run_identity, write_atomic
 from swarmsched.jsonout import dumps
+from swarmsched.ops.assumptions import assumption_lines, plan_assumptions
+from swarmsched.ops.inputs import parse_utc
+from swarmsched.ops.state import STATE_MAX_AGE_S
+from swarmsched.problem import FIDELITIES
+from swarmsched.scenario import load_scenario
 
 _DURATION = re.compile(r"^\s*([0-9]*\.?[0-9]+(?:[eE][+-]?[0-9]+)?)\s*([smhd]?)\s*$")
 _UNIT_S = {"": 1.0, "s": 1.0, "m": 60.0, "h": 3600.0, "d": 86400.0}
@@ -54,7 +61,6 @@ def parse_duration(text: str, option: str = "--horizon") -> float:
 
 
 def _check_options(method, fidelity, horizon, step, f_dr, time_limit, mip_gap, perpetual="sustain", judge="auto"):
-    from swarmsched.problem import FIDELITIES
     from swarmsched.solvers import METHODS, PERPETUAL
     if method is not None and method not in METHODS:
         raise InputError.one("--method", "method", method, "one of " + ", ".join(METHODS))
@@ -87,7 +93,6 @@ JUDGES = ("auto", "step", "fine")
 
 def _load(instance: str, horizon_s, step, f_dr, fidelity="topological", link_confidence=None):
     from swarmsched.problem.build import build
-    from swarmsched.scenario import load_scenario
     if not Path(instance).is_file():
         raise InputError.one(instance, "", instance, "an existing scenario YAML file (instances/*.yaml)")
     sc = load_scenario(instance)
@@ -109,8 +114,6 @@ def _load_day(instance, horizon, step, f_dr, fidelity, start=None, state=None, s
               tle_file=None, keep=None, freeze=None, link_confidence=None):
     """The day's problem (:func:`swarmsched.ops.day.prepare_day`) from the command-line options."""
     from swarmsched.ops.day import prepare_day
-    from swarmsched.ops.inputs import parse_utc
-    from swarmsched.ops.state import STATE_MAX_AGE_S
     return prepare_day(instance, fidelity=fidelity, horizon_s=parse_duration(horizon) if horizon else None,
                        step_s=step, f_dr=f_dr, start_utc=parse_utc(start) if start else None, element_file=tle_file,
                        state_file=state, keep=keep, freeze_s=parse_duration(freeze, "--freeze") if freeze else None,
@@ -120,7 +123,6 @@ def _load_day(instance, horizon, step, f_dr, fidelity, start=None, state=None, s
 
 def _assumed(summ: dict, day, perpetual: str) -> dict:
     """``summ`` with the plan's ``assumptions`` (:func:`swarmsched.ops.assumptions.plan_assumptions`)."""
-    from swarmsched.ops.assumptions import plan_assumptions
     summ["assumptions"] = plan_assumptions(day.built.scenario, perpetual=perpetual, judge=summ["judge"],
                                            state=day.state, frozen=day.frozen)
     return summ
@@ -204,7 +206,6 @@ def _print_summary(summ: dict, schedule, trace, built, out_dir=None) -> None:
                          f"{rob['patterns_total']} loss patterns replayed, {rob['violating_patterns']} with a violation, "
                          f"min SoC {_pct(rob['min_soc'])} %, at most {rob['max_onboard_end_bits'] / 1e6:.3f} Mbit on board at the end"))
     if summ.get("assumptions"):
-        from swarmsched.ops.assumptions import assumption_lines
         for line in assumption_lines(summ["assumptions"]):
             con.print(escape(f"assumed: {line}"))
     if out_dir is not None:
@@ -215,7 +216,6 @@ def _print_summary(summ: dict, schedule, trace, built, out_dir=None) -> None:
 def _write_outputs(out: Path, built, schedule, trace, summ, plot: bool, force: bool = False,
                    options: dict | None = None, day=None) -> None:
     """The run's files, written into a temporary folder that then replaces ``out`` as a whole."""
-    from swarmsched.files import run_folder, run_identity, write_atomic
     from swarmsched.report.tables import (
         dumps,
         pass_rows,
@@ -275,6 +275,7 @@ def solve(
     mip_gap: Optional[float] = typer.Option(None, "--mip-gap", help="relative MIP gap [fraction], in [0, 1) (default 1e-4)"),
     perpetual: str = typer.Option("sustain", "--perpetual", help="sustain (default: start from the scenario's state, end with at least the lower of the start energy and the steady-state level) | cyclic (the steady state: start chosen, end >= start) | from-start | off"),
     one_mode_per_step: bool = typer.Option(False, "--one-mode-per-step", help="milp: one mode per step (binary duty cycles; for short horizons)"),
+    exclusivity: str = typer.Option("step", "--exclusivity", help="lp | milp: station sharing per step (hand-over at any step end) or per contact (hand-over where a pass starts or stops); decompose always uses contacts"),
     orbits: int = typer.Option(2, "--orbits", help="rolling: orbits planned ahead [count]", min=1),
     judge: str = typer.Option("auto", "--judge", help="replay that judges the plan: auto (default: fine where its work estimate allows, a week of ten satellites; else step) | step | fine (1 s, geometry recomputed)"),
     export: Optional[str] = typer.Option(None, "--export", help="also write the LP/MILP as FILE.mps or FILE.lp"),
@@ -300,8 +301,11 @@ def solve(
     if plot and out is None:
         raise InputError.one("--plot", "output directory", None, "--out DIR (the figures go there)")
     if out is not None:
-        from swarmsched.files import check_output_dir
         check_output_dir("--out", out, force)
+    if exclusivity not in ("step", "contact"):
+        raise InputError.one("--exclusivity", "", exclusivity, "step or contact")
+    if exclusivity != "step" and method not in ("lp", "milp"):
+        raise InputError.one("--exclusivity", "method", method, "--method lp or milp (decompose always uses contacts)")
     if robust_passes and method not in ("lp", "milp"):
         raise InputError.one("--robust-passes", "method", method, "--method lp or milp (the budget is a linear program's rows)")
     if link_confidence is not None and not CONFIDENCE_RANGE[0] <= link_confidence <= CONFIDENCE_RANGE[1]:
@@ -311,7 +315,6 @@ def solve(
         raise InputError.one("--one-mode-per-step", "method", method, "--method milp (binary duty cycles are a MILP)")
     if export is not None and (method not in ("lp", "milp") or Path(export).suffix.lower() not in (".mps", ".lp")):
         raise InputError.one("--export", "model file", export, "FILE.mps or FILE.lp with --method lp or milp")
-    from swarmsched.cli.display import phase
     with phase("geometry, power and the problem's arrays"):
         day = _load_day(instance, horizon, step, f_dr, fidelity, start, state, state_max_age, tle_file, keep, freeze,
                         link_confidence)
@@ -319,12 +322,13 @@ def solve(
     if export is not None:
         from swarmsched.solvers import export_model
         export_model(built.problem, export, method, fidelity=fidelity, perpetual=perpetual,
-                     one_mode_per_step=one_mode_per_step)
+                     one_mode_per_step=one_mode_per_step, exclusivity=exclusivity)
     t0 = time.perf_counter()   # the time limit covers the program's build, the solve and the replay
     with phase(f"{method}: build, solve and replay"):
         schedule, trace = plan_day(day, method, fidelity=fidelity, perpetual=perpetual,
                                time_limit_s=_remaining(time_limit, t0), one_mode_per_step=one_mode_per_step,
                                **({"orbits": orbits} if method == "rolling" else {}),
+                               **({"exclusivity": exclusivity} if method in ("lp", "milp") else {}),
                                **({"scheduler_address": scheduler, "workers": workers} if method == "decompose" else {}),
                                **({"mip_gap": mip_gap} if mip_gap is not None else {}),
                                **({"robust_passes": robust_passes} if robust_passes else {}))
@@ -386,7 +390,6 @@ def compare(
     from rich.markup import escape
     from rich.table import Table
 
-    from swarmsched.cli.display import phase
     from swarmsched.solvers.compare import compare_plans
     horizon_s = _check_options(None, fidelity, horizon, step, f_dr, time_limit, mip_gap, judge=judge)
     with phase("geometry, power and the problem's arrays"):
@@ -423,7 +426,6 @@ def compare(
     for r in rows:
         if r.schedule.reason:
             con.print(escape(f"{r.name}: {r.schedule.status}: {r.schedule.reason}"))
-    from swarmsched.ops.assumptions import assumption_lines
     for line in assumption_lines(doc["assumptions"]):
         con.print(escape(f"assumed: {line}"))
 

@@ -54,8 +54,17 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from swarmsched.conops.realorbit import ConopsProblem, fixed_schedule, place
+from swarmsched.conops.drag import mode_area_m2, orbit_b_m2_kg
+from swarmsched.conops.realorbit import (
+    ConopsProblem,
+    conops_problem,
+    first_flyable,
+    fixed_schedule,
+    place,
+)
 from swarmsched.errors import InputError
+from swarmsched.judge import simulate
+from swarmsched.ops.state import apply_state
 from swarmsched.power.battery import stored_change_j
 
 __all__ = ["TimelineConstants", "timeline_constants", "plan_milp", "plan_greedy", "plan_fixed",
@@ -68,7 +77,7 @@ SOC_MARGIN = 0.005
 #: (HiGHS misjudges optimality on rows mixing 1e8-bit and 1e5-J coefficients with binaries).
 MBIT = 1e-6
 KJ = 1e-3
-#: Relative MIP gap at which HiGHS stops (0.5 %, the project's MILP target of issue 5).
+#: Relative MIP gap at which HiGHS stops (0.5 %, the gap the scheduler's MILP is held to).
 MIP_REL_GAP = 0.005
 #: Objective weight of the start energy [value-Mbit per kJ]: 277 kJ (77 Wh) is worth 0.003,
 #: below the MIP gap, so it only breaks ties between plans of equal utility.
@@ -96,11 +105,6 @@ class TimelineConstants:
     seconds: float = 0.0
 
 
-def _gain(net_j: np.ndarray, eta_c: float, eta_d: float) -> np.ndarray:
-    """Stored-energy change of each step's net energy (the one energy law, one slice a step)."""
-    return stored_change_j(net_j, eta_c, eta_d)
-
-
 def _orbit_stats(gain: np.ndarray):
     """(G(n), min_k G(k), max_k G(k), drawdown) of one orbit's gains (k = 0..n)."""
     G = np.r_[0.0, np.cumsum(gain)]
@@ -110,8 +114,6 @@ def _orbit_stats(gain: np.ndarray):
 
 def timeline_constants(cp: ConopsProblem) -> TimelineConstants:
     """Fly each timeline everywhere it can go, replay it, and tabulate (module docstring)."""
-    from swarmsched.judge import simulate
-
     t0 = time.perf_counter()
     p = cp.problem
     names = list(cp.timelines)
@@ -133,7 +135,9 @@ def timeline_constants(cp: ConopsProblem) -> TimelineConstants:
         dl = (rate * sched.tx_time).sum(axis=3)                 # (S, T, G)
         for s in range(S):
             orb = cp.orbits[s]
-            gain = _gain(trace.net_energy_j[s], p.charge_efficiency[s], p.discharge_efficiency[s])
+            # one slice a step: the efficiencies act on each step's net energy
+            gain = stored_change_j(trace.net_energy_j[s], charge_efficiency=p.charge_efficiency[s],
+                                   discharge_efficiency=p.discharge_efficiency[s])
             for o in range(len(orb)):
                 pl = place(cp, s, o, name)
                 if not pl.ok:
@@ -329,7 +333,6 @@ def swarm_window(cp, tc, pair, groups) -> dict:
     window = {o: list(groups[pair.high]) for o in range(pair.from_orbit, stop)}
     if pair.min_delta_b_pct <= 0:
         return window
-    from swarmsched.conops.drag import mode_area_m2, orbit_b_m2_kg
 
     used = sorted({cp.problem.mode_names.index(seg.mode) for l in groups[pair.low] + groups[pair.high]
                    for seg in cp.timelines[tc.names[l]].segments})
@@ -378,6 +381,10 @@ def plan_milp(cp: ConopsProblem, tc: TimelineConstants, rules=None, *, time_limi
     import scipy.sparse as sp
     from scipy.optimize import Bounds, LinearConstraint, milp
 
+    from swarmsched.solvers.model import (
+        _quiet_stdout,  # with scipy and highspy: on a solve only
+    )
+
     t0 = time.perf_counter()
     p = cp.problem
     V = _Vars(tc, cp)
@@ -411,7 +418,6 @@ def plan_milp(cp: ConopsProblem, tc: TimelineConstants, rules=None, *, time_limi
     A = sp.csr_matrix((rows.v, (rows.r, rows.c)), shape=(len(rows.lo), V.n))
     build_s = time.perf_counter() - t0
     t1 = time.perf_counter()
-    from swarmsched.solvers.model import _quiet_stdout
     with _quiet_stdout(True):
         res = milp(c, constraints=LinearConstraint(A, rows.lo, rows.hi), integrality=integrality,
                    bounds=Bounds(lo, hi), options={"time_limit": time_limit_s, "mip_rel_gap": mip_rel_gap})
@@ -568,8 +574,6 @@ def plan_fixed(cp: ConopsProblem, sequence: list[str]) -> PlanResult:
 # ----------------------------------------------------------------------------- the judge
 def evaluate(cp: ConopsProblem, result: PlanResult) -> PlanResult:
     """Replay the plan with ``simulate`` and fill ``result.figures`` (module docstring)."""
-    from swarmsched.judge import simulate
-
     if not result.plan or result.status == "infeasible":
         return result
     problem = result.problem or cp.problem
@@ -629,15 +633,12 @@ def conops(scenario, *, days: float | None = None, method: str = "milp", sequenc
     start_state : :class:`~swarmsched.ops.state.StartState` from telemetry (None: the
         scenario's start; the MILP then chooses its start energy, cyclic)
     """
-    from swarmsched.conops.realorbit import conops_problem
-
     if method not in METHODS:
         raise InputError.one("--method", "method", method, "one of " + ", ".join(METHODS))
     if method == "fixed" and not sequence:
         raise InputError.one("--sequence", "sequence", sequence, "timeline names, comma-separated (with --method fixed)")
     cp = conops_problem(scenario, days=days)
     if start_state is not None:
-        from swarmsched.ops.state import apply_state
         cp.problem = cp.built.problem = apply_state(cp.problem, start_state)
         cp.fixed_start = True
     model = scenario.spacecraft[0].model
@@ -661,8 +662,6 @@ def real_budget(scenario, sequence: list[str], *, spacecraft: str | None = None,
     plan replayed.  Returns ``(ConopsProblem, PlanResult)``; a sequence that no run of orbits
     allows is ``infeasible`` with the reason.
     """
-    from swarmsched.conops.realorbit import conops_problem, first_flyable
-
     entry = scenario.spacecraft[0] if spacecraft is None else scenario.spacecraft_by_name(spacecraft)
     one = scenario.model_copy(update={"spacecraft": [entry]})
     seq = list(sequence) * int(repeats)

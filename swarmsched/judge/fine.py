@@ -61,9 +61,17 @@ from swarmsched.constants import SECONDS_PER_DAY
 from swarmsched.errors import InputError
 from swarmsched.geometry.access import EVENT_TOL_S
 from swarmsched.geometry.timegrid import iso_utc
-from swarmsched.judge.simulate import ABS_TOL_BITS, ABS_TOL_J, REL_TOL, Violation, end_energy_need_j, simulate
+from swarmsched.judge.simulate import (
+    ABS_TOL_BITS,
+    ABS_TOL_J,
+    REL_TOL,
+    Violation,
+    end_energy_need_j,
+    simulate,
+)
 from swarmsched.judge.status import fine_verdict
 from swarmsched.power.battery import replay_energy, slice_changes_j
+from swarmsched.problem.build import build
 from swarmsched.problem.fidelity import at_fidelity
 from swarmsched.problem.schedule import Schedule
 
@@ -368,8 +376,6 @@ def _buffer_cap(carried, processed, d0):
 # ----------------------------------------------------------------------------- one satellite
 def _fine_arrays(built, s: int, step_s: float, fidelity: str) -> dict:
     """Per-second solar (N, M), in-view share (N, G) and rate cap (N, G, K) of satellite s."""
-    from swarmsched.problem.build import build
-
     p = built.problem
     sc = built.scenario
     one = sc.model_copy(update={"spacecraft": [sc.spacecraft[s]]})
@@ -443,9 +449,11 @@ def _replay_satellite(built, schedule: Schedule, s: int, step_s: float, n: int) 
     carried = _buffer_cap(np.minimum(bits_req, capacity), inflow, dl0[s])
 
     draw, gain = slice_changes_j(_slices_j(p, schedule, s, x, d, proc_j, solar, tau, step_s),
-                                 p.charge_efficiency[s], p.discharge_efficiency[s])
+                                 charge_efficiency=p.charge_efficiency[s],
+                                 discharge_efficiency=p.discharge_efficiency[s])
     rep = replay_energy(float(e0[s]), draw, gain, float(p.battery_capacity_j[s]), 0.0,
-                        float(p.discharge_efficiency[s]), float(p.charge_efficiency[s]))
+                        charge_efficiency=float(p.charge_efficiency[s]),
+                        discharge_efficiency=float(p.discharge_efficiency[s]))
     setup_steps = np.zeros(want.shape, bool) if blocked is None else blocked.sum(axis=1) > 0
     cap_max = cap.max(axis=1)
     return {"carried": carried, "bits_req": bits_req, "want": want, "placed": tau.sum(axis=1), "setup": setup_steps, "cap_max": cap_max,

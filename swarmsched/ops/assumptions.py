@@ -12,7 +12,12 @@ from __future__ import annotations
 import os
 from datetime import timedelta
 
-from swarmsched.scenario.orbit_spec import ALLOW_STALE_ENV, ELEMENT_SET_MAX_AGE_DAYS, element_set_epoch
+from swarmsched.geometry.timegrid import iso_utc
+from swarmsched.scenario.orbit_spec import (
+    ALLOW_STALE_ENV,
+    ELEMENT_SET_MAX_AGE_DAYS,
+    element_set_epoch,
+)
 
 __all__ = ["PROPAGATION_SPAN_DAYS", "PERPETUITY_MEANING", "element_set_ages", "plan_assumptions",
            "assumption_lines"]
@@ -35,7 +40,6 @@ PERPETUITY_MEANING = {
 
 def element_set_ages(scenario) -> list[dict]:
     """Per spacecraft: element-set kind, source, epoch, age at start and end [day], past the span."""
-    from swarmsched.geometry.timegrid import iso_utc
     start = scenario.start_utc
     end = start + timedelta(seconds=float(scenario.duration_s))
     out = []

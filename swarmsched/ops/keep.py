@@ -32,11 +32,12 @@ from pathlib import Path
 import numpy as np
 
 from swarmsched.errors import NO_VALUE, InputError, Problem
+from swarmsched.geometry.timegrid import iso_utc
 from swarmsched.judge.simulate import Trace, simulate
 from swarmsched.judge.verdict import judge
 from swarmsched.problem.problem import ScheduleProblem, find_passes
 from swarmsched.problem.schedule import Schedule
-from swarmsched.solvers.methods import OPTIMAL_METHODS, FLEET_METHODS, solve
+from swarmsched.solvers.methods import FLEET_METHODS, OPTIMAL_METHODS, solve
 
 __all__ = ["PreviousPlan", "Frozen", "load_previous", "frozen_span", "start_from_previous", "plan_kept",
            "PLAN_FILES"]
@@ -69,7 +70,6 @@ class Frozen:
     freeze_s: float
 
     def as_dict(self) -> dict:
-        from swarmsched.geometry.timegrid import iso_utc
         return {"from": self.previous.folder, "start_utc": iso_utc(self.start_utc), "end_utc": iso_utc(self.end_utc),
                 "steps": int(self.steps), "freeze_s": float(self.freeze_s),
                 "span_s": float(self.steps * self.previous.problem.step_s),
@@ -114,7 +114,6 @@ def frozen_span(previous: PreviousPlan, problem: ScheduleProblem, freeze_s: floa
     lead_s = (problem.start_utc - prev.start_utc).total_seconds()
     offset = lead_s / prev.step_s
     if abs(offset - round(offset)) > 1e-6 or round(offset) < 0 or round(offset) >= prev.n_steps:
-        from swarmsched.geometry.timegrid import iso_utc
         end = prev.start_utc + timedelta(seconds=prev.horizon_s)
         raise InputError.one("--start", "start", iso_utc(problem.start_utc),
                              f"a step start of the kept plan ({iso_utc(prev.start_utc)} + k x {prev.step_s:g} s, "

@@ -22,6 +22,8 @@ from pathlib import Path
 
 import numpy as np
 
+from swarmsched.files import save_figure, write_atomic
+from swarmsched.geometry.timegrid import iso_utc
 from swarmsched.jsonout import SCHEMA_VERSION
 from swarmsched.ops.keep import load_previous
 from swarmsched.ops.state import read_telemetry
@@ -55,7 +57,6 @@ def _stats(diff: np.ndarray) -> dict:
 def compare_telemetry(plan_dir, telemetry_file, threshold_points: float = DEFAULT_THRESHOLD_POINTS):
     """``(document, series)``: the comparison (plain JSON, ``docs/json-schema/replay.json``) and,
     per satellite, the arrays the figure draws."""
-    from swarmsched.geometry.timegrid import iso_utc
     plan = load_previous(plan_dir, option="PLAN_DIR")
     p, trace = plan.problem, plan.trace
     rows, sha = read_telemetry(telemetry_file)
@@ -102,7 +103,6 @@ def replay_figure(doc: dict, series: dict, path) -> None:
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
 
-    from swarmsched.files import save_figure
     names = list(series)
     fig, axes = plt.subplots(2 * len(names), 1, figsize=(10, 4.2 * len(names)), sharex=True, squeeze=False,
                              gridspec_kw={"height_ratios": [2, 1] * len(names)})
@@ -133,8 +133,6 @@ def export_telemetry(plan_dir, path, every_s: float = 600.0, soc_offset_points: 
     """Write the plan's predicted SoC and buffers as a telemetry CSV every ``every_s`` [s]
     over its first ``span_s`` (None: the whole plan), the SoC moved by ``soc_offset_points +
     soc_drift_points_per_day x days from the start`` (clipped to [0, 1]); returns the rows."""
-    from swarmsched.files import write_atomic
-    from swarmsched.geometry.timegrid import iso_utc
     plan = load_previous(plan_dir, option="PLAN_DIR")
     p, trace = plan.problem, plan.trace
     t = np.arange(0.0, min(p.horizon_s, span_s or p.horizon_s) + 1e-9, float(every_s))

@@ -27,7 +27,9 @@ from pathlib import Path
 import numpy as np
 
 from swarmsched.constants import J_PER_WH
-from swarmsched.errors import NO_VALUE, InputError, Problem
+from swarmsched.errors import NO_VALUE, InputError
+from swarmsched.geometry.timegrid import iso_utc
+from swarmsched.ops.inputs import UTC_HELP, parse_utc
 
 __all__ = ["STATE_COLUMNS", "STATE_MAX_AGE_S", "TelemetryRow", "StartState", "read_telemetry", "start_state",
            "apply_state"]
@@ -69,7 +71,6 @@ class StartState:
 
     def as_dict(self) -> dict:
         """Plain JSON: the file, its hash and per satellite the row taken, its time and age."""
-        from swarmsched.geometry.timegrid import iso_utc
         per = {}
         for name, r in self.rows.items():
             per[name] = {"row": r.row, "utc": iso_utc(r.utc), "age_s": self.age_s(name), "soc": r.soc,
@@ -112,7 +113,6 @@ def _number(file, at, value, lo=None, hi=None, expected="a number"):
 
 
 def _row(file: str, i: int, rec: dict) -> TelemetryRow:
-    from swarmsched.ops.inputs import UTC_HELP, parse_utc
     where = lambda f: f"row {i}: {f}"
     name = str(rec.get("satellite") or "").strip()
     if not name:
@@ -148,7 +148,6 @@ def read_telemetry(path: str | Path) -> tuple[list[TelemetryRow], str]:
 
 def start_state(path: str | Path, satellites, start_utc: datetime, max_age_s: float = STATE_MAX_AGE_S) -> StartState:
     """The latest row at or before ``start_utc`` of each of ``satellites`` (names)."""
-    from swarmsched.geometry.timegrid import iso_utc
     rows, sha = read_telemetry(path)
     file = str(path)
     start_utc = start_utc.astimezone(timezone.utc)

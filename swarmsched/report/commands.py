@@ -31,6 +31,9 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from swarmsched.geometry.timegrid import iso_utc_ms
+from swarmsched.report.tables import _seen
+
 __all__ = ["Slice", "order_step", "command_rows", "commands_outside_view", "COMMAND_COLUMNS"]
 
 #: Columns of ``commands.csv``, in order.
@@ -208,8 +211,6 @@ def command_rows(built, schedule, trace) -> list[dict]:
     (radios keyed together count once), rate over the transmit time, all radios together
     [bit/s], and bits sent (from the replay).
     """
-    from swarmsched.report.tables import _seen
-
     p = _seen(built, schedule)
     tx = np.minimum(np.clip(schedule.tx_time, 0, None), p.visible[..., None])
     start = built.times_utc[0]
@@ -251,7 +252,6 @@ def _iso_ms(start, t_s: float) -> str:
     """ISO 8601 UTC with milliseconds and Z (:func:`~swarmsched.geometry.timegrid.iso_utc_ms`)."""
     from datetime import timedelta
 
-    from swarmsched.geometry.timegrid import iso_utc_ms
     return iso_utc_ms(start + timedelta(seconds=t_s))
 
 

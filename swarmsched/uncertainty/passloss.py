@@ -28,6 +28,7 @@ from swarmsched.judge.simulate import simulate
 from swarmsched.problem.fidelity import at_fidelity
 from swarmsched.problem.problem import ScheduleProblem
 from swarmsched.problem.schedule import Schedule
+from swarmsched.solvers.methods import solve as solve_method
 from swarmsched.solvers.robust import station_passes
 from swarmsched.uncertainty.montecarlo import distribution_summary, run_generators
 
@@ -220,8 +221,7 @@ def pass_loss_study(problem: ScheduleProblem, plans, probability: np.ndarray, *,
     is planned again after each loss, a robust plan with the budget less the losses
     seen.  Adds per plan its ``guaranteed`` figures (:func:`guaranteed`) and ``nominal``
     replay; ``price`` compares each robust plan with the first nominal plan."""
-    if solve is None:
-        from swarmsched.solvers.methods import solve
+    solve = solve_method if solve is None else solve
     made, again = {}, {}
     for name in plans:
         method = ROBUST_PLANS.get(name, name)

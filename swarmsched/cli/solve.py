@@ -83,7 +83,7 @@ def _check_options(method, fidelity, horizon, step, f_dr, time_limit, mip_gap, p
 JUDGES = ("step", "fine")
 
 
-def _load(instance: str, horizon_s, step, f_dr, fidelity="topological"):
+def _load(instance: str, horizon_s, step, f_dr, fidelity="topological", truncate_at_decay: bool = False):
     from swarmsched.problem.build import build
     from swarmsched.scenario import load_scenario
     if not Path(instance).is_file():
@@ -92,7 +92,12 @@ def _load(instance: str, horizon_s, step, f_dr, fidelity="topological"):
     dur = horizon_s if horizon_s is not None else float(sc.duration_s)
     if step is not None and step > dur:
         raise InputError.one("--step", "step", step, f"seconds in (0, horizon = {dur:g} s]")
-    return build(sc, fidelity=fidelity, horizon_s=horizon_s, step_s=step, f_dr=f_dr)
+    built = build(sc, fidelity=fidelity, horizon_s=horizon_s, step_s=step, f_dr=f_dr,
+                  truncate_at_decay=truncate_at_decay)
+    for note in built.notes:
+        if note.startswith("horizon truncated"):
+            print(f"warning: {note}", file=sys.stderr)
+    return built
 
 
 def _fine(built, schedule, judge: str):
@@ -224,6 +229,7 @@ def solve(
     one_mode_per_step: bool = typer.Option(False, "--one-mode-per-step", help="milp: one mode per step (binary duty cycles; for short horizons)"),
     orbits: int = typer.Option(2, "--orbits", help="rolling: orbits planned ahead [count]", min=1),
     judge: str = typer.Option("step", "--judge", help="replay that judges the plan: step | fine (1 s, geometry recomputed)"),
+    truncate_at_decay: bool = typer.Option(False, "--truncate-at-decay", help="plan only up to the last step a decaying satellite can be propagated (said in every product); otherwise such a satellite is refused"),
     export: Optional[str] = typer.Option(None, "--export", help="also write the LP/MILP as FILE.mps or FILE.lp"),
     scheduler: Optional[str] = typer.Option(None, "--scheduler", help="decompose: address of an existing Dask scheduler (tcp://host:8786)"),
     workers: Optional[int] = typer.Option(None, "--workers", help="decompose: LocalCluster worker processes [count] (default 2; 0: serial)", min=0),
@@ -247,7 +253,7 @@ def solve(
         raise InputError.one("--export", "model file", export, "FILE.mps or FILE.lp with --method lp or milp")
     from swarmsched.cli.display import phase
     with phase("geometry, power and the problem's arrays"):
-        built = _load(instance, horizon_s, step, f_dr, fidelity)
+        built = _load(instance, horizon_s, step, f_dr, fidelity, truncate_at_decay)
     if export is not None:
         from swarmsched.solvers import export_model
         export_model(built.problem, export, method, fidelity=fidelity, perpetual=perpetual,
@@ -298,6 +304,7 @@ def compare(
     mip_gap: Optional[float] = typer.Option(None, "--mip-gap", help="relative MIP gap [fraction], in [0, 1)"),
     orbits: int = typer.Option(2, "--orbits", help="rolling: orbits planned ahead [count]", min=1),
     judge: str = typer.Option("step", "--judge", help="replay that judges every plan: step | fine (1 s, geometry recomputed)"),
+    truncate_at_decay: bool = typer.Option(False, "--truncate-at-decay", help="plan only up to the last step a decaying satellite can be propagated (said in every product); otherwise such a satellite is refused"),
     as_json: bool = typer.Option(False, "--json", help="print {schema_version, instance, rows: [...]}"),
 ) -> None:
     """Every baseline (greedy, energy-aware, rolling) beside the LP bound and the MILP,
@@ -309,7 +316,7 @@ def compare(
     from swarmsched.solvers.compare import compare_plans
     horizon_s = _check_options(None, fidelity, horizon, step, f_dr, time_limit, mip_gap, judge=judge)
     with phase("geometry, power and the problem's arrays"):
-        built = _load(instance, horizon_s, step, f_dr, fidelity)
+        built = _load(instance, horizon_s, step, f_dr, fidelity, truncate_at_decay)
     with phase("every baseline and the optimum: build, solve and replay"):
         rows = compare_plans(built.problem, fidelity, time_limit_s=time_limit, mip_gap=mip_gap, orbits=orbits)
     with phase("replays and summaries"):

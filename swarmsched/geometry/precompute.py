@@ -13,6 +13,7 @@ import numpy as np
 from sgp4.api import Satrec
 
 from swarmsched.constants import SECONDS_PER_DAY
+from swarmsched.errors import NO_VALUE, InputError, Problem
 from swarmsched.geometry.access import (
     AccessWindow,
     Eclipse,
@@ -23,7 +24,7 @@ from swarmsched.geometry.access import (
 from swarmsched.geometry.beta import beta_deg as _beta_deg
 from swarmsched.geometry.frames import gmst_rad, teme_to_ecef
 from swarmsched.geometry.orbits import orbit_tle, satrec_from_tle, tle_lines
-from swarmsched.geometry.propagate import propagate, propagate_one
+from swarmsched.geometry.propagate import COARSE_STEP_S, first_failures, propagate, propagate_one
 from swarmsched.geometry.stations import (
     geodetic_from_ecef,
     geodetic_latlon_deg,
@@ -41,7 +42,7 @@ from swarmsched.geometry.sun import (
     visible_disk_fraction,
 )
 from swarmsched.geometry.sun import sunlit_fraction as _sunlit_fraction
-from swarmsched.geometry.timegrid import TimeGrid, iso_utc_many
+from swarmsched.geometry.timegrid import TimeGrid, iso_utc, iso_utc_many
 
 
 @dataclass(frozen=True)
@@ -339,6 +340,64 @@ def compute_geometry_for(
     return geo
 
 
+def scenario_satrecs(scenario: Any) -> tuple[list[tuple[str, str]], list[Satrec]]:
+    """The TLE of every spacecraft (given, or exported from OMM / elements) and its record.
+
+    Satellites given by elements or OMM are propagated from their exported TLE, so the TLE
+    that ``swarmsched access --json`` prints is exactly the one propagated.
+    """
+    tles = [orbit_tle(sc.orbit, satnum=90000 + i) for i, sc in enumerate(scenario.spacecraft)]
+    return tles, [satrec_from_tle(*lines) for lines in tles]
+
+
+@dataclass(frozen=True)
+class PropagationFailure:
+    """The first sample of one satellite's horizon that cannot be planned on."""
+
+    satellite: str
+    t_s: float          #: offset of the failed sample from the start [s]
+    utc: str            #: its UTC (ISO 8601)
+    reason: str         #: sgp4's words, or the height the satellite fell to
+
+    def problem(self, file: str) -> Problem:
+        """One line naming the satellite, the UTC and the reason."""
+        return Problem(file, f"spacecraft[{self.satellite}].orbit", NO_VALUE,
+                       f"{self.satellite} cannot be propagated from {self.utc} ({self.reason}); expected an orbit "
+                       "that holds over the horizon (a shorter --horizon, a fresh element set, or "
+                       "--truncate-at-decay to plan up to the last good step)")
+
+
+def propagation_failures(scenario: Any, step_s: float | None = None,
+                         duration_s: float | None = None) -> list[PropagationFailure]:
+    """Every satellite of ``scenario`` that sgp4 cannot carry over the horizon, at ``step_s``.
+
+    Parameters
+    ----------
+    scenario : Scenario
+    step_s : float, optional
+        Sample spacing [s]; default the scenario's ``step_s`` (``validate`` passes
+        :data:`~swarmsched.geometry.propagate.COARSE_STEP_S` or the step when that is coarser).
+    duration_s : float, optional
+        Horizon [s]; default the scenario's ``duration_s``.  The end of the horizon is sampled too.
+    """
+    duration = float(scenario.duration_s if duration_s is None else duration_s)
+    step = float(scenario.step_s if step_s is None else step_s)
+    names = [sc.name for sc in scenario.spacecraft]
+    _, sats = scenario_satrecs(scenario)
+    grid = TimeGrid.from_horizon(scenario.start_utc, duration, min(step, duration))
+    t = np.append(grid.t_s, duration) if duration > grid.t_s[-1] + 1e-9 else grid.t_s
+    jd, fr = grid.julian(t)
+    return [PropagationFailure(names[i], float(t[k]), iso_utc(grid.utc_at(float(t[k]))), reason)
+            for i, k, reason in first_failures(sats, jd, fr)]
+
+
+def check_propagation(scenario: Any, coarse: bool = False) -> list[Problem]:
+    """Problems of the satellites that fail inside the horizon (coarse: at >= 60 s, for ``validate``)."""
+    step = max(float(scenario.step_s), COARSE_STEP_S) if coarse else None
+    file = str(getattr(scenario, "path", None) or scenario.name)
+    return [f.problem(file) for f in propagation_failures(scenario, step)]
+
+
 def compute_geometry(scenario: Any, progress: bool = True) -> Geometry:
     """Geometry of a loaded scenario (``swarmsched.scenario.load_scenario``).
 
@@ -350,10 +409,10 @@ def compute_geometry(scenario: Any, progress: bool = True) -> Geometry:
     check_workload(scenario)   # refuse a run that cannot finish before allocating for it
     grid = TimeGrid.from_horizon(scenario.start_utc, float(scenario.duration_s),
                                  float(scenario.step_s))
-    # Satellites given by elements or OMM are propagated from their exported TLE, so the TLE
-    # that `swarmsched access --json` prints is exactly the one propagated.
-    tles = [orbit_tle(sc.orbit, satnum=90000 + i) for i, sc in enumerate(scenario.spacecraft)]
-    sats = [satrec_from_tle(*lines) for lines in tles]
+    problems = check_propagation(scenario)
+    if problems:
+        raise InputError(problems)
+    tles, sats = scenario_satrecs(scenario)
     stations = [Station(st.name, float(st.lat_deg), float(st.lon_deg),
                         float(getattr(st, "altitude_m", 0.0) or 0.0),
                         float(getattr(st, "min_elevation_deg", 0.0) or 0.0))

@@ -69,6 +69,7 @@ docs/architecture.md Sec. 6):
 """
 from __future__ import annotations
 
+import math
 import time
 from dataclasses import dataclass, field
 from datetime import datetime, timedelta
@@ -77,7 +78,7 @@ from typing import Any
 import numpy as np
 
 from swarmsched.constants import EARTH_MU_KM3_S2, J_PER_WH
-from swarmsched.errors import InputError
+from swarmsched.errors import NO_VALUE, InputError, Problem
 from swarmsched.problem.problem import ScheduleProblem
 
 __all__ = ["BuiltProblem", "build", "build_problem", "step_fractions", "pass_efficiency",
@@ -300,9 +301,28 @@ def _zone_fractions(scenario, geometry, sats) -> np.ndarray:
     return zone
 
 
+def _truncated(scenario, file: str):
+    """The scenario cut to the last step before the first failed sample of any satellite, and its note."""
+    from swarmsched.geometry.precompute import propagation_failures
+
+    failures = propagation_failures(scenario)
+    if not failures:
+        return scenario, []
+    first = min(failures, key=lambda f: f.t_s)
+    step = float(scenario.step_s)
+    steps = math.ceil(first.t_s / step - 1e-9) - 1
+    if steps < 1:
+        raise InputError(Problem(
+            file, f"spacecraft[{first.satellite}].orbit", NO_VALUE,
+            f"{first.satellite} cannot be propagated from {first.utc} ({first.reason}): no good step to plan on"))
+    note = (f"horizon truncated to {steps * step:g} s (of {float(scenario.duration_s):g} s): {first.satellite} "
+            f"cannot be propagated from {first.utc} ({first.reason})")
+    return scenario.model_copy(update={"duration_s": steps * step}), [note]
+
+
 def build(scenario, geometry=None, *, fidelity: str = "topological", horizon_s: float | None = None,
           step_s: float | None = None, f_dr: float | None = None, eol: bool = False,
-          progress: bool = False) -> BuiltProblem:
+          progress: bool = False, truncate_at_decay: bool = False) -> BuiltProblem:
     """Build the :class:`ScheduleProblem` of a loaded scenario (see the module docstring).
 
     Parameters
@@ -313,6 +333,9 @@ def build(scenario, geometry=None, *, fidelity: str = "topological", horizon_s: 
     horizon_s, step_s : override the scenario's ``duration_s`` / ``step_s`` [s]
     f_dr : replaces every radio's data-rate factor (> 0)
     eol : end-of-life array and battery at the entries' ``mission_year``
+    truncate_at_decay : a satellite that sgp4 cannot carry over the horizon (decay, a
+        broken element set) shortens the horizon to the last step before its first failed
+        sample, said in ``notes``; otherwise it is refused (InputError)
     """
     from swarmsched.geometry import compute_geometry
     from swarmsched.power.generation import mode_power_w
@@ -323,6 +346,9 @@ def build(scenario, geometry=None, *, fidelity: str = "topological", horizon_s: 
         raise InputError.one("--f-dr", "data-rate factor", f_dr, "a factor > 0")
     scenario = _with_horizon(scenario, horizon_s, step_s)
     file = str(scenario.path or scenario.name)
+    notes: list[str] = []
+    if truncate_at_decay and geometry is None:
+        scenario, notes = _truncated(scenario, file)
     if geometry is None:
         geometry = compute_geometry(scenario, progress=progress)
     grid = geometry.grid
@@ -366,7 +392,7 @@ def build(scenario, geometry=None, *, fidelity: str = "topological", horizon_s: 
     raw_cap = np.zeros(S); dl_cap = np.zeros(S)
     rf_w = np.zeros((S, K))
     proc_passthrough = np.zeros(S, bool)
-    notes: list[str] = []
+    notes = list(notes)
     for s, sc in enumerate(sats):
         model = sc.model
         loads = mode_loads(model, file=str(model.path or model.name))

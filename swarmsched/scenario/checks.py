@@ -4,10 +4,15 @@ from __future__ import annotations
 
 import math
 from collections import Counter
+from datetime import datetime, timezone
 
 from swarmsched.errors import Problem
 from swarmsched.scenario.orbit_spec import check_elements, check_omm, check_tle
 from swarmsched.scenario.schema import Scenario, SpacecraftModel
+
+#: The span of the planetary ephemeris the Sun comes from (JPL DE421 as skyfield-data ships
+#: it: 1899-07-29 to 2053-10-09 TDB), a day inside each end for the time-scale offsets.
+EPHEMERIS_RANGE_UTC = (datetime(1899, 7, 30, tzinfo=timezone.utc), datetime(2053, 10, 8, tzinfo=timezone.utc))
 
 #: Tolerance on the sum of a timeline's duty cycles [percentage points]: float round-off only.
 DUTY_SUM_TOL_PCT = 1e-6
@@ -122,11 +127,30 @@ def check_model(file: str, m: SpacecraftModel) -> list[Problem]:
     return p
 
 
+def _ephemeris_range(file: str, s: Scenario) -> list[Problem]:
+    """Start and end of the horizon inside :data:`EPHEMERIS_RANGE_UTC`."""
+    lo, hi = EPHEMERIS_RANGE_UTC
+    span = f"a time the Sun ephemeris (JPL DE421) covers, {lo:%Y-%m-%d} to {hi:%Y-%m-%d} UTC"
+    start = s.start_utc.astimezone(timezone.utc)
+    if not lo <= start <= hi:
+        return [Problem(file, "start_utc", start.strftime("%Y-%m-%dT%H:%M:%SZ"), span)]
+    try:
+        end = s.end_utc
+    except OverflowError:
+        end = datetime.max.replace(tzinfo=timezone.utc)
+    if end > hi:
+        return [Problem(file, "duration_s", s.duration_s,
+                        f"a horizon that ends by {hi:%Y-%m-%d} UTC (the end of JPL DE421; it ends "
+                        f"{end:%Y-%m-%d})")]
+    return []
+
+
 def check_scenario(file: str, s: Scenario) -> list[Problem]:
     """Checks within the scenario file (models are checked by the loader)."""
     p: list[Problem] = []
     if s.step_s > s.duration_s:
         p.append(Problem(file, "step_s", s.step_s, f"a step at most duration_s ({s.duration_s:g} s)"))
+    p += _ephemeris_range(file, s)
     p += _duplicates(file, "spacecraft", s.spacecraft, "spacecraft")
     p += _duplicates(file, "ground_stations", s.ground_stations, "ground station")
     p += _duplicates(file, "targets", s.targets, "target")

@@ -113,11 +113,10 @@ def problems_of_scenario(path: str | Path, raw: dict | None = None, allow_stale:
     models: dict[str, S.SpacecraftModel] = {}
     for sc in scenario.spacecraft:
         target = base / sc.model
-        key = str(target.resolve())
+        key, missing = _model_target(target)
         if key not in models:
-            if not target.exists():
-                problems.append(Problem(file, f"spacecraft[{sc.name}].model", sc.model,
-                                        f"an existing model file (looked for {target})"))
+            if missing:
+                problems.append(Problem(file, f"spacecraft[{sc.name}].model", sc.model, missing))
                 models[key] = None  # type: ignore[assignment]
                 continue
             model, model_problems = problems_of_model(target)
@@ -229,6 +228,18 @@ def resolve_sources(file: str, scenario: S.Scenario, base: Path) -> list[Problem
     return problems
 
 
+def _model_target(target: Path) -> tuple[str, str]:
+    """``(key, problem)`` of a model path: its resolved path, and what is wrong with it ('' if nothing)."""
+    try:
+        return str(target.resolve(strict=True)), ("" if target.is_file() else
+                                                 f"a model file (looked for {target}: this is not a file)")
+    except FileNotFoundError:
+        return str(target.absolute()), f"an existing model file (looked for {target})"
+    except (RuntimeError, OSError) as error:   # a symlink loop: RuntimeError before Python 3.13
+        why = getattr(error, "strerror", None) or "a symlink loop"
+        return str(target.absolute()), f"a readable model file (looked for {target}: {why})"
+
+
 def _raw_model_problems(file: str, raw: dict, base: Path) -> list[Problem]:
     """Problems of the model files named by a scenario that did not validate itself."""
     problems: list[Problem] = []
@@ -239,13 +250,12 @@ def _raw_model_problems(file: str, raw: dict, base: Path) -> list[Problem]:
         if not isinstance(model, str):
             continue
         target = base / model
-        key = str(target.resolve())
+        key, missing = _model_target(target)
         if key in seen:
             continue
         seen.add(key)
-        if not target.exists():
-            problems.append(Problem(file, _path(("spacecraft", i, "model"), raw), model,
-                                    f"an existing model file (looked for {target})"))
+        if missing:
+            problems.append(Problem(file, _path(("spacecraft", i, "model"), raw), model, missing))
         else:
             problems += problems_of_model(target)[1]
     return problems
@@ -307,7 +317,16 @@ def validate_file(path: str | Path) -> tuple[str, list[Problem]]:
         warnings.warn(text, StaleElementsWarning, stacklevel=2)
     if kind == "scenario" and not problems:
         problems = _workload_problems(loaded)
+    if kind == "scenario" and not problems:
+        problems = _propagation_problems(loaded)
     return kind, problems
+
+
+def _propagation_problems(scenario: S.Scenario) -> list[Problem]:
+    """A coarse propagation of every satellite over the file's horizon (>= 60 s samples)."""
+    from swarmsched.geometry.precompute import check_propagation
+
+    return check_propagation(scenario, coarse=True)
 
 
 def _workload_problems(scenario: S.Scenario) -> list[Problem]:

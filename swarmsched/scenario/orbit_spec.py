@@ -32,11 +32,26 @@ def _perigee(file, field, a_km, e):
     return []
 
 
+def _char_name(char: str, index: int) -> str:
+    """``U+2212 MINUS SIGN at column 54`` (columns counted from 1, as in the TLE format)."""
+    import unicodedata
+
+    return f"U+{ord(char):04X} {unicodedata.name(char, 'control character')} at column {index + 1}"
+
+
 def check_tle(file: str, field: str, lines: list[str]) -> list[Problem]:
     """Line length (69), line numbers, checksums, matching catalogue numbers, eccentricity, perigee."""
     problems: list[Problem] = []
     # Trailing blanks / line ends are harmless (a line ends with its checksum digit).
     l1, l2 = lines[-2].rstrip(), lines[-1].rstrip()
+    for i, line in enumerate((l1, l2)):
+        bad = next((k for k, c in enumerate(line) if not (" " <= c <= "~")), None)
+        if bad is not None:
+            problems.append(Problem(file, f"{field}[{len(lines) - 2 + i}]", _char_name(line[bad], bad),
+                                    "ASCII text (a TLE is plain ASCII: '-' for a minus sign, "
+                                    "blanks rather than tabs)"))
+    if problems:
+        return problems
     for i, (line, number) in enumerate(((l1, "1"), (l2, "2"))):
         at = f"{field}[{len(lines) - 2 + i}]"
         if len(line) != 69:

@@ -29,7 +29,7 @@ from typing import Any, Callable, Iterator, Mapping
 from swarmsched.errors import InputError
 
 __all__ = ["write_atomic", "save_figure", "check_output_path", "check_output_dir", "run_folder",
-           "clean_stale", "run_identity", "identity_difference", "resume_or_refuse", "OUTPUT_ERRNOS"]
+           "clean_stale", "run_identity", "input_files", "identity_difference", "resume_or_refuse", "OUTPUT_ERRNOS"]
 
 #: errno values of a failed write that is the machine's state, not a bug: one line, exit 1.
 OUTPUT_ERRNOS = (errno.ENOSPC, errno.EDQUOT, errno.EROFS, errno.EACCES, errno.EPERM, errno.EIO)
@@ -218,65 +218,128 @@ def _sha256(path: Path) -> str:
     return digest.hexdigest()
 
 
-def _model_files(instance: Path) -> list[Path]:
-    """The model files a scenario names (as resolved by the loader: relative to the scenario)."""
+def _raw_paths(instance: Path) -> dict[str, list[Path]]:
+    """The files a scenario names, by role, as the loader resolves them (relative to the scenario)."""
     from swarmsched.scenario.yamlio import read_yaml
 
     raw, problems = read_yaml(instance)
-    if problems or not isinstance(raw.get("spacecraft"), list):
-        return []
-    paths = {str(e["model"]) for e in raw["spacecraft"] if isinstance(e, dict) and isinstance(e.get("model"), str)}
-    return [instance.parent / p for p in sorted(paths)]
+    out: dict[str, list[Path]] = {"models": [], "files": []}
+    if problems or not isinstance(raw, dict):
+        return out
+    entries = raw.get("spacecraft") if isinstance(raw.get("spacecraft"), list) else []
+    models, data = set(), set()
+    for e in entries:
+        if not isinstance(e, dict):
+            continue
+        if isinstance(e.get("model"), str):
+            models.add(e["model"])
+        orbit = e.get("orbit")
+        for key in ("tle_file", "omm_file"):
+            if isinstance(orbit, dict) and isinstance(orbit.get(key), str):
+                data.add(orbit[key])
+    if isinstance(raw.get("ground_stations_file"), str):
+        data.add(raw["ground_stations_file"])
+    out["models"] = [instance.parent / p for p in sorted(models)]
+    out["files"] = [instance.parent / p for p in sorted(data)]
+    return out
+
+
+def _model_files(instance: Path) -> list[Path]:
+    """The model files a scenario names (as resolved by the loader: relative to the scenario)."""
+    return _raw_paths(instance)["models"]
+
+
+def input_files(instance_path: str | Path) -> list[Path]:
+    """Every file a run of ``instance_path`` reads: the scenario, its models, TLE / OMM and stations files."""
+    instance = Path(instance_path)
+    paths = _raw_paths(instance)
+    return [instance, *paths["models"], *paths["files"]]
+
+
+def _hashes(paths) -> dict[str, str]:
+    out = {}
+    for p in paths:
+        p = Path(p)
+        try:
+            out[str(p)] = _sha256(p) if p.is_file() else "missing"
+        except OSError:
+            out[str(p)] = "unreadable"
+    return out
 
 
 def run_identity(instance_path: str | Path, options: Mapping[str, Any], *,
-                 horizon_s: float | None = None, step_s: float | None = None) -> dict:
+                 horizon_s: float | None = None, step_s: float | None = None,
+                 extra_files: Mapping[str, str | Path] | None = None) -> dict:
     """What makes a run this run: package version, file hashes, options, horizon and step.
 
     Parameters
     ----------
     instance_path : str or Path
-        The scenario file; it and every model file it names are hashed (SHA-256 of the bytes).
+        The scenario file; it, every model file and every data file it names (``tle_file``,
+        ``omm_file``, ``ground_stations_file``) are hashed (SHA-256 of the bytes).
     options : mapping
         Every option of the command that changes results (method, fidelity, seeds...).
     horizon_s, step_s : float, optional
         Horizon and step of the run [s]; default: the scenario's ``duration_s`` / ``step_s``.
+    extra_files : mapping, optional
+        Other files the run reads, by the option that names them (``{"--state": path}``:
+        a start state, a previous plan); hashed like the rest, a change is named by option.
 
     Returns
     -------
     dict
-        ``{"version", "instance": {path: sha256}, "models": {path: sha256}, "options",
-        "horizon_s", "step_s"}`` (plain JSON values).
+        ``{"version", "instance": {path: sha256}, "models": {path: sha256}, "files": {path:
+        sha256}, "extra_files": {option: {path: sha256}}, "options", "horizon_s", "step_s"}``
+        (plain JSON values).
     """
     from swarmsched import __version__
     from swarmsched.scenario.yamlio import read_yaml
 
     instance = Path(instance_path)
     raw, _ = read_yaml(instance)
-    raw = raw or {}
+    raw = raw if isinstance(raw, dict) else {}
     horizon = horizon_s if horizon_s is not None else raw.get("duration_s")
     step = step_s if step_s is not None else raw.get("step_s")
+    paths = _raw_paths(instance)
     return {
         "version": __version__,
         "instance": {str(instance): _sha256(instance)},
-        "models": {str(p): _sha256(p) for p in _model_files(instance) if p.is_file()},
+        "models": {str(p): _sha256(p) for p in paths["models"] if p.is_file()},
+        "files": _hashes(paths["files"]),
+        "extra_files": {k: _hashes([v]) for k, v in sorted((extra_files or {}).items())},
         "options": {k: options[k] for k in sorted(options)},
         "horizon_s": float(horizon) if isinstance(horizon, (int, float)) else None,
         "step_s": float(step) if isinstance(step, (int, float)) else None,
     }
 
 
+def _changed(old: Mapping[str, str], new: Mapping[str, str]) -> list[str]:
+    """Names of the files of ``new`` whose bytes are not among ``old``'s (paths may have moved)."""
+    if sorted(old.values()) == sorted(new.values()):
+        return []
+    seen = set(old.values())
+    names = [Path(p).name for p, h in new.items() if h not in seen]
+    gone = [Path(p).name for p, h in old.items() if h not in set(new.values())]
+    return names or gone or ["a file"]
+
+
 def identity_difference(old: Mapping[str, Any], new: Mapping[str, Any]) -> str:
     """What differs between two :func:`run_identity` records, in a few words ('' when equal).
 
-    File paths may differ (a moved folder); the hashes must not.
+    File paths may differ (a moved folder); the hashes must not.  A changed file is named.
     """
     diffs = []
     if old.get("version") != new.get("version"):
         diffs.append(f"version {old.get('version')} -> {new.get('version')}")
-    for key, what in (("instance", "instance file"), ("models", "model files")):
-        if sorted((old.get(key) or {}).values()) != sorted((new.get(key) or {}).values()):
-            diffs.append(f"{what} changed")
+    for key, what in (("instance", "instance file"), ("models", "model file"), ("files", "data file")):
+        changed = _changed(old.get(key) or {}, new.get(key) or {})
+        if changed:
+            diffs.append(f"{what} {', '.join(changed)} changed")
+    x_old, x_new = old.get("extra_files") or {}, new.get("extra_files") or {}
+    for k in sorted(set(x_old) | set(x_new)):
+        changed = _changed(x_old.get(k) or {}, x_new.get(k) or {})
+        if changed:
+            diffs.append(f"{k} file {', '.join(changed)} changed")
     o_old, o_new = old.get("options") or {}, new.get("options") or {}
     for k in sorted(set(o_old) | set(o_new)):
         if o_old.get(k) != o_new.get(k):

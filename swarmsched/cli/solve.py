@@ -273,6 +273,7 @@ def solve(
                 _write_outputs(Path(out), built, schedule, trace, summ, plot, force,
                            dict(method=method, fidelity=fidelity, f_dr=f_dr, time_limit=time_limit, mip_gap=mip_gap,
                                 perpetual=perpetual, one_mode_per_step=one_mode_per_step, orbits=orbits, judge=judge,
+                                truncate_at_decay=truncate_at_decay,
                                 plot=plot))
     if as_json:
         print(dumps(summ, allow_nan=False))

@@ -77,14 +77,15 @@ def montecarlo_reference(tmp_path_factory):
 @pytest.mark.parametrize("sig", [signal.SIGINT, signal.SIGKILL], ids=["SIGINT", "SIGKILL"])
 def test_sweep_killed_then_resumed_equals_one_run(tmp_path, sweep_reference, sig):
     out = tmp_path / "sweep.csv"
-    code, err, kept = _kill_after_rows(SWEEP, out, out, sig)
+    journal = tmp_path / "sweep.csv.partial.csv"
+    code, err, kept = _kill_after_rows(SWEEP, out, journal, sig)
     if sig == signal.SIGINT:
         assert code == 130 and "Traceback" not in err and len(err.strip().splitlines()) == 1, err
     else:
         assert code == -signal.SIGKILL
-    assert kept >= 2
+    assert kept >= 2 and not out.exists()    # under its own name the table is only ever whole
     _finish(SWEEP, out)
-    assert out.read_bytes() == sweep_reference
+    assert out.read_bytes() == sweep_reference and not journal.exists()
     _no_temporaries(tmp_path)
 
 
@@ -106,7 +107,7 @@ def test_montecarlo_killed_then_resumed_equals_one_run(tmp_path, montecarlo_refe
 
 def test_rerun_with_other_options_is_refused(tmp_path):
     out = tmp_path / "sweep.csv"
-    _kill_after_rows(SWEEP, out, out, signal.SIGKILL, rows=1)
+    _kill_after_rows(SWEEP, out, tmp_path / "sweep.csv.partial.csv", signal.SIGKILL, rows=1)
     other = SWEEP[:-1] + ["swarmsched.uncertainty.sweep:evaluate_battery_reserve"]
     done = subprocess.run(_command(other, out), cwd=ROOT, capture_output=True, text=True, timeout=300)
     assert done.returncode == 2 and "written by another run (evaluator" in done.stderr
@@ -116,5 +117,5 @@ def test_rerun_with_other_options_is_refused(tmp_path):
 def test_dask_sweep_interrupted_prints_one_line(tmp_path):
     out = tmp_path / "sweep.csv"
     args = [a if a != "0" else "2" for a in SWEEP]
-    code, err, _ = _kill_after_rows(args, out, out, signal.SIGINT, rows=1)
+    code, err, _ = _kill_after_rows(args, out, tmp_path / "sweep.csv.partial.csv", signal.SIGINT, rows=1)
     assert code == 130 and "Traceback" not in err and len(err.strip().splitlines()) <= 2, err

@@ -118,9 +118,9 @@ def test_interrupted_and_resumed_equals_uninterrupted(instance, tmp_path):
     out = tmp_path / "part.csv"
     with pytest.raises(KeyboardInterrupt):
         run_sweep(instance, PARAMS, StopAfter(4), workers=0, out_path=out, progress=False)
-    assert len(pd.read_csv(out)) == 4  # rows written as they finished
+    assert len(pd.read_csv(journal_path(out))) == 4 and not out.exists()  # rows journalled as they finished
     # a crash while writing row 5 leaves a torn line: it must be run again, not kept
-    with open(out, "a") as f:
+    with open(journal_path(out), "a") as f:
         f.write("40,0,51.2")
     counting = Counting()
     resumed = run_sweep(instance, PARAMS, counting, workers=0, out_path=out, progress=False)

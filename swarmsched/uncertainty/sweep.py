@@ -14,9 +14,9 @@ writes it to a temporary directory and calls ``evaluate(scenario_path)``, so a
 case runs the same on a remote machine.  A case that raises becomes a row with
 ``status="error"`` and the one-line message; the sweep goes on.
 
-Every finished row is appended at once to a CSV journal (``out_path`` itself
-for ``.csv``; ``OUT.parquet.partial.csv`` beside a Parquet output, which is
-written at the end through a temporary file and a rename).  Beside the output,
+Every finished row is appended at once to a CSV journal beside the output
+(``OUT.partial.csv``); the table itself is written at the end through a temporary
+file and a rename, so a file under the output's name is always a whole table.  Beside the output,
 ``OUT.run.json`` records the run's identity (:func:`swarmsched.files.run_identity`:
 package version, hashes of the instance and model files, every option).  Running
 the same sweep again skips the cases already in the output (key: the tuple of
@@ -200,9 +200,10 @@ def run_case(case: SweepCase, evaluate: Evaluator) -> dict:
 
 # --------------------------------------------------------------------------- journal
 def journal_path(out_path: str | Path) -> Path:
-    """The CSV journal of an output: the CSV itself, or ``OUT.partial.csv`` for Parquet."""
+    """The CSV journal of an output, ``OUT.partial.csv`` beside it: the table under its own
+    name is only ever the whole table, renamed into place at the end."""
     out = Path(out_path)
-    return out if out.suffix.lower() != ".parquet" else out.with_name(out.name + ".partial.csv")
+    return out.with_name(out.name + ".partial.csv")
 
 
 def identity_path(out_path: str | Path) -> Path:
@@ -263,7 +264,8 @@ class _Journal:
                 header = reader.fieldnames or []
                 rows = list(reader)
         elif out_path != self.path and out_path.exists():
-            frame = pd.read_parquet(out_path)
+            frame = pd.read_parquet(out_path) if out_path.suffix.lower() == ".parquet" else pd.read_csv(
+                out_path, dtype=str, keep_default_na=False)
             header = list(frame.columns)
             rows = [{c: _cell(v) for c, v in zip(header, rec)} for rec in frame.itertuples(index=False)]
         else:
@@ -279,12 +281,16 @@ class _Journal:
                      if r.get(STATUS) in ("ok", "error")]
         self._rewrite()  # normalise the header order (and drop a torn last line)
 
-    def _rewrite(self) -> None:
+    def text(self) -> str:
+        """The rows as CSV text, header first."""
         buf = io.StringIO(newline="")
         writer = csv.DictWriter(buf, fieldnames=self.columns)
         writer.writeheader()
         writer.writerows(self.rows)
-        write_atomic(self.path, buf.getvalue())
+        return buf.getvalue()
+
+    def _rewrite(self) -> None:
+        write_atomic(self.path, self.text())
 
     def add(self, record: dict, persist: bool) -> None:
         new = [c for c in record if c not in self.key_columns and c not in (STATUS, ERROR)
@@ -469,7 +475,8 @@ def run_sweep(instance_path: str | Path, params: Mapping[str, Sequence[Any]], ev
             journal.rows = kept
             shown = [c for c in frame.columns if c not in key_columns and c not in (STATUS, ERROR)]
             journal.result_columns = shown + [c for c in journal.result_columns if c not in shown]
-            journal._rewrite()  # grid order, columns in the table's order
+            write_atomic(out, journal.text())  # grid order, columns in the table's order
+            journal.path.unlink(missing_ok=True)
     return frame
 
 

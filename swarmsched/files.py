@@ -18,6 +18,7 @@ from __future__ import annotations
 
 import contextlib
 import errno
+import fcntl
 import hashlib
 import os
 import re
@@ -29,10 +30,11 @@ from typing import Any, Callable, Iterator, Mapping
 from swarmsched.errors import InputError
 
 __all__ = ["write_atomic", "save_figure", "check_output_path", "check_output_dir", "run_folder",
-           "clean_stale", "run_identity", "input_files", "identity_difference", "resume_or_refuse", "OUTPUT_ERRNOS"]
+           "clean_stale", "run_identity", "input_files", "named", "output_lock", "through_links", "identity_difference", "resume_or_refuse", "OUTPUT_ERRNOS"]
 
-#: errno values of a failed write that is the machine's state, not a bug: one line, exit 1.
-OUTPUT_ERRNOS = (errno.ENOSPC, errno.EDQUOT, errno.EROFS, errno.EACCES, errno.EPERM, errno.EIO)
+#: errno values of a failed write that is the machine's state, not a bug: one line, exit 1
+#: (EFBIG: a file-size limit, ``ulimit -f``).
+OUTPUT_ERRNOS = (errno.ENOSPC, errno.EDQUOT, errno.EROFS, errno.EACCES, errno.EPERM, errno.EIO, errno.EFBIG)
 
 _STALE = re.compile(r"^\.(?P<name>.+)\.tmp(?P<pid>\d+)\.")
 
@@ -90,7 +92,7 @@ def write_atomic(path: str | Path, data: str | bytes | None = None,
     make_parents : bool
         Create missing parent directories first.
     """
-    path = Path(path)
+    path = through_links(path)
     if make_parents:
         path.parent.mkdir(parents=True, exist_ok=True)
     # keep the suffix: writers such as savefig and to_parquet read the format from it
@@ -109,12 +111,19 @@ def write_atomic(path: str | Path, data: str | bytes | None = None,
         os.umask(umask)
         os.chmod(tmp, 0o666 & ~umask)   # mkstemp makes 0600; give the file the usual mode
         os.replace(tmp, path)
-    except BaseException:
+    except BaseException as error:
         try:
             os.unlink(tmp)
         except OSError:
             pass
+        if isinstance(error, OSError) and not error.filename:
+            raise named(error, path) from error
         raise
+
+
+def named(error: OSError, path: str | Path) -> OSError:
+    """The same OSError with the file it was writing (a failed ``write`` names none)."""
+    return type(error)(error.errno, error.strerror, str(path))
 
 
 def save_figure(fig, path: str | Path, *, close: bool = True, **savefig_kwargs) -> None:
@@ -130,6 +139,67 @@ def save_figure(fig, path: str | Path, *, close: bool = True, **savefig_kwargs) 
             plt.close(fig)
 
 
+def through_links(path: str | Path) -> Path:
+    """The place a path writes to: a symlink's final target (written through, the link kept)."""
+    path = Path(path)
+    return Path(os.path.realpath(path)) if path.is_symlink() else path
+
+
+#: Lock files this process holds (:func:`output_lock` is re-entrant within a process).
+_HELD: set[str] = set()
+
+
+def lock_path(path: str | Path) -> Path:
+    """The lock file of an output, ``.NAME.lock`` beside its (link-resolved) target."""
+    target = through_links(path)
+    return target.parent / f".{target.name}.lock"
+
+
+@contextlib.contextmanager
+def output_lock(option: str, path: str | Path) -> Iterator[Path]:
+    """Hold the advisory lock of output ``path`` (``fcntl.flock`` on :func:`lock_path`).
+
+    A second run into the same output is refused in one line while the first holds it.  The
+    kernel drops the lock of a process that dies, so the file a killed run leaves is no lock
+    at all; the holder removes it when done.  The lock file is checked to be the one on disk
+    after locking (another holder may have removed it meanwhile), so two runs never both
+    hold it.
+    """
+    lock = lock_path(path)
+    if str(lock) in _HELD:       # this process holds it already (a command, then its run folder)
+        yield lock
+        return
+    while True:
+        try:
+            fd = os.open(lock, os.O_RDWR | os.O_CREAT, 0o666)
+        except OSError as error:
+            raise InputError.one(option, "", str(path), f"a writable place ({lock.parent}: {error.strerror})") from None
+        try:
+            fcntl.flock(fd, fcntl.LOCK_EX | fcntl.LOCK_NB)
+        except BlockingIOError:
+            holder = os.pread(fd, 32, 0).decode("ascii", "replace").strip() or "?"
+            os.close(fd)
+            raise InputError.one(option, "", str(path), f"an output no other run is writing (process {holder} "
+                                 f"holds {lock.name}; wait for it to finish, or choose another {option})") from None
+        try:
+            same = os.fstat(fd).st_ino == os.stat(lock).st_ino
+        except FileNotFoundError:
+            same = False
+        if same:
+            break
+        os.close(fd)
+    _HELD.add(str(lock))
+    try:
+        os.ftruncate(fd, 0)
+        os.pwrite(fd, f"{os.getpid()}\n".encode("ascii"), 0)
+        yield lock
+    finally:
+        _HELD.discard(str(lock))
+        with contextlib.suppress(OSError):
+            os.unlink(lock)
+        os.close(fd)
+
+
 def _probe_writable(option: str, shown: str, folder: Path) -> None:
     """Create and remove a file in ``folder``: the one test that also holds for root and read-only mounts."""
     try:
@@ -143,9 +213,9 @@ def _probe_writable(option: str, shown: str, folder: Path) -> None:
 def check_output_path(option: str, path: str | Path) -> Path:
     """Refuse an output file whose folder does not exist or is not writable, or that is a folder.
 
-    Called before any work is done.
+    Called before any work is done.  A symlink is written through to its target.
     """
-    path = Path(path)
+    path = through_links(path)
     parent = path.parent.resolve()
     if not parent.is_dir():
         raise InputError.one(option, "", str(path), f"a file in an existing directory ({parent} does not exist)")
@@ -163,9 +233,9 @@ def check_output_dir(option: str, path: str | Path, force: bool = False) -> Path
     """Refuse an output folder that cannot be created or written, or that holds files (unless ``force``).
 
     Called before any work is done.  The parent must exist; the folder itself is made
-    by :func:`run_folder`.
+    by :func:`run_folder`.  A symlink is written through to its target (the link is kept).
     """
-    path = Path(path)
+    path = through_links(path)
     parent = path.resolve().parent
     if path.exists() and not path.is_dir():
         raise InputError.one(option, "", str(path), "a folder (or a path to create); this is a file")
@@ -188,10 +258,15 @@ def run_folder(path: str | Path, force: bool = False, option: str = "--out") -> 
     On any exception (a failed write, a full disk, Ctrl-C) the temporary folder is removed and
     ``path`` is left as it was.  A used ``path`` is refused unless ``force``.
     """
-    path = check_output_dir(option, path, force)
-    parent = path.resolve().parent
-    clean_stale(parent, path.name)
-    tmp = Path(tempfile.mkdtemp(prefix=_tmp_prefix(path.name), dir=str(parent)))
+    with output_lock(option, path):
+        path = check_output_dir(option, path, force)
+        parent = path.resolve().parent
+        clean_stale(parent, path.name)
+        tmp = Path(tempfile.mkdtemp(prefix=_tmp_prefix(path.name), dir=str(parent)))
+        yield from _fill_and_rename(tmp, path, parent)
+
+
+def _fill_and_rename(tmp: Path, path: Path, parent: Path) -> Iterator[Path]:
     try:
         yield tmp
         umask = os.umask(0)
@@ -204,8 +279,10 @@ def run_folder(path: str | Path, force: bool = False, option: str = "--out") -> 
             shutil.rmtree(old, ignore_errors=True)
         else:
             os.rename(tmp, path)
-    except BaseException:
+    except BaseException as error:
         shutil.rmtree(tmp, ignore_errors=True)
+        if isinstance(error, OSError) and error.filename and str(error.filename).startswith(str(tmp)):
+            raise named(error, str(path) + str(error.filename)[len(str(tmp)):]) from error   # the final name
         raise
 
 

@@ -7,6 +7,9 @@ stderr and exit code 2, with no traceback.
 """
 from __future__ import annotations
 
+import contextlib
+import errno
+import signal
 import sys
 import warnings
 
@@ -38,6 +41,25 @@ def _show_warning(message, category, filename, lineno, file=None, line=None) -> 
 _INTERRUPTED = "interrupted: every finished row is kept; run the same command again to resume"
 
 
+def _write_failure(error: OSError) -> str:
+    """One true line for a write the machine refused (disk full, file-size limit, read-only)."""
+    name = str(error.filename) if error.filename else ""
+    what = f"cannot write {name}" if name else "cannot write an output"
+    limit = " (the file-size limit, ulimit -f)" if error.errno == errno.EFBIG else ""
+    if name.endswith(".partial.csv"):
+        return (f"{what}: {error.strerror}{limit}; the journal keeps every finished row (a torn last row "
+                f"is redone): {'lift the limit' if limit else 'free space'} and run the same command again to resume")
+    return (f"{what}: {error.strerror}{limit}; outputs are written aside and renamed into place, "
+            "so none under its own name is partial")
+
+
+def _ignore_file_size_signal() -> None:
+    """A write past ``ulimit -f`` fails with EFBIG (reported in one line) instead of killing the process."""
+    if hasattr(signal, "SIGXFSZ"):
+        with contextlib.suppress(ValueError, OSError):    # not the main thread: leave it be
+            signal.signal(signal.SIGXFSZ, signal.SIG_IGN)
+
+
 def main(argv: list[str] | None = None) -> int:
     """Console entry point; returns the exit code (0 ok, 1 failure, 2 bad input, 130 interrupted).
 
@@ -45,6 +67,7 @@ def main(argv: list[str] | None = None) -> int:
     that fails for the machine's reasons (disk full, read-only) is one line and exit 1.
     """
     command = typer.main.get_command(app)
+    _ignore_file_size_signal()
     try:
         with warnings.catch_warnings():
             warnings.simplefilter("always", StaleElementsWarning)
@@ -75,8 +98,7 @@ def main(argv: list[str] | None = None) -> int:
     except OSError as error:
         if error.errno not in OUTPUT_ERRNOS:
             raise
-        where = f" {error.filename}" if error.filename else ""
-        print(f"error: cannot write{where}: {error.strerror}; nothing was half-written", file=sys.stderr)
+        print(f"error: {_write_failure(error)}", file=sys.stderr)
         return 1
     if result == 130:   # typer turns Ctrl-C into Exit(130), returned (not raised) outside standalone mode
         print(_INTERRUPTED, file=sys.stderr)

@@ -9,8 +9,10 @@ import typer
 
 try:  # typer >= 0.25 vendors its own copy of click; its exceptions are not click's.
     from typer import _click as _typer_click
+    from typer._click.globals import get_current_context as _typer_context
 except ImportError:  # pragma: no cover - older typer runs on click itself
     _typer_click = click
+    _typer_context = click.get_current_context
 
 
 def _both(name: str) -> tuple[type[BaseException], ...]:
@@ -125,6 +127,21 @@ def _root(
                                  help="print the swarmsched version and exit"),
 ) -> None:
     """Plan the operations of small satellites."""
+
+
+def hold(resource):
+    """Enter a context manager (an output lock) until the running command ends, exit or error."""
+    ctx = _typer_context(silent=True) or click.get_current_context(silent=True)
+    if ctx is None:  # pragma: no cover - only commands call this
+        raise RuntimeError("hold() outside a command")
+    return ctx.with_resource(resource)
+
+
+def hold_output(option: str, path) -> None:
+    """Hold the advisory lock of an output (:func:`swarmsched.files.output_lock`) for the whole command."""
+    from swarmsched.files import output_lock
+
+    hold(output_lock(option, path))
 
 
 def fail(message: str) -> "typer.Exit":

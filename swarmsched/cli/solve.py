@@ -245,7 +245,9 @@ def solve(
     if plot and out is None:
         raise InputError.one("--plot", "output directory", None, "--out DIR (the figures go there)")
     if out is not None:
+        from swarmsched.cli.app import hold_output
         from swarmsched.files import check_output_dir
+        hold_output("--out", out)        # one run at a time into one folder, from the check to the end
         check_output_dir("--out", out, force)
     if one_mode_per_step and method != "milp":
         raise InputError.one("--one-mode-per-step", "method", method, "--method milp (binary duty cycles are a MILP)")

@@ -10,7 +10,7 @@ from typing import List, Optional
 
 import typer
 
-from swarmsched.cli.app import app
+from swarmsched.cli.app import app, hold_output
 from swarmsched.errors import InputError
 from swarmsched.files import check_output_path, save_figure
 
@@ -240,6 +240,8 @@ def montecarlo(
     for option, path in (("--out", out), ("--plot", plot), ("--plot", plot and _hist_path(plot))):
         if path is not None:
             check_output_path(option, path)
+    if out is not None:
+        hold_output("--out", out)
     journals = _montecarlo_journals(instance, out, means, restart, dict(
         seed=seed, method=method.value, replan=replan, mean_efficiency=means, levels=known_levels,
         probabilities=known_probs, intervals=intervals, base_efficiency=base_efficiency, traces=plot is not None))

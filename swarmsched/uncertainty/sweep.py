@@ -27,6 +27,7 @@ resumed runs give identical tables.
 """
 from __future__ import annotations
 
+import contextlib
 import csv
 import io
 import itertools
@@ -44,6 +45,9 @@ from swarmsched.cluster import dask_client
 from swarmsched.errors import InputError
 from swarmsched.files import (
     check_output_path,
+    named,
+    output_lock,
+    through_links,
     resume_or_refuse,
     run_identity,
     save_figure,
@@ -303,10 +307,13 @@ class _Journal:
         if new or not self.path.exists():
             self._rewrite()  # a new column: rewrite the file with the wider header
         else:
-            with open(self.path, "a", newline="", encoding="utf-8") as f:
-                csv.DictWriter(f, fieldnames=self.columns).writerow(row)
-                f.flush()
-                os.fsync(f.fileno())
+            try:
+                with open(self.path, "a", newline="", encoding="utf-8") as f:
+                    csv.DictWriter(f, fieldnames=self.columns).writerow(row)
+                    f.flush()
+                    os.fsync(f.fileno())
+            except OSError as error:
+                raise (named(error, self.path) if not error.filename else error) from error
 
     def drop(self, keys: set[tuple]) -> None:
         self.rows = [r for r in self.rows if self.key(r) not in keys]
@@ -428,6 +435,13 @@ def run_sweep(instance_path: str | Path, params: Mapping[str, Sequence[Any]], ev
         an earlier sweep in ``out_path`` that are not in this grid are kept in the file
         (after this grid's rows) but not returned.
     """
+    with contextlib.ExitStack() as stack:   # the output's lock, held to the end
+        return _run_sweep(stack, instance_path, params, evaluate, scheduler_address, workers, out_path, progress,
+                          fixed, retry_errors, restart)
+
+
+def _run_sweep(stack, instance_path, params, evaluate, scheduler_address, workers, out_path, progress,
+               fixed, retry_errors, restart) -> pd.DataFrame:
     fixed = dict(fixed or {})
     cases = build_cases(instance_path, params, fixed)
     key_columns = list(fixed) + list(params)
@@ -437,6 +451,8 @@ def run_sweep(instance_path: str | Path, params: Mapping[str, Sequence[Any]], ev
     journal = _Journal(journal_path(out) if out is not None else Path(os.devnull), key_columns)
     if out is not None:
         check_output_path("--out", out)
+        out = through_links(out)
+        stack.enter_context(output_lock("--out", out))
         check_resume(out, run_identity(instance_path, {**fixed, "parameters": list(params)}), restart)
         journal.load(out)
     if retry_errors:

@@ -64,3 +64,7 @@ class InputError(Exception):
 
     def lines(self) -> list[str]:
         return [str(p) for p in self.problems]
+
+
+class Interrupted(Exception):
+    """A run stopped by Ctrl-C that has said what it kept: ``str(error)`` is its one line (exit 130)."""

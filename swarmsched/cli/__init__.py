@@ -25,7 +25,7 @@ from swarmsched.cli import trade as _trade  # noqa: F401
 # Command modules register on `app` when imported.  One module per command family.
 from swarmsched.cli import validate as _validate  # noqa: F401
 from swarmsched.cli.app import _ABORT, _EXIT, _NO_ARGS_HELP, _USAGE_ERRORS, app, fail  # noqa: F401  (fail: for command modules)
-from swarmsched.errors import InputError
+from swarmsched.errors import InputError, Interrupted
 from swarmsched.files import OUTPUT_ERRNOS
 from swarmsched.scenario.orbit_spec import StaleElementsWarning
 
@@ -38,7 +38,16 @@ def _show_warning(message, category, filename, lineno, file=None, line=None) -> 
         sys.stderr.write(warnings.formatwarning(message, category, filename, lineno, line))
 
 
-_INTERRUPTED = "interrupted: every finished row is kept; run the same command again to resume"
+#: Commands that journal finished rows and resume from them.
+_JOURNALLED = ("sweep", "montecarlo")
+
+
+def _interrupted(argv: list[str] | None) -> str:
+    """The one line of a Ctrl-C: journalled commands keep their rows, the others write nothing."""
+    words = [a for a in (sys.argv[1:] if argv is None else argv) if not a.startswith("-")]
+    if words and words[0] in _JOURNALLED:
+        return "interrupted: every finished row is kept; run the same command again to resume"
+    return "interrupted: nothing was written (outputs are renamed into place only when whole)"
 
 
 def _write_failure(error: OSError) -> str:
@@ -77,6 +86,9 @@ def main(argv: list[str] | None = None) -> int:
         for line in error.lines()[:1]:
             print(f"error: {line}", file=sys.stderr)
         return 2
+    except Interrupted as error:
+        print(str(error), file=sys.stderr)
+        return 130
     except _NO_ARGS_HELP as error:  # bare `swarmsched` or a group without a command
         print(error.ctx.get_help() if error.ctx else "", file=sys.stderr)
         return 2
@@ -86,14 +98,14 @@ def main(argv: list[str] | None = None) -> int:
         return 2
     except _EXIT as error:
         if isinstance(error.__cause__, KeyboardInterrupt):   # typer turns Ctrl-C into Exit(130)
-            print(_INTERRUPTED, file=sys.stderr)
+            print(_interrupted(argv), file=sys.stderr)
         return error.exit_code
     except _ABORT:
         # click turns Ctrl-C inside its own prompts into Abort
-        print(_INTERRUPTED, file=sys.stderr)
+        print(_interrupted(argv), file=sys.stderr)
         return 130
     except KeyboardInterrupt:
-        print(_INTERRUPTED, file=sys.stderr)
+        print(_interrupted(argv), file=sys.stderr)
         return 130
     except OSError as error:
         if error.errno not in OUTPUT_ERRNOS:
@@ -101,7 +113,7 @@ def main(argv: list[str] | None = None) -> int:
         print(f"error: {_write_failure(error)}", file=sys.stderr)
         return 1
     if result == 130:   # typer turns Ctrl-C into Exit(130), returned (not raised) outside standalone mode
-        print(_INTERRUPTED, file=sys.stderr)
+        print(_interrupted(argv), file=sys.stderr)
     if isinstance(result, int):
         return result
     return 0

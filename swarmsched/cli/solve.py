@@ -9,6 +9,7 @@ scenario's).
 """
 from __future__ import annotations
 
+import contextlib
 import math
 import re
 import sys
@@ -20,7 +21,7 @@ import numpy as np
 import typer
 
 from swarmsched.cli.app import app
-from swarmsched.errors import InputError
+from swarmsched.errors import InputError, Interrupted
 from swarmsched.jsonout import dumps
 
 _DURATION = re.compile(r"^\s*([0-9]*\.?[0-9]+(?:[eE][+-]?[0-9]+)?)\s*([smhd]?)\s*$")
@@ -126,7 +127,7 @@ def _pct(x) -> str:
     return "-" if x is None else f"{100.0 * x:.2f}"
 
 
-def _print_summary(summ: dict, schedule, trace, built, out_dir=None) -> None:
+def _print_summary(summ: dict, schedule, trace, built, out_dir=None, written=None) -> None:
     from rich.markup import escape
     from rich.table import Table
 
@@ -164,44 +165,61 @@ def _print_summary(summ: dict, schedule, trace, built, out_dir=None) -> None:
         con.print(escape(f"  {v['kind']}: {v['satellite']} {v['utc']}: {v['amount']:.6g} {v['unit']}"))
     if schedule.reason:
         con.print(escape(f"reason: {schedule.reason}"))
+    for note in built.notes:
+        if note.startswith("horizon truncated"):
+            con.print(escape(f"note: {note}"))
     if out_dir is not None:
-        con.print(f"written: {out_dir}/ (schedule.csv, passes.csv, timeline.csv, summary.json, problem.npz)")
+        con.print(escape(f"written: {out_dir}/ ({', '.join(written or [])})"))
+
+
+#: What an interrupted solve writes at once: the plan, its summary and its problem (the
+#: tables and products that take seconds more on a long horizon are left out, and listed).
+INTERRUPTED_FILES = ("schedule.csv", "summary.json", "problem.npz")
 
 
 def _write_outputs(out: Path, built, schedule, trace, summ, plot: bool, force: bool = False,
-                   options: dict | None = None) -> None:
-    """The run's files, written into a temporary folder that then replaces ``out`` as a whole."""
+                   options: dict | None = None) -> list[str]:
+    """The run's files, written into a temporary folder that then replaces ``out`` as a whole;
+    returns their names."""
     from swarmsched.files import run_folder, run_identity, write_atomic
-    from swarmsched.report.tables import (
-        dumps,
-        pass_rows,
-        rows_to_csv,
-        schedule_rows,
-        timeline_rows,
-    )
+    from swarmsched.report.products import PRODUCT_NAMES, write_plan_products
+    from swarmsched.report.tables import dumps, pass_rows, rows_to_csv, schedule_csv, timeline_rows
     full = dict(summ)
     full.update({"f_dr": built.f_dr,
                  "final_energy_j": {n: float(trace.energy_j[s, -1]) for s, n in enumerate(built.problem.satellite_names)},
                  "objective_bits": float(schedule.objective_bits) if np.isfinite(schedule.objective_bits) else None})
     full["identity"] = run_identity(summ["instance"], options or {},
                                     horizon_s=float(built.scenario.duration_s), step_s=float(built.problem.step_s))
-    texts = {"schedule.csv": rows_to_csv(schedule_rows(built, schedule, trace)),
-             "passes.csv": rows_to_csv(pass_rows(built, schedule, trace)),
-             "timeline.csv": rows_to_csv(timeline_rows(built, schedule, trace)),
-             "summary.json": dumps(full) + "\n"}
+    tables = {"schedule.csv": schedule_csv, "passes.csv": lambda *a: rows_to_csv(pass_rows(*a)),
+              "timeline.csv": lambda *a: rows_to_csv(timeline_rows(*a))}
+    names = list(tables) + ["summary.json", "problem.npz", *PRODUCT_NAMES]
+    if schedule.status == "interrupted":
+        names = list(INTERRUPTED_FILES)
+        full["files_not_written"] = [n for n in list(tables) + list(PRODUCT_NAMES) if n not in names]
     with run_folder(out, force) as tmp:
-        for name, text in texts.items():
-            write_atomic(tmp / name, text)
+        for name in names:
+            if name in tables:
+                write_atomic(tmp / name, tables[name](built, schedule, trace))
+        write_atomic(tmp / "summary.json", dumps(full) + "\n")
         write_atomic(tmp / "problem.npz", built.problem.to_npz_bytes())
-        from swarmsched.report.products import write_plan_products
-        write_plan_products(tmp, built, schedule, trace, summ)
+        if schedule.status != "interrupted":
+            write_plan_products(tmp, built, schedule, trace, summ)
         if plot:
             from swarmsched.report.figures import write_figures
-            write_figures(tmp, built, schedule, trace)
+            names += [Path(p).name for p in write_figures(tmp, built, schedule, trace) or []]
+    return names
 
 
-def _exit_for(schedule) -> None:
+def _exit_for(schedule, out=None) -> None:
     from swarmsched.judge.status import EXIT_CODES
+    if schedule.status == "interrupted":
+        bound, gap = schedule.bound_bits, schedule.mip_gap
+        figures = ", ".join(x for x in (
+            f"solver bound {bound / 1e6:.3f} Mbit" if bound is not None and np.isfinite(bound) else "",
+            f"MIP gap {gap:.2e}" if gap is not None and np.isfinite(gap) else "") if x)
+        kept = f"written to {out}/ with status interrupted" if out is not None else "not written (no --out)"
+        raise Interrupted(f"interrupted: the solver stopped; the best plan found so far"
+                          f"{' (' + figures + ')' if figures else ''} is {kept}")
     if schedule.status not in ("optimal", "heuristic") and schedule.reason:
         print(f"status {schedule.status}: {schedule.reason}", file=sys.stderr)
     code = EXIT_CODES.get(schedule.status, 1)
@@ -261,18 +279,21 @@ def solve(
         export_model(built.problem, export, method, fidelity=fidelity, perpetual=perpetual,
                      one_mode_per_step=one_mode_per_step)
     t0 = time.perf_counter()   # the time limit covers the program's build, the solve and the replay
-    with phase(f"{method}: build, solve and replay"):
+    from swarmsched.solvers.model import keep_interrupted
+    keep = keep_interrupted() if method in ("lp", "milp") else contextlib.nullcontext()
+    with phase(f"{method}: build, solve and replay"), keep:   # Ctrl-C in HiGHS: the plan so far
         schedule, trace = plan(built.problem, method, fidelity=fidelity, perpetual=perpetual,
                                time_limit_s=_remaining(time_limit, t0), one_mode_per_step=one_mode_per_step,
                                **({"orbits": orbits} if method == "rolling" else {}),
                                **({"scheduler_address": scheduler, "workers": workers} if method == "decompose" else {}),
                                **({"mip_gap": mip_gap} if mip_gap is not None else {}))
     with phase("fine replay at 1 s"):
-        fine = _fine(built, schedule, judge)
+        fine = _fine(built, schedule, judge if schedule.status != "interrupted" else "step")
     summ = summary(instance, built, schedule, trace, judge="fine" if fine else "step", fine=fine)
+    written = None
     if out is not None:
         with phase("report: tables, products and figures"):
-                _write_outputs(Path(out), built, schedule, trace, summ, plot, force,
+            written = _write_outputs(Path(out), built, schedule, trace, summ, plot, force,
                            dict(method=method, fidelity=fidelity, f_dr=f_dr, time_limit=time_limit, mip_gap=mip_gap,
                                 perpetual=perpetual, one_mode_per_step=one_mode_per_step, orbits=orbits, judge=judge,
                                 truncate_at_decay=truncate_at_decay,
@@ -280,8 +301,8 @@ def solve(
     if as_json:
         print(dumps(summ, allow_nan=False))
     else:
-        _print_summary(summ, schedule, trace, built, out)
-    _exit_for(schedule)
+        _print_summary(summ, schedule, trace, built, out, written)
+    _exit_for(schedule, out)
 
 
 def _compare_json(instance, built, rows, judge: str = "step") -> dict:

@@ -11,11 +11,12 @@ from __future__ import annotations
 
 __all__ = ["STATUSES", "CVXPY_STATUS", "map_status", "SOLUTION_STATUSES", "EXIT_CODES"]
 
-STATUSES = ("optimal", "heuristic", "time_limit", "infeasible", "violates", "unbounded", "error")
+STATUSES = ("optimal", "heuristic", "time_limit", "interrupted", "infeasible", "violates", "unbounded", "error")
 
 #: Exit code of the command line for each status: 0 a plan without violations, 1 no
-#: usable plan (infeasible, violating, or failed), 2 is reserved for bad input.
-EXIT_CODES = {"optimal": 0, "heuristic": 0, "time_limit": 0, "infeasible": 1, "violates": 1,
+#: usable plan (infeasible, violating, or failed), 2 is reserved for bad input, 130 a solve
+#: stopped by Ctrl-C (``interrupted``: the best plan found so far, with bound and gap).
+EXIT_CODES = {"optimal": 0, "heuristic": 0, "time_limit": 0, "interrupted": 130, "infeasible": 1, "violates": 1,
               "unbounded": 1, "error": 1}
 
 #: cvxpy status -> swarmsched status.  ``*_inaccurate`` keep their meaning: the
@@ -37,7 +38,7 @@ CVXPY_STATUS: dict[str | None, str] = {
 }
 
 #: swarmsched statuses that come with a plan.
-SOLUTION_STATUSES = ("optimal", "heuristic", "time_limit")
+SOLUTION_STATUSES = ("optimal", "heuristic", "time_limit", "interrupted")
 
 
 def map_status(cvxpy_status: str | None) -> str:

@@ -63,7 +63,7 @@ class Schedule:
 
     @property
     def has_plan(self) -> bool:
-        return self.status in ("optimal", "time_limit", "heuristic")
+        return self.status in ("optimal", "time_limit", "heuristic", "interrupted")
 
     def copy_as(self, method: str, status: str, reason: str = "", **changes) -> "Schedule":
         """The same decisions under another method name and status (e.g. a MILP that

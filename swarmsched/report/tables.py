@@ -15,7 +15,7 @@ import numpy as np
 from swarmsched.constants import J_PER_WH
 from swarmsched.jsonout import SCHEMA_VERSION
 
-__all__ = ["SCHEMA_VERSION", "summary", "schedule_rows", "pass_rows", "timeline_rows", "ascending_node_orbits",
+__all__ = ["SCHEMA_VERSION", "summary", "schedule_rows", "schedule_csv", "pass_rows", "timeline_rows", "ascending_node_orbits",
            "rows_to_csv", "SUMMARY_KEYS"]
 
 #: Keys of a plan's summary (``solve --json``, ``summary.json``), in order.
@@ -97,35 +97,51 @@ def summary(instance: str, built, schedule, trace, *, judge: str = "step", fine=
     return out
 
 
+def schedule_columns(built, schedule, trace) -> dict[str, np.ndarray]:
+    """The columns of :func:`schedule_rows`, as arrays of S x T values (satellite-major)."""
+    p = _seen(built, schedule)
+    S, T = p.n_sat, p.n_steps
+    per_station = trace.bits.sum(axis=3)                   # (S, T, G)
+    flat = lambda a: np.asarray(a, float).reshape(S * T)   # noqa: E731
+    cols: dict[str, np.ndarray] = {
+        "satellite": np.repeat(np.asarray(p.satellite_names, dtype=object), T),
+        "step": np.tile(np.arange(T), S),
+        "time_utc": np.tile(np.asarray([_iso(t) for t in built.times_utc[:T]], dtype=object), S)}
+    for m, mode in enumerate(p.mode_names):
+        cols[f"duty.{mode}"] = np.round(flat(schedule.duty[:, :T, m]), 9) + 0.0   # + 0.0: no -0.0
+    for g, st in enumerate(p.station_names):
+        cols[f"bits.{st}"] = flat(per_station[:, :T, g])
+    cols.update({"solar_w": flat((schedule.duty * p.solar_w).sum(axis=2)[:, :T]),
+                 "load_w": flat((schedule.duty * p.load_stm_w).sum(axis=2)[:, :T]),
+                 "processed_bits": flat(trace.processed_bits[:, :T]),
+                 "collected_bits": flat(trace.collected_bits[:, :T]),
+                 "net_energy_j": flat(trace.net_energy_j[:, :T]), "curtailed_j": flat(trace.curtailed_j[:, :T]),
+                 "energy_j": flat(trace.energy_j[:, 1:T + 1]), "soc": flat(trace.soc[:, 1:T + 1]),
+                 "raw_bits": flat(trace.raw_bits[:, 1:T + 1]),
+                 "downlink_buffer_bits": flat(trace.downlink_buffer_bits[:, 1:T + 1])})
+    return cols
+
+
 def schedule_rows(built, schedule, trace) -> list[dict]:
     """One row per satellite and step: time, duty per mode, bits per station, energy, SoC, buffers.
 
     ``energy_j``, ``soc``, ``raw_bits`` and ``downlink_buffer_bits`` are at the end of the step.
     """
-    p = _seen(built, schedule)
-    T = p.n_steps
-    times = [_iso(t) for t in built.times_utc]
-    per_station = trace.bits.sum(axis=3)                   # (S, T, G)
-    solar = (schedule.duty * p.solar_w).sum(axis=2)
-    load = (schedule.duty * p.load_stm_w).sum(axis=2)
-    rows = []
-    for s, sat in enumerate(p.satellite_names):
-        for t in range(T):
-            row = {"satellite": sat, "step": t, "time_utc": times[t]}
-            for m, mode in enumerate(p.mode_names):
-                row[f"duty.{mode}"] = round(float(schedule.duty[s, t, m]), 9)
-            for g, st in enumerate(p.station_names):
-                row[f"bits.{st}"] = float(per_station[s, t, g])
-            row.update({"solar_w": float(solar[s, t]), "load_w": float(load[s, t]),
-                        "processed_bits": float(trace.processed_bits[s, t]),
-                        "collected_bits": float(trace.collected_bits[s, t]),
-                        "net_energy_j": float(trace.net_energy_j[s, t]),
-                        "curtailed_j": float(trace.curtailed_j[s, t]),
-                        "energy_j": float(trace.energy_j[s, t + 1]), "soc": float(trace.soc[s, t + 1]),
-                        "raw_bits": float(trace.raw_bits[s, t + 1]),
-                        "downlink_buffer_bits": float(trace.downlink_buffer_bits[s, t + 1])})
-            rows.append(row)
-    return rows
+    cols = schedule_columns(built, schedule, trace)
+    names = list(cols)
+    lists = [cols[n].tolist() for n in names]
+    return [dict(zip(names, values)) for values in zip(*lists)]
+
+
+def schedule_csv(built, schedule, trace) -> str:
+    """:func:`schedule_rows` as CSV text, written column-wise (the same text as ``rows_to_csv``)."""
+    cols = schedule_columns(built, schedule, trace)
+    lists = [cols[n].tolist() for n in cols]
+    buf = io.StringIO()
+    w = csv.writer(buf, lineterminator="\n")
+    w.writerow(list(cols))
+    w.writerows(zip(*lists))
+    return buf.getvalue()
 
 
 def _fixed_rate(built, problem) -> np.ndarray:

@@ -26,7 +26,7 @@ from dataclasses import dataclass, field
 import numpy as np
 import scipy.sparse as sp
 
-__all__ = ["VarBlock", "LinearModel", "HighsResult", "solve_highs", "to_cvxpy", "write_model"]
+__all__ = ["VarBlock", "LinearModel", "HighsResult", "solve_highs", "keep_interrupted", "to_cvxpy", "write_model"]
 
 
 @dataclass
@@ -174,7 +174,7 @@ class LinearModel:
 class HighsResult:
     """What HiGHS returned: model status text, primal vector, objective, bound, gap."""
 
-    status: str                 # optimal | time_limit | infeasible | unbounded | error
+    status: str                 # optimal | time_limit | interrupted | infeasible | unbounded | error
     x: np.ndarray | None
     objective: float
     bound: float | None
@@ -214,8 +214,50 @@ def _highs_lp(model: LinearModel, names: bool):
 _HIGHS_STATUS = {
     "Optimal": "optimal", "Time limit reached": "time_limit", "Infeasible": "infeasible",
     "Primal infeasible or unbounded": "infeasible", "Unbounded": "unbounded",
-    "Iteration limit reached": "time_limit", "Interrupted by user": "time_limit",
+    "Iteration limit reached": "time_limit", "Interrupted by user": "interrupted",
 }
+
+
+#: Depth of :func:`keep_interrupted` blocks: inside one, Ctrl-C during a HiGHS solve returns
+#: its best solution so far (status ``interrupted``) instead of raising KeyboardInterrupt.
+_KEEP_INTERRUPTED = 0
+
+
+@contextlib.contextmanager
+def keep_interrupted():
+    """Within this block a Ctrl-C stops HiGHS and :func:`solve_highs` returns what it has
+    (status ``interrupted``, with its incumbent, bound and gap); elsewhere it raises
+    KeyboardInterrupt once the solver has stopped."""
+    global _KEEP_INTERRUPTED
+    _KEEP_INTERRUPTED += 1
+    try:
+        yield
+    finally:
+        _KEEP_INTERRUPTED -= 1
+
+
+def _run_interruptible(h) -> bool:
+    """Run HiGHS in its own thread and wait in this one, so that Ctrl-C reaches Python at once;
+    on Ctrl-C ask the solver to stop (its interrupt callbacks, polled within a fraction of a
+    second) and wait for it.  Returns whether it was interrupted."""
+    import threading
+
+    if threading.current_thread() is not threading.main_thread() or not hasattr(h, "startSolve"):
+        h.run()          # signals only reach the main thread: nothing to wait for elsewhere
+        return False
+    h.HandleUserInterrupt = True
+    thread = h.startSolve()
+    interrupted = False
+    while True:
+        try:
+            while thread.is_alive():
+                thread.join(0.05)
+            break
+        except KeyboardInterrupt:
+            interrupted = True
+            h.cancelSolve()       # a second Ctrl-C while it stops is the same request
+    h.HandleUserInterrupt = False
+    return interrupted
 
 
 def solve_highs(model: LinearModel, *, time_limit_s: float | None = None, mip_gap: float = 1e-4,
@@ -252,14 +294,18 @@ def solve_highs(model: LinearModel, *, time_limit_s: float | None = None, mip_ga
             if idx:
                 h.setSolution(int(sum(i.size for i in idx)), np.concatenate(idx).astype(np.int32),
                               np.concatenate(val))
-        h.run()
+        interrupted = _run_interruptible(h)
     seconds = _time.perf_counter() - t0
     text = h.modelStatusToString(h.getModelStatus())
-    status = _HIGHS_STATUS.get(text, "error")
+    status = "interrupted" if interrupted else _HIGHS_STATUS.get(text, "error")
+    if interrupted and not _KEEP_INTERRUPTED:
+        raise KeyboardInterrupt
     info = h.getInfo()
     sol = h.getSolution()
     # a time-limited LP has no plan to stand behind; a MIP has its incumbent (2 = feasible)
     has_x = bool(sol.value_valid) and (status == "optimal" or (is_mip and int(info.primal_solution_status) == 2))
+    if status == "interrupted" and not is_mip:
+        has_x = False      # an interrupted simplex holds no plan to stand behind
     x = np.asarray(sol.col_value, float) if has_x else None
     obj = float(info.objective_function_value) if has_x else float("nan")
     if is_mip:
@@ -267,6 +313,8 @@ def solve_highs(model: LinearModel, *, time_limit_s: float | None = None, mip_ga
         gap = float(info.mip_gap) if has_x and np.isfinite(info.mip_gap) else None
     else:
         bound, gap = (obj, 0.0) if status == "optimal" else (None, None)
+    if status == "interrupted" and bound is not None and (not has_x or bound < obj - 1e-9 * max(1.0, abs(obj))):
+        bound, gap = None, None     # stopped before the search had a bound (HiGHS reports 0)
     return HighsResult(status=status, x=x, objective=obj, bound=bound, gap=gap, seconds=seconds, detail=text)
 
 

@@ -123,15 +123,19 @@ def solve_optimal(problem: ScheduleProblem, method: str = "milp", *, fidelity: s
         res = solve_highs(model, time_limit_s=left, mip_gap=mip_gap, verbose=verbose,
                           start=_mip_start(model, ix, start) if method == "milp" and left is None else None)
     sched = _schedule_from(p, model, ix, res, method, fidelity, perpetual, build_s, start)
-    if method == "milp" and res.status == "time_limit" and start is not None and start.has_plan \
+    if method == "milp" and res.status in _STOPPED and start is not None and start.has_plan \
             and sched.method == method and sched.info.get("plan_from") is None:
         if simulate(problem, start).utility > simulate(problem, sched).utility:
             bound = sched.bound_bits
-            sched = start.copy_as(method, "time_limit", reason=(
-                f"time limit: the MILP's incumbent is below its start plan ({start.method}): the start plan, "
+            sched = start.copy_as(method, res.status, reason=(
+                f"{_STOPPED[res.status]}: the MILP's incumbent is below its start plan ({start.method}): the start plan, "
                 "with the solver's bound"), fidelity=fidelity, build_seconds=build_s, solve_seconds=res.seconds)
             sched.bound_bits = bound
     return sched
+
+
+#: Statuses of a solve stopped before it proved its plan optimal, and how a reason says so.
+_STOPPED = {"time_limit": "time limit", "interrupted": "interrupted (Ctrl-C)"}
 
 
 def _out_of_time(start: Schedule, method: str, fidelity: str, seconds: float, why: str) -> Schedule:
@@ -318,10 +322,10 @@ def _schedule_from(p, model, ix, res: HighsResult, method, fidelity, perpetual, 
                   perpetual=perpetual)
     bound_bits = _bound_bits(res, model, ix)
     if res.x is None:
-        if res.status == "time_limit" and start is not None and start.has_plan:
+        if res.status in _STOPPED and start is not None and start.has_plan:
             keep = {k: v for k, v in common.items() if k != "perpetual"}   # the start's own rule
-            kept = start.copy_as(method, "time_limit", reason=(
-                f"time limit before the MILP improved on its start ({start.method}): the start plan, "
+            kept = start.copy_as(method, res.status, reason=(
+                f"{_STOPPED[res.status]} before the MILP improved on its start ({start.method}): the start plan, "
                 "with the solver's bound"), **keep)
             kept.bound_bits = bound_bits
             return kept
@@ -330,14 +334,17 @@ def _schedule_from(p, model, ix, res: HighsResult, method, fidelity, perpetual, 
             reason = (infeasibility_reason(p, None, perpetual=perpetual) or
                       "the solver reports infeasible but the energy budget check finds no cause "
                       "(numerical trouble?)")
-        if res.status == "time_limit":
-            reason = "time limit before a feasible plan; returning the do-nothing plan"
+        if res.status in _STOPPED:
+            reason = f"{_STOPPED[res.status]} before a feasible plan; returning the do-nothing plan"
         sched = Schedule.idle(p, method, res.status, reason=reason, **common)
         sched.bound_bits = bound_bits
         return sched
     d = _decode(p, model, ix, res.x)
     objective_bits = float(d["bits"].sum())
     gap = res.gap if method == "milp" else 0.0
+    if res.status == "interrupted":
+        common["reason"] = ("interrupted (Ctrl-C): the best plan found so far"
+                            + (f", MIP gap {gap:.2e}" if gap is not None else ""))
     return Schedule(method=method, status=res.status, link="shannon" if method == "conic" else "linear",
                     objective_bits=objective_bits, bound_bits=bound_bits if bound_bits is not None else objective_bits,
                     mip_gap=gap, **d, **common)

@@ -246,16 +246,20 @@ def _run_interruptible(h) -> bool:
         h.run()          # signals only reach the main thread: nothing to wait for elsewhere
         return False
     h.HandleUserInterrupt = True
-    thread = h.startSolve()
+    h.startSolve()
     interrupted = False
     while True:
+        # wait on highspy's own lock: an interrupted Thread.join can leave a live thread
+        # marked as finished
         try:
-            while thread.is_alive():
-                thread.join(0.05)
+            while not h.wait(0.05)[0]:
+                pass
             break
         except KeyboardInterrupt:
             interrupted = True
             h.cancelSolve()       # a second Ctrl-C while it stops is the same request
+            # presolve polls no interrupt callback but does read the time limit: end it too
+            h.setOptionValue("time_limit", 1e-6)
     h.HandleUserInterrupt = False
     return interrupted
 

@@ -129,7 +129,8 @@ def solve_optimal(problem: ScheduleProblem, method: str = "milp", *, fidelity: s
             bound = sched.bound_bits
             sched = start.copy_as(method, res.status, reason=(
                 f"{_STOPPED[res.status]}: the MILP's incumbent is below its start plan ({start.method}): the start plan, "
-                "with the solver's bound"), fidelity=fidelity, build_seconds=build_s, solve_seconds=res.seconds)
+                + ("with the solver's bound" if bound is not None else "no bound yet")),
+                fidelity=fidelity, build_seconds=build_s, solve_seconds=res.seconds)
             sched.bound_bits = bound
     return sched
 
@@ -326,7 +327,7 @@ def _schedule_from(p, model, ix, res: HighsResult, method, fidelity, perpetual, 
             keep = {k: v for k, v in common.items() if k != "perpetual"}   # the start's own rule
             kept = start.copy_as(method, res.status, reason=(
                 f"{_STOPPED[res.status]} before the MILP improved on its start ({start.method}): the start plan, "
-                "with the solver's bound"), **keep)
+                + ("with the solver's bound" if bound_bits is not None else "no bound yet")), **keep)
             kept.bound_bits = bound_bits
             return kept
         reason = res.detail or f"solver status {res.status}"

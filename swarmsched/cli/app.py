@@ -91,6 +91,8 @@ def _finish_command(command, common: dict) -> None:
     for param in command.params:
         if getattr(param, "help", None):
             param.help = _escape(param.help)
+        if getattr(param, "is_flag", False) and getattr(param, "metavar", None) is None:
+            param.metavar = ""      # a flag takes no value: show none (typer would show <bool>)
     names = {p.name for p in command.params}
     if names & set(_SCENARIO_PARAMS) and "allow_stale" not in names:
         command.params.append(common["allow_stale"])

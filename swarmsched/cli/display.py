@@ -6,6 +6,9 @@ fraction); the console shows the same figures as ``downlinked [Mbit]`` and ``min
 from __future__ import annotations
 
 import contextlib
+import math
+import os
+import re
 import sys
 from typing import Any
 
@@ -45,3 +48,48 @@ def phase(label: str):
     from rich.console import Console
     with Console(stderr=True).status(f"{label} ...", spinner="dots") as status:
         yield status
+
+
+#: Width of piped or captured output when ``COLUMNS`` does not say.
+PIPE_WIDTH = 220
+
+
+def console(piped_width: int = PIPE_WIDTH):
+    """A rich console as wide as ``COLUMNS`` (piped or not), else the terminal, else ``piped_width``."""
+    from rich.console import Console
+
+    columns = os.environ.get("COLUMNS", "")
+    if columns.isdigit() and int(columns) > 0:
+        return Console(width=int(columns))
+    con = Console()
+    return con if con.is_terminal else Console(width=piped_width)
+
+
+_NEG_ZERO = re.compile(r"^-(0(\.0*)?)(e[+-]?0+)?$")
+
+
+def fixed(value: float | None, decimals: int = 3, *, sign: bool = False, missing: str = "-") -> str:
+    """``value`` with ``decimals`` places, never ``-0.000`` (a rounded zero has no sign)."""
+    if value is None or not math.isfinite(value):
+        return missing
+    text = f"{value:+.{decimals}f}" if sign else f"{value:.{decimals}f}"
+    if float(text) == 0.0:
+        text = f"{0.0:+.{decimals}f}" if sign else f"{0.0:.{decimals}f}"
+    return text
+
+
+def whole_bits(value_bits: float) -> str:
+    """A number of bits as a whole number (``218994140``, not ``218994140.0000025``)."""
+    return "-" if value_bits is None or not math.isfinite(value_bits) else f"{round(value_bits) + 0:d}"
+
+
+def snapped_rate(rate_bps: float, listed_bps=()) -> str:
+    """A data rate [bit/s]: the radio's listed rate it equals to 1e-9 relative (``2000000``, not
+    ``1999999.9999999998``), else 6 significant figures."""
+    for r in listed_bps:
+        if r and abs(rate_bps - r) <= 1e-9 * abs(r):
+            rate_bps = float(r)
+            break
+    if float(rate_bps).is_integer():
+        return f"{int(rate_bps):d}"
+    return f"{rate_bps:.6g}"

@@ -117,34 +117,34 @@ def _fine(built, schedule, judge: str):
 
 
 def _console():
-    from rich.console import Console
-    con = Console()
-    # piped or captured output: wide enough that the tables do not wrap their headers
-    return con if con.is_terminal else Console(width=220)
+    from swarmsched.cli.display import console
+    return console()
 
 
 def _pct(x) -> str:
-    return "-" if x is None else f"{100.0 * x:.2f}"
+    from swarmsched.cli.display import fixed
+    return fixed(None if x is None else 100.0 * x, 2)
 
 
 def _print_summary(summ: dict, schedule, trace, built, out_dir=None, written=None) -> None:
     from rich.markup import escape
-    from rich.table import Table
 
+    from swarmsched.cli.display import fixed
+    from swarmsched.cli.tables import fitted_table
     from swarmsched.report.tables import pass_rows
     con = _console()
-    t = Table(title=escape(f"{summ['instance']}: {summ['method']} / {summ['fidelity']} / perpetual "
-                           f"{summ['perpetual']} -> {summ['status']}"))
-    for c in ("satellite", "downlinked [Mbit]", "collected [Mbit]", "on board at end [Mbit]", "start SoC [%]",
-              "min SoC [%]", "final SoC [%]", "passes used"):
-        t.add_column(escape(c), justify="left" if c == "satellite" else "right")
     passes = pass_rows(built, schedule, trace)
+    cells = []
     for name, v in summ["per_satellite"].items():
         n_used = sum(1 for r in passes if r["satellite"] == name and r["used"])
         n_all = sum(1 for r in passes if r["satellite"] == name)
-        t.add_row(name, f"{v['downlinked_bits'] / 1e6:.3f}", f"{v['collected_bits'] / 1e6:.3f}",
-                  f"{v['onboard_end_bits'] / 1e6:.3f}", _pct(v["initial_soc"]), _pct(v["min_soc"]),
-                  _pct(v["final_soc"]), f"{n_used}/{n_all}")
+        cells.append([name, fixed(v["downlinked_bits"] / 1e6), fixed(v["collected_bits"] / 1e6),
+                      fixed(v["onboard_end_bits"] / 1e6), _pct(v["initial_soc"]), _pct(v["min_soc"]),
+                      _pct(v["final_soc"]), f"{n_used}/{n_all}"])
+    t = fitted_table(f"{summ['instance']}: {summ['method']} / {summ['fidelity']} / perpetual {summ['perpetual']} "
+                     f"-> {summ['status']}", ["satellite", "downlinked\n[Mbit]", "collected\n[Mbit]",
+                                              "on board at\nend [Mbit]", "start\nSoC [%]", "min\nSoC [%]",
+                                              "final\nSoC [%]", "passes\nused"], cells)
     con.print(t)
     bound = summ["bound_bits"]
     con.print(f"downlinked ({summ['judge']} replay): {summ['downlinked_bits'] / 1e6:.3f} Mbit; utility "
@@ -329,16 +329,23 @@ def compare(
     orbits: int = typer.Option(2, "--orbits", help="rolling: orbits planned ahead [count]", min=1),
     judge: str = typer.Option("step", "--judge", help="replay that judges every plan: step | fine (1 s, geometry recomputed)"),
     truncate_at_decay: bool = typer.Option(False, "--truncate-at-decay", help="plan only up to the last step a decaying satellite can be propagated (said in every product); otherwise such a satellite is refused"),
+    wide: bool = typer.Option(False, "--wide", help="every column on the console (the default fits a 100-column terminal)"),
+    csv_out: Optional[str] = typer.Option(None, "--csv", help="also write every column of every plan to this CSV file (units as the keys say)"),
     as_json: bool = typer.Option(False, "--json", help="print {schema_version, instance, rows: [...]}"),
 ) -> None:
     """Every baseline (greedy, energy-aware, rolling) beside the LP bound and the MILP,
     from the heuristics' start and as the repeatable (cyclic) plan."""
     from rich.markup import escape
-    from rich.table import Table
 
     from swarmsched.cli.display import phase
+    from swarmsched.cli.tables import compare_csv, compare_table
+    from swarmsched.files import check_output_path, write_atomic
     from swarmsched.solvers.compare import compare_plans
     horizon_s = _check_options(None, fidelity, horizon, step, f_dr, time_limit, mip_gap, judge=judge)
+    if csv_out is not None:
+        if Path(csv_out).suffix.lower() != ".csv":
+            raise InputError.one("--csv", "", csv_out, "a .csv file name")
+        check_output_path("--csv", csv_out)
     with phase("geometry, power and the problem's arrays"):
         built = _load(instance, horizon_s, step, f_dr, fidelity, truncate_at_decay)
     with phase("every baseline and the optimum: build, solve and replay"):
@@ -348,22 +355,9 @@ def compare(
     if as_json:
         print(dumps(doc, allow_nan=False))
         return
-    t = Table(title=escape(f"{instance}: {fidelity}"))
-    fine_col = judge == "fine"
-    for c in ("plan", "kind", "status", "downlinked [Mbit]") + (("step replay [Mbit]",) if fine_col else ()) + (
-              "vs greedy", "vs best heuristic", "collected [Mbit]",
-              "on board at end [Mbit]", "start SoC [%]", "min SoC [%]", "final SoC [%]", "passes used",
-              "violations", "time [s]", "gap"):
-        t.add_column(escape(c), justify="left" if c in ("plan", "kind", "status") else "right")
-    gain = lambda x: "-" if x is None else f"{100 * x:+.1f} %"
-    for sm in doc["rows"]:
-        onboard = sum(v["onboard_end_bits"] for v in sm["per_satellite"].values())
-        step_col = (f"{sm.get('step', sm)['downlinked_bits'] / 1e6:.3f}",) if fine_col else ()
-        t.add_row(sm["plan"], sm["kind"], sm["status"], f"{sm['downlinked_bits'] / 1e6:.3f}", *step_col,
-                  gain(sm["gain_over_greedy"]), gain(sm["gain_over_best_heuristic"]),
-                  f"{sm['data']['collected_bits'] / 1e6:.3f}", f"{onboard / 1e6:.3f}", _pct(sm["initial_soc"]),
-                  _pct(sm["min_soc"]), _pct(sm["final_soc"]), str(sm["passes_used"]), str(sm["violations"]),
-                  f"{sm['seconds']:.2f}", "-" if sm["mip_gap"] is None else f"{sm['mip_gap']:.1e}")
+    if csv_out is not None:
+        write_atomic(csv_out, compare_csv(doc))
+    t = compare_table(doc, f"{instance}: {fidelity}", wide=wide, fine=judge == "fine")
     con = _console()
     con.print(t)
     for sm in doc["rows"]:

@@ -189,9 +189,10 @@ def command_rows(built, schedule, trace) -> list[dict]:
     (radios keyed together count once), rate over the transmit time, all radios together
     [bit/s], and bits sent (from the replay).
     """
-    from swarmsched.report.tables import _seen
+    from swarmsched.report.tables import _seen, clean_rate, listed_rates, whole_bits
 
     p = _seen(built, schedule)
+    listed = listed_rates(p)
     tx = np.minimum(np.clip(schedule.tx_time, 0, None), p.visible[..., None])
     start = built.times_utc[0]
     rows = []
@@ -223,8 +224,8 @@ def command_rows(built, schedule, trace) -> list[dict]:
                 "radios": "+".join(p.radio_names[k] for k in np.flatnonzero(p.mode_radio[s, c["mode"]])),
                 "stations": "+".join(p.station_names[g] for g in sorted(c["stations"])),
                 "tx_s": round(c["tx_s"], 3),
-                "rate_bps": c["bits"] / c["tx_s"] if c["tx_s"] > 0 else 0.0,
-                "bits": c["bits"]})
+                "rate_bps": clean_rate(c["bits"] / c["tx_s"], listed) if c["tx_s"] > 0 else 0.0,
+                "bits": whole_bits(c["bits"])})
     return rows
 
 

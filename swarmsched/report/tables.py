@@ -144,6 +144,26 @@ def schedule_csv(built, schedule, trace) -> str:
     return buf.getvalue()
 
 
+def listed_rates(problem) -> list[float]:
+    """Every discrete rate any radio lists [bit/s] (empty for continuous-rate radios)."""
+    return sorted({float(r) for rates in (problem.rates_bps or []) for r in rates})
+
+
+def clean_rate(rate_bps: float, listed: list[float] = ()) -> float:
+    """A rate [bit/s] as a table gives it: the listed rate it equals to 1e-9 relative, else 9
+    significant figures (``2000000.0``, not the ``1999999.9999999998`` of bits / seconds)."""
+    rate_bps = float(rate_bps)
+    for r in listed:
+        if abs(rate_bps - r) <= 1e-9 * abs(r):
+            return r
+    return float(f"{rate_bps:.9g}") + 0.0
+
+
+def whole_bits(bits: float) -> int:
+    """A number of bits as a whole number of bits (``218994140``, not ``218994140.0000025``)."""
+    return int(round(float(bits)))
+
+
 def _fixed_rate(built, problem) -> np.ndarray:
     """(G, K) bool: the station receives the radio at a fixed rate (no link budget)."""
     out = np.zeros((problem.n_stations, problem.n_radios), bool)
@@ -169,6 +189,7 @@ def pass_rows(built, schedule, trace) -> list[dict]:
 
     p = _seen(built, schedule)
     dt = p.step_s
+    listed = listed_rates(p)
     start = built.times_utc[0]
     sat_i = {n: i for i, n in enumerate(p.satellite_names)}
     st_i = {n: i for i, n in enumerate(p.station_names)}
@@ -197,8 +218,8 @@ def pass_rows(built, schedule, trace) -> list[dict]:
                      "los_azimuth_deg": look.los_azimuth_deg, "los_elevation_deg": look.los_elevation_deg,
                      "used": used,
                      "radio": "+".join(p.radio_names[k] for k in range(p.n_radios) if bits_k[k] > 1.0),
-                     "tx_s": t_on, "rate_bps": bits / t_on if used and t_on > 0 else 0.0,
-                     "bits": bits, "energy_j": energy if used else 0.0,
+                     "tx_s": t_on, "rate_bps": clean_rate(bits / t_on, listed) if used and t_on > 0 else 0.0,
+                     "bits": whole_bits(bits), "energy_j": energy if used else 0.0,
                      "margin_db": margin if used else None})
     return rows
 

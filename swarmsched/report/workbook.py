@@ -130,6 +130,36 @@ def _verdict_sheet(ws, run, title: str, settings) -> None:
     ws.column_dimensions["B"].width = 42
 
 
+#: Number formats by the unit a column's header names (first match), for float cells.
+_FORMATS = (("[%]", "0.00"), ("[fraction]", "0.000"), ("[min]", "0.0"), ("[station min]", "0.0"),
+            ("[wh]", "0.000"), ("[w]", "0.000"), ("[s]", "0.0"))
+
+
+def _format_numbers(wb) -> None:
+    """Give every numeric cell a number format by its column's unit, and float cells their value
+    to 12 significant figures (7.92, not the 7.920000000000001 of float arithmetic).
+
+    A row whose filled cells are all text is a header row: it names the units of the rows
+    below it, column by column, until the next header row.
+    """
+    for ws in wb.worksheets:
+        units: dict[int, str] = {}
+        for row in ws.iter_rows():
+            filled = [c for c in row if c.value is not None]
+            if filled and all(isinstance(c.value, str) for c in filled):
+                units = {c.column: str(c.value).lower() for c in filled}
+                continue
+            for c in filled:
+                if isinstance(c.value, bool) or not isinstance(c.value, (int, float)):
+                    continue
+                if isinstance(c.value, int):
+                    c.number_format = "0"
+                    continue
+                c.value = float(f"{c.value:.12g}") + 0.0
+                header = units.get(c.column, "")
+                c.number_format = next((f for unit, f in _FORMATS if unit in header), "0.000")
+
+
 def budget_workbook(path, model, run, timelines: dict, settings, *, title: str = "") -> None:
     """Write the budget workbook of ``run`` to ``path`` (atomically; module docstring).
 
@@ -154,6 +184,7 @@ def budget_workbook(path, model, run, timelines: dict, settings, *, title: str =
     _loads_sheet(wb.create_sheet("Loads"), model, loads, contingency)
     _timelines_sheet(wb.create_sheet("Timelines"), run.timelines, timelines, loads)
     _soc_sheet(wb.create_sheet("SoC"), run)
+    _format_numbers(wb)
     write_atomic(path, writer=lambda tmp: wb.save(tmp))
 
 
@@ -240,4 +271,5 @@ def real_budget_workbook(path, cp, result, *, title: str = "") -> None:
     _loads_sheet(wb.create_sheet("Loads"), model, loads, float(model.contingency))
     _timelines_sheet(wb.create_sheet("Timelines"), result.plan[0], timelines_from_model(model), loads)
     _real_soc_sheet(wb.create_sheet("SoC"), cp, result)
+    _format_numbers(wb)
     write_atomic(path, writer=lambda tmp: wb.save(tmp))

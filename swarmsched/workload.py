@@ -17,13 +17,15 @@ from __future__ import annotations
 
 import math
 import os
+import re
 from dataclasses import dataclass
+from types import SimpleNamespace
 from typing import Any
 
 from swarmsched.errors import InputError
 
-__all__ = ["Workload", "estimate_workload", "check_workload", "work_limits",
-           "DEFAULT_MAX_MEMORY_GB", "DEFAULT_MAX_HOURS"]
+__all__ = ["Workload", "estimate_workload", "check_workload", "work_limits", "prescreen_text",
+           "DEFAULT_MAX_MEMORY_GB", "DEFAULT_MAX_HOURS", "PRESCREEN_BYTES"]
 
 #: Default ceilings of one run: resident memory [GB] and wall time [h].
 DEFAULT_MAX_MEMORY_GB = 8.0
@@ -125,14 +127,65 @@ def work_limits() -> tuple[float, float]:
 def check_workload(scenario: Any, horizon_s: float | None = None, step_s: float | None = None) -> Workload:
     """The estimate; InputError (one line: the sizes, the estimate, the limit, how to lift it) past a limit."""
     work = estimate_workload(scenario, horizon_s, step_s)
+    _refuse(getattr(scenario, "path", None) or "scenario", work)
+    return work
+
+
+def _refuse(file, work: Workload, note: str = "") -> None:
     max_gb, max_h = work_limits()
-    file = getattr(scenario, "path", None) or "scenario"
     if work.memory_bytes > max_gb * 1e9:
         raise InputError.one(str(file), "duration_s / step_s", work.describe(),
-                             f"at most {max_gb:g} GB of memory (a shorter horizon, a longer step, "
+                             f"at most {max_gb:g} GB of memory{note} (a shorter horizon, a longer step, "
                              "fewer targets; or set SWARMSCHED_MAX_MEMORY_GB to lift the limit)")
     if work.seconds > max_h * 3600.0:
         raise InputError.one(str(file), "duration_s / step_s", work.describe(),
-                             f"at most {max_h:g} h of work (a shorter horizon, a longer step; "
+                             f"at most {max_h:g} h of work{note} (a shorter horizon, a longer step; "
                              "or set SWARMSCHED_MAX_HOURS to lift the limit)")
-    return work
+
+
+#: Scenario text longer than this is sized from its text before it is parsed [bytes]:
+#: parsing itself costs about :data:`PARSE_BYTES_PER_BYTE` of memory and
+#: :data:`PARSE_SECONDS_PER_BYTE` of time per byte of YAML (a 50 MB file: 3.2 GB, 117 s).
+PRESCREEN_BYTES = 1_000_000
+PARSE_BYTES_PER_BYTE = 64.0
+PARSE_SECONDS_PER_BYTE = 2.4e-6
+
+
+def _count(key: str, text: str) -> int:
+    """Occurrences of ``key:`` as a whole key (``model`` is not ``shadow_model``), at C speed."""
+    return text.count(f"{key}:") - text.count(f"_{key}:")
+
+
+def _top_number(key: str, text: str) -> float | None:
+    m = re.search(rf"(?:\A|\n){key}[ \t]*:[ \t]*['\"]?([0-9.eE+-]+)['\"]?[ \t]*(?:#[^\n]*)?(?:\n|\Z)", text)
+    try:
+        return float(m.group(1)) if m else None
+    except ValueError:
+        return None
+
+
+def prescreen_text(file: str, text: str) -> list:
+    """Problems of a large scenario text found before parsing it: its work estimate from counted
+    keys (``radius_km`` per target, ``min_elevation_deg`` per station, ``model`` per spacecraft,
+    the top-level ``duration_s`` and ``step_s``) plus the cost of parsing it; ``[]`` when it fits
+    (or the text is small, or its horizon cannot be read without parsing).
+    """
+    if len(text) < PRESCREEN_BYTES:
+        return []
+    duration, step = _top_number("duration_s", text), _top_number("step_s", text)
+    if not (duration and step and duration > 0 and step > 0 and math.isfinite(duration / step)):
+        return []
+    counted = SimpleNamespace(
+        path=file, duration_s=duration, step_s=step,
+        spacecraft=[SimpleNamespace()] * max(_count("model", text), 1),
+        ground_stations=[None] * _count("min_elevation_deg", text),
+        targets=[None] * _count("radius_km", text))
+    work = estimate_workload(counted)
+    parse = Workload(work.n_steps, work.n_satellites, work.n_stations, work.n_targets, work.n_modes, work.n_radios,
+                     work.memory_bytes + PARSE_BYTES_PER_BYTE * len(text),
+                     work.seconds + PARSE_SECONDS_PER_BYTE * len(text))
+    try:
+        _refuse(file, parse, f" at the file's own horizon, parsing its {len(text) / 1e6:.0f} MB included")
+    except InputError as error:
+        return error.problems
+    return []

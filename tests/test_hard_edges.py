@@ -304,7 +304,7 @@ def test_sweep_refuses_an_edited_instance_until_restart(tmp_path, capsys):
     model = tmp_path / "models" / "case-model.yaml"
     model.write_text(model.read_text() + "# edited\n")
     code, _, err = run_cli(_sweep(inst, out, "--param", "battery.capacity_wh=10,20"), capsys)
-    assert code == 2 and "model files changed" in err and "--restart" in err and len(err.strip().splitlines()) == 1
+    assert code == 2 and "model file case-model.yaml changed" in err and "--restart" in err and len(err.strip().splitlines()) == 1
     assert run_cli(_sweep(inst, out, "--param", "battery.capacity_wh=10,20", "--restart"), capsys)[0] == 0
 
 

@@ -111,7 +111,8 @@ def test_downlink_commands_lie_inside_their_stations_windows(rax):
     built, schedule, trace = rax
     start = built.times_utc[0]
     rows = [r for r in command_rows(built, schedule, trace) if r["bits"] > 0]
-    assert rows and sum(r["bits"] for r in rows) == pytest.approx(trace.downlinked_bits, rel=1e-9)
+    # whole bits per command: the sum is within half a bit per command of the replay's
+    assert rows and abs(sum(r["bits"] for r in rows) - trace.downlinked_bits) <= 0.5 * len(rows)
     for r in rows:
         a, b = _secs(r["start_utc"], start), _secs(r["end_utc"], start)
         spans = [((w.aos_utc - start).total_seconds(), (w.los_utc - start).total_seconds())

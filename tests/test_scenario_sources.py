@@ -201,8 +201,11 @@ def test_element_set_age_warns_then_refuses(tmp_path, capsys):
     assert main(["validate", str(far)]) == 2
     err = capsys.readouterr().err
     assert "2556.5 days before start_utc" in err, err
-    assert main(["validate", str(far), "--allow-stale"]) == 0
-    assert "warning: " in capsys.readouterr().err
+    # allowed, the 7-year-old element sets are propagated: SGP4's drag brings DEMOSAT-3 (480 km,
+    # B* 4.2e-4) down before 2031, and that is what validate says
+    assert main(["validate", str(far), "--allow-stale"]) == 2
+    err = capsys.readouterr().err
+    assert "warning: " in err and "DEMOSAT-3 cannot be propagated" in err and "decayed" in err, err
 
 
 def test_fleet_solves_with_greedy(capsys):

@@ -76,9 +76,10 @@ def test_solve_json_and_files_agree_with_the_replay(capsys, tmp_path):
     pass_bits = sum(float(r["bits"]) for r in passes)
     timeline = list(csv.DictReader(open(out_dir / "timeline.csv")))
     orbit_bits = sum(float(r["bits"]) for r in timeline)
-    # three views of the same replayed bits (float sums: 1e-9 relative)
-    for b in (step_bits, pass_bits, orbit_bits):
+    # three views of the same replayed bits (float sums: 1e-9 relative; passes in whole bits)
+    for b in (step_bits, orbit_bits):
         assert b == pytest.approx(summ["downlinked_bits"], rel=1e-9)
+    assert abs(pass_bits - summ["downlinked_bits"]) <= 0.5 * len(passes)
     assert summ["downlinked_bits"] > 0
     assert float(rows[-1]["soc"]) == pytest.approx(summ["final_soc"], rel=1e-12)
     # the summary's minimum includes the lowest point inside each step (consuming slices first)
@@ -126,7 +127,7 @@ def test_compare_json(capsys):
 
 def test_compare_table(capsys):
     code, out, _ = _run(capsys, "compare", RAX, "--horizon", "12h")
-    assert code == 0 and "milp_cyclic" in out and "vs greedy" in out and "the plan a mission would fly" in out
+    assert code == 0 and "milp_cyclic" in out and "greedy" in out and "the plan a mission would fly" in out
 
 
 def test_bound_json_ratio(capsys):

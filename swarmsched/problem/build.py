@@ -333,9 +333,8 @@ def build(scenario, geometry=None, *, fidelity: str = "topological", horizon_s: 
     horizon_s, step_s : override the scenario's ``duration_s`` / ``step_s`` [s]
     f_dr : replaces every radio's data-rate factor (> 0)
     eol : end-of-life array and battery at the entries' ``mission_year``
-    truncate_at_decay : a satellite that sgp4 cannot carry over the horizon (decay, a
-        broken element set) shortens the horizon to the last step before its first failed
-        sample, said in ``notes``; otherwise it is refused (InputError)
+    truncate_at_decay : a satellite sgp4 cannot carry over the horizon shortens it to the last
+        good step (said in ``notes``); otherwise it is refused (InputError)
     """
     from swarmsched.geometry import compute_geometry
     from swarmsched.power.generation import mode_power_w
@@ -346,9 +345,7 @@ def build(scenario, geometry=None, *, fidelity: str = "topological", horizon_s: 
         raise InputError.one("--f-dr", "data-rate factor", f_dr, "a factor > 0")
     scenario = _with_horizon(scenario, horizon_s, step_s)
     file = str(scenario.path or scenario.name)
-    notes: list[str] = []
-    if truncate_at_decay and geometry is None:
-        scenario, notes = _truncated(scenario, file)
+    scenario, notes = _truncated(scenario, file) if truncate_at_decay and geometry is None else (scenario, [])
     if geometry is None:
         geometry = compute_geometry(scenario, progress=progress)
     grid = geometry.grid

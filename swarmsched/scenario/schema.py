@@ -60,8 +60,8 @@ class _Strict(BaseModel):
 # --------------------------------------------------------------------------- model file
 class Component(_Strict):
     name: Name
-    power_w: float = Field(ge=0.0, description="power drawn while on [W]")
-    voltage_v: Optional[float] = Field(None, gt=0.0, description="voltage line [V]")
+    power_w: float = Field(ge=0.0, le=1e5, description="power drawn while on [W]")
+    voltage_v: Optional[float] = Field(None, gt=0.0, le=1e4, description="voltage line [V]")
     radio: Optional[str] = Field(None, description="name of the radio this component is the transmitter of")
     source: Optional[str] = None
 
@@ -69,8 +69,8 @@ class Component(_Strict):
 class Science(_Strict):
     """What a mode measures: its own data rate and the value of each bit (mission utility)."""
 
-    rate_bps: float = Field(ge=0.0, description="data produced while measuring [bit/s]")
-    value_per_bit: float = Field(1.0, ge=0.0, description="utility weight of one bit of this mode's data [-]")
+    rate_bps: float = Field(ge=0.0, le=1e11, description="data produced while measuring [bit/s]")
+    value_per_bit: float = Field(1.0, ge=0.0, le=1e6, description="utility weight of one bit of this mode's data [-]")
     when: Literal["always", "dayside", "target"] = Field(
         "always", description="when the mode measures: always, in sunlight only (dayside), or over a target zone")
     source: Optional[str] = None
@@ -106,15 +106,15 @@ class DragFace(_Strict):
 
     name: Name
     normal_body: Vec3 = Field(description="outward normal in the body frame")
-    area_m2: float = Field(gt=0.0, description="face area [m^2]")
+    area_m2: float = Field(gt=0.0, le=1e4, description="face area [m^2]")
     source: Optional[str] = None
 
 
 class Drag(_Strict):
     """Drag geometry of seed 000 Sec. VI: B = C_D A / m (Eq. 21)."""
 
-    drag_coefficient: float = Field(gt=0.0, description="C_D [-]")
-    mass_kg: float = Field(gt=0.0, description="spacecraft mass [kg]")
+    drag_coefficient: float = Field(gt=0.0, le=10.0, description="C_D [-]")
+    mass_kg: float = Field(gt=0.0, le=1e6, description="spacecraft mass [kg]")
     faces: list[DragFace] = Field(min_length=1, description="outer faces; a thin plate is two faces (front and back)")
     source: Optional[str] = None
 
@@ -123,14 +123,14 @@ class GroupShare(_Strict):
     """At least ``min_per_day`` orbits per satellite and day fly a timeline of the group."""
 
     group: Name
-    min_per_day: float = Field(ge=0.0)
+    min_per_day: float = Field(ge=0.0, le=1440.0)
 
 
 class GroupRun(_Strict):
     """At most ``max_consecutive`` consecutive orbits of a satellite fly the group."""
 
     group: Name
-    max_consecutive: int = Field(ge=1)
+    max_consecutive: int = Field(ge=1, le=1_000_000)
 
 
 class SwarmPair(_Strict):
@@ -139,9 +139,9 @@ class SwarmPair(_Strict):
 
     low: Name = Field(description="group of low-drag timelines")
     high: Name = Field(description="group of high-drag timelines")
-    from_orbit: int = Field(0, ge=0, description="first orbit of the manoeuvre (0 = the first)")
-    orbits: Optional[int] = Field(None, ge=1, description="length of the manoeuvre [orbits]; None = to the end")
-    min_delta_b_pct: float = Field(0.0, ge=0.0, description="required dB (Eq. 21) of every (high, low) pair [%]")
+    from_orbit: int = Field(0, ge=0, le=1_000_000, description="first orbit of the manoeuvre (0 = the first)")
+    orbits: Optional[int] = Field(None, ge=1, le=1_000_000, description="length of the manoeuvre [orbits]; None = to the end")
+    min_delta_b_pct: float = Field(0.0, ge=0.0, le=100.0, description="required dB (Eq. 21) of every (high, low) pair [%]")
 
 
 class MissionRules(_Strict):
@@ -164,8 +164,8 @@ class BodyFrame(_Strict):
 class Panel(_Strict):
     name: Name
     normal_body: Vec3 = Field(description="outward normal in the body frame")
-    cells: Optional[int] = Field(None, gt=0, description="number of cells (power = cells * cell_peak_power_w)")
-    area_m2: Optional[float] = Field(None, gt=0.0, description="active cell area [m^2] (power = cell_efficiency * area_m2 * irradiance_w_m2)")
+    cells: Optional[int] = Field(None, gt=0, le=10_000_000, description="number of cells (power = cells * cell_peak_power_w)")
+    area_m2: Optional[float] = Field(None, gt=0.0, le=1e4, description="active cell area [m^2] (power = cell_efficiency * area_m2 * irradiance_w_m2)")
     kind: Literal["wing", "body"] = "body"
     source: Optional[str] = None
 
@@ -173,19 +173,19 @@ class Panel(_Strict):
 class ReferenceArray(_Strict):
     """STK reference array of seed 000 Table 2, for the Eq. 4 scaling."""
 
-    cell_peak_power_w: float = Field(gt=0.0)
+    cell_peak_power_w: float = Field(gt=0.0, le=1e4)
     cell_efficiency: Fraction01
-    wing_cells: int = Field(ge=0)
-    body_cells: int = Field(ge=0)
-    wing_panels: int = Field(ge=0)
-    body_panels: int = Field(ge=0)
+    wing_cells: int = Field(ge=0, le=10_000_000)
+    body_cells: int = Field(ge=0, le=10_000_000)
+    wing_panels: int = Field(ge=0, le=100_000)
+    body_panels: int = Field(ge=0, le=100_000)
     source: Optional[str] = None
 
 
 class SolarArray(_Strict):
-    cell_peak_power_w: Optional[float] = Field(None, gt=0.0, description="cell power at normal incidence, reference temperature, BOL [W]")
+    cell_peak_power_w: Optional[float] = Field(None, gt=0.0, le=1e4, description="cell power at normal incidence, reference temperature, BOL [W]")
     cell_efficiency: Fraction01
-    irradiance_w_m2: float = Field(1366.0, gt=0.0, description="solar irradiance for area-based panels [W/m^2]")
+    irradiance_w_m2: float = Field(1366.0, gt=0.0, le=1e4, description="solar irradiance for area-based panels [W/m^2]")
     temperature_coefficient_per_c: float = Field(0.0, ge=-1.0, le=1.0, description="fractional power change per deg C [1/C]")
     reference_temperature_c: Celsius = 28.0
     cell_temperature_c: Celsius = 28.0
@@ -196,7 +196,7 @@ class SolarArray(_Strict):
 
 
 class Battery(_Strict):
-    capacity_wh: float = Field(gt=0.0, description="usable capacity at BOL [Wh]")
+    capacity_wh: float = Field(gt=0.0, le=1e7, description="usable capacity at BOL [Wh]")
     min_soc: float = Field(ge=0.0, lt=1.0, description="lowest allowed state of charge [fraction]")
     initial_soc: float = Field(1.0, gt=0.0, le=1.0, description="state of charge at start [fraction]")
     charge_efficiency: Fraction01 = 1.0
@@ -208,20 +208,20 @@ class Battery(_Strict):
 class Radio(_Strict):
     name: Name
     band: Optional[str] = None
-    frequency_hz: float = Field(gt=0.0)
+    frequency_hz: float = Field(gt=0.0, le=1e13)
     transmitter: Name = Field(description="component drawn while transmitting")
     boresight_body: Optional[Vec3] = None
     rates_bps: list[Annotated[float, Field(gt=0.0)]] = Field(min_length=1, description="discrete rate set [bit/s]")
-    rf_power_w: Optional[float] = Field(None, gt=0.0)
+    rf_power_w: Optional[float] = Field(None, gt=0.0, le=1e5)
     antenna_gain_dbi: Optional[Decibel] = None
     line_loss_db: Optional[float] = Field(None, ge=0.0, le=100.0)
     required_ebn0_db: Optional[Decibel] = None
-    setup_energy_j: float = Field(0.0, ge=0.0, description="energy to start a pass [J]")
+    setup_energy_j: float = Field(0.0, ge=0.0, le=1e9, description="energy to start a pass [J]")
     setup_time_s: float = Field(0.0, ge=0.0, le=3600.0,
                                 description="time at the start of a used pass that carries no data: warm-up, slew, lock [s]")
     min_pass_s: float = Field(0.0, ge=0.0, le=86400.0,
                               description="passes with less time in view are not worth keying the radio for [s]")
-    f_dr: float = Field(1.0, gt=0.0, description="data-rate factor: scales rate and transmit power together (seed 002 Sec. V)")
+    f_dr: float = Field(1.0, gt=0.0, le=1e3, description="data-rate factor: scales rate and transmit power together (seed 002 Sec. V)")
     source: Optional[str] = None
 
     @property
@@ -230,9 +230,9 @@ class Radio(_Strict):
 
 
 class DataSystem(_Strict):
-    collection_rate_bps: float = Field(0.0, ge=0.0)
-    processing_rate_bps: float = Field(0.0, ge=0.0)
-    processing_power_w: float = Field(0.0, ge=0.0)
+    collection_rate_bps: float = Field(0.0, ge=0.0, le=1e11)
+    processing_rate_bps: float = Field(0.0, ge=0.0, le=1e11)
+    processing_power_w: float = Field(0.0, ge=0.0, le=1e5)
     raw_buffer_bits: float = Field(1.0e12, gt=0.0)
     downlink_buffer_bits: float = Field(1.0e12, gt=0.0)
     source: Optional[str] = None
@@ -298,14 +298,14 @@ class Elements(_Strict):
     """Keplerian mean elements (SGP4 mean elements, Kozai/Brouwer as sgp4init takes them)."""
 
     epoch_utc: AwareDatetime
-    semi_major_axis_km: Optional[float] = Field(None, gt=0.0)
-    altitude_km: Optional[float] = Field(None, description="a - 6378.135 km (give this or semi_major_axis_km)")
+    semi_major_axis_km: Optional[float] = Field(None, gt=0.0, le=1e6)
+    altitude_km: Optional[float] = Field(None, gt=-6378.135, le=1e6, description="a - 6378.135 km (give this or semi_major_axis_km)")
     eccentricity: float = Field(ge=0.0, lt=1.0)
     inclination_deg: float = Field(ge=0.0, le=180.0)
     raan_deg: AngleDeg
     arg_perigee_deg: AngleDeg
     mean_anomaly_deg: AngleDeg
-    bstar: float = Field(0.0, description="SGP4 drag term [1/earth radii]")
+    bstar: float = Field(0.0, ge=-1.0, le=1.0, description="SGP4 drag term [1/earth radii]; |B*| > 1 decays any orbit within hours")
     source: Optional[str] = None
 
     @property
@@ -324,20 +324,20 @@ class Omm(_Strict):
     OBJECT_NAME: Optional[str] = None
     OBJECT_ID: Optional[str] = None
     EPOCH: datetime
-    MEAN_MOTION: float = Field(gt=0.0, description="[rev/day]")
+    MEAN_MOTION: float = Field(gt=0.0, le=20.0, description="[rev/day]")
     ECCENTRICITY: float = Field(ge=0.0, lt=1.0)
     INCLINATION: float = Field(ge=0.0, le=180.0, description="[deg]")
     RA_OF_ASC_NODE: AngleDeg = Field(description="[deg]")
     ARG_OF_PERICENTER: AngleDeg = Field(description="[deg]")
     MEAN_ANOMALY: AngleDeg = Field(description="[deg]")
-    BSTAR: float = 0.0
-    MEAN_MOTION_DOT: float = 0.0
-    MEAN_MOTION_DDOT: float = 0.0
-    NORAD_CAT_ID: Optional[int] = Field(None, ge=0)
-    EPHEMERIS_TYPE: int = 0
+    BSTAR: float = Field(0.0, ge=-1.0, le=1.0)
+    MEAN_MOTION_DOT: float = Field(0.0, ge=-10.0, le=10.0)
+    MEAN_MOTION_DDOT: float = Field(0.0, ge=-10.0, le=10.0)
+    NORAD_CAT_ID: Optional[int] = Field(None, ge=0, le=999_999_999)
+    EPHEMERIS_TYPE: int = Field(0, ge=0, le=9)
     CLASSIFICATION_TYPE: str = "U"
-    ELEMENT_SET_NO: int = 999
-    REV_AT_EPOCH: int = 0
+    ELEMENT_SET_NO: int = Field(999, ge=0, le=99_999)
+    REV_AT_EPOCH: int = Field(0, ge=0, le=9_999_999)
 
 
 class Orbit(_Strict):
@@ -370,7 +370,7 @@ class Orbit(_Strict):
 
 
 class RadioOverride(_Strict):
-    f_dr: Optional[float] = Field(None, gt=0.0)
+    f_dr: Optional[float] = Field(None, gt=0.0, le=1e3)
     rates_bps: Optional[list[Annotated[float, Field(gt=0.0)]]] = Field(None, min_length=1)
     setup_energy_j: Optional[float] = Field(None, ge=0.0, le=1e6, description="energy to start a pass [J]")
     setup_time_s: Optional[float] = Field(None, ge=0.0, le=3600.0, description="dead time at the start of a used pass [s]")
@@ -394,7 +394,7 @@ ModelRef = Annotated[Any, BeforeValidator(_model_path_text),
 class SpacecraftEntry(_Strict):
     name: Name
     model: ModelRef
-    mission_year: float = Field(0.0, ge=0.0, description="years since launch, for degradation")
+    mission_year: float = Field(0.0, ge=0.0, le=30.0, description="years since launch, for degradation")
     initial_soc: Optional[float] = Field(None, gt=0.0, le=1.0, description="overrides the model battery initial_soc")
     radio_overrides: dict[str, RadioOverride] = Field(default_factory=dict, description="per-radio overrides, e.g. {uhf: {f_dr: 4}}")
     backlog_raw_bits: Optional[float] = Field(None, ge=0.0, le=1e15,
@@ -428,7 +428,7 @@ class GroundStation(_Strict):
     radios: list[str] = Field(default_factory=list, description="radio names this station receives")
     fixed_rate_bps: dict[str, Annotated[float, Field(gt=0.0)]] = Field(default_factory=dict, description="fixed rate per radio [bit/s]")
     rx_gain_dbi: Optional[Decibel] = None
-    system_noise_temperature_k: Optional[float] = Field(None, gt=0.0)
+    system_noise_temperature_k: Optional[float] = Field(None, gt=0.0, le=1e6)
     rx_gain_dbi_by_radio: dict[str, Decibel] = Field(default_factory=dict, description="per-radio receive gain, overrides rx_gain_dbi [dBi]")
     system_noise_temperature_k_by_radio: dict[str, Annotated[float, Field(gt=0.0)]] = Field(
         default_factory=dict, description="per-radio system noise temperature, overrides system_noise_temperature_k [K]")
@@ -455,7 +455,7 @@ class Target(_Strict):
     name: Name
     lat_deg: float = Field(ge=-90.0, le=90.0)
     lon_deg: float = Field(ge=-180.0, le=360.0)
-    radius_km: float = Field(gt=0.0, description="zone radius on the ground (great-circle) [km]")
+    radius_km: float = Field(gt=0.0, le=20_038.0, description="zone radius on the ground (great-circle) [km]")
     source: Optional[str] = None
 
 
@@ -467,8 +467,8 @@ class Scenario(_Strict):
     reference: Optional[Literal["seed-000", "seed-002"]] = Field(
         None, description="the source paper this scenario reproduces; its figures are shown beside ours")
     start_utc: AwareDatetime
-    duration_s: float = Field(gt=0.0, description="horizon [s]")
-    step_s: float = Field(gt=0.0, description="time step, at most duration_s [s]")
+    duration_s: float = Field(gt=0.0, le=3.2e9, description="horizon [s]")
+    step_s: float = Field(gt=0.0, le=1e7, description="time step, at most duration_s [s]")
     shadow_model: Literal["conical", "cylindrical"] = "conical"
     spacecraft: list[SpacecraftEntry] = Field(min_length=1)
     ground_stations: list[GroundStation] = Field(default_factory=list)

@@ -249,7 +249,14 @@ def read_stations_csv(file: str, path: Path) -> tuple[list, list[Problem]]:
         return [], [Problem(file, "header", unknown, "known columns: " + ", ".join(
             STATION_COLUMNS["required"] + STATION_COLUMNS["optional"]))]
     stations = []
-    for row_no, row in enumerate(reader, start=2):
+    for row in reader:
+        row_no = reader.line_num
+        surplus = row.pop(None, None)
+        if surplus:
+            problems.append(Problem(file, f"row {row_no}", surplus,
+                                    f"at most {len(header)} cells, one per header column (a value holding a "
+                                    "comma needs double quotes)"))
+            continue
         entry, row_problems = _station_row(file, row_no, row)
         problems += row_problems
         if entry is None:

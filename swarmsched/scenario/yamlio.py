@@ -8,6 +8,7 @@ from typing import Any
 import yaml
 
 from swarmsched.errors import NO_VALUE, Problem
+from swarmsched.workload import prescreen_text
 
 
 class _Duplicate(Exception):
@@ -114,6 +115,9 @@ def read_yaml(path: str | Path) -> tuple[Any, list[Problem]]:
         return None, [Problem(name, "", NO_VALUE, f"cannot be read ({error.strerror})")]
     if not text.strip():
         return None, [Problem(name, "", NO_VALUE, "file is empty; expected a YAML mapping")]
+    too_big = prescreen_text(name, text)      # a run too big to plan is refused before parsing it
+    if too_big:
+        return None, too_big
     try:
         data = _load(text)
     except _AliasBomb as bomb:

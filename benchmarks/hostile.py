@@ -3,9 +3,14 @@
 Generates a set of scenario / model files (every numeric field of the shipped RAX scenario
 set to NaN, +inf, a boolean, 1e300, -1 or 0; link-budget and power fields of the CIRBE model;
 keys dropped or renamed; broken YAML; an alias bomb; a model path at a scenario; a scenario
-too big to plan) and of command lines (bad options of solve, sweep, montecarlo, access,
-geometry, validate), runs each through the ``swarmsched`` entry point in this process and
-prints one table:
+too big to plan), of orbits, dates and links (re-entering and sub-surface orbits, drag terms
+sgp4 cannot carry, non-ASCII TLEs, starts outside the DE421 ephemeris, model symlink loops,
+stations CSV rows with surplus cells, numbers past their physical range) and of command
+lines (bad options of solve, sweep, montecarlo, access, geometry, validate), runs each
+through the ``swarmsched`` entry point in this process, then the cases that need processes
+(two solves into one ``--out``, a stations CSV changed under a sweep, a symlinked ``--out``
+on another filesystem, ``ulimit -f``, a stale lock, ``compare`` in a 100-column terminal,
+Ctrl-C while HiGHS works) and prints one table:
 
 * refused cleanly: exit 2 (1 for a write the machine refuses), every line ``FILE: field: ...``
   or one ``error:`` line, nothing written;
@@ -20,6 +25,7 @@ Run from the repository root::
 
     python benchmarks/hostile.py            # the table
     python benchmarks/hostile.py --verbose  # and every case that is not clean
+    python benchmarks/hostile.py --no-runs  # without the process cases
 """
 from __future__ import annotations
 
@@ -56,6 +62,8 @@ class Case:
     text: str | None = None                        # raw file text instead of a dict
     argv: list[str] = field(default_factory=list)  # command line (for CLI cases)
     writes: list[str] = field(default_factory=list)  # paths that must not exist after a refusal
+    files: dict = field(default_factory=dict)      # more files: path relative to the work folder -> text
+    links: dict = field(default_factory=dict)      # symlinks: path relative to the work folder -> target
 
 
 # --------------------------------------------------------------------------- files
@@ -171,6 +179,66 @@ def _structural_cases(rax: dict, model: dict) -> list[Case]:
     ]
 
 
+def _tle(line1: str, line2: str) -> list[str]:
+    from swarmsched.scenario.orbit_spec import tle_checksum
+    return [line[:68] + str(tle_checksum(line)) for line in (line1, line2)]
+
+
+def orbit_cases() -> list[Case]:
+    """Orbits that end or cannot be computed, dates outside the ephemeris, files that are not
+    what they seem (a symlink loop, a stations CSV with surplus cells), numbers out of range."""
+    rax = yaml.safe_load((ROOT / "instances/rax-1day.yaml").read_text())
+    model = yaml.safe_load((ROOT / "models/rax.yaml").read_text())
+    rax["spacecraft"][0]["model"] = "../models/case-model.yaml"
+    el = ("spacecraft", 0, "orbit", "elements")
+    orbit = ("spacecraft", 0, "orbit")
+    iss = _tle("1 25544U 98067A   09148.00000000  .00016717  00000-0  10270-3 0  9005",
+               "2 25544  51.6416 247.4627 0006703 130.5360 325.0288 15.72125391563537")
+    minus = [iss[0][:33] + "\u2212" + iss[0][34:], iss[1]]
+    reentry = _tle("1 25544U 98067A   09148.00000000  .05000000  00000-0  50000-0 0  9005",
+                   "2 25544  51.6416 247.4627 0006703 130.5360 325.0288 16.30000000563537")
+    omm = {"OBJECT_NAME": "X", "OBJECT_ID": "2009-001A", "EPOCH": "2009-05-28T00:00:00", "MEAN_MOTION": 16.5,
+           "ECCENTRICITY": 0.01, "INCLINATION": 72.0, "RA_OF_ASC_NODE": 121.0, "ARG_OF_PERICENTER": 0.0,
+           "MEAN_ANOMALY": 180.0, "BSTAR": 0.3}
+
+    def dated(start: str, days: float = 1.0) -> dict:
+        return _set(_set(_set(rax, ("start_utc",), start), el + ("epoch_utc",), start), ("duration_s",), days * 86400)
+
+    stations = (ROOT / "instances/stations-example.csv").read_text()
+    csv_doc = _set(_drop(rax, ("ground_stations",)), ("ground_stations_file",), "st.csv")
+    cases = [
+        Case("TLE re-entering within the horizon", "refuse", _set(rax, orbit, {"tle": reentry}), model),
+        Case("orbit 1 km up", "refuse", _set(_set(rax, el + ("semi_major_axis_km",), 6379.135), el + ("eccentricity",), 0.0), model),
+        Case("orbit 200 km up with drag (decays in hours)", "refuse",
+             _set(_set(rax, el + ("semi_major_axis_km",), 6578.135), el + ("bstar",), 0.05), model),
+        Case("B* = 1000", "refuse", _set(rax, el + ("bstar",), 1000.0), model),
+        Case("B* = -0.9 (in range; sgp4 carries it over a day)", "either", _set(rax, el + ("bstar",), -0.9), model),
+        Case("an OMM sgp4 cannot propagate", "refuse", _set(rax, orbit, {"omm": omm}), model),
+        Case("an OMM with BSTAR = 1000", "refuse", _set(rax, orbit, {"omm": {**omm, "MEAN_MOTION": 15.0, "BSTAR": 1000.0}}), model),
+        Case("TLE with a U+2212 minus sign", "refuse", _set(rax, orbit, {"tle": minus}), model),
+        Case("TLE with a tab", "refuse", _set(rax, orbit, {"tle": [iss[0].replace(" ", "\t", 1), iss[1]]}), model),
+        Case("a valid TLE of 2009", "accept", _set(rax, orbit, {"tle": iss}), model),
+        Case("start in 2057", "refuse", dated("2057-01-01T00:00:00Z"), model),
+        Case("start in 1890", "refuse", dated("1890-01-01T00:00:00Z"), model),
+        Case("horizon ending after 2053-10-09", "refuse", dated("2053-09-20T00:00:00Z", 30.0), model),
+        Case("start 1900-01-01 (inside DE421)", "accept", dated("1900-01-01T00:00:00Z"), model),
+        Case("model file a symlink to itself", "refuse", _set(rax, ("spacecraft", 0, "model"), "../models/loop.yaml"),
+             model, links={"models/loop.yaml": "loop.yaml"}),
+        Case("model file a dangling symlink", "refuse", _set(rax, ("spacecraft", 0, "model"), "../models/gone.yaml"),
+             model, links={"models/gone.yaml": "nowhere.yaml"}),
+        Case("stations CSV row with surplus cells", "refuse", csv_doc, model,
+             files={"instances/st.csv": stations + "extra,10,10,0,10,uhf,9600,,src,SURPLUS\n"}),
+        Case("stations CSV row with a quoted comma", "accept", csv_doc, model,
+             files={"instances/st.csv": stations + 'extra,10,10,0,10,uhf,9600,,"src, quoted"\n'}),
+        Case("stations CSV that is a folder", "refuse", csv_doc, model, files={"instances/st.csv/x": ""}),
+        Case("mission_year 1000", "refuse", _set(rax, ("spacecraft", 0, "mission_year"), 1000), model),
+        Case("mission_year 30", "accept", _set(rax, ("spacecraft", 0, "mission_year"), 30), model),
+        Case("target radius 30000 km", "refuse", _set(rax, ("targets", 0, "radius_km"), 30000.0), model),
+        Case("battery of 1e9 Wh", "refuse", rax, _set(model, ("battery", "capacity_wh"), 1e9)),
+    ]
+    return cases
+
+
 # --------------------------------------------------------------------------- command lines
 def cli_cases(work: Path) -> list[Case]:
     inst = "instances/rax-1day.yaml"
@@ -250,6 +318,11 @@ def run_file_case(case: Case, work: Path) -> tuple[str, str]:
     (work / "instances").mkdir(parents=True)
     (work / "models").mkdir()
     path = work / "instances" / "case.yaml"
+    for rel, text in case.files.items():
+        (work / rel).parent.mkdir(parents=True, exist_ok=True)
+        (work / rel).write_text(text)
+    for rel, target in case.links.items():
+        (work / rel).symlink_to(target)
     if case.text is not None:
         path.write_text(case.text, encoding="utf-8", errors="surrogateescape")
     else:
@@ -277,6 +350,142 @@ def run_cli_case(case: Case, work: Path) -> tuple[str, str]:
     return _outcome(case, False, clean, code), (err.strip().splitlines() or [""])[0] + (f" WROTE {written}" if written else "")
 
 
+# --------------------------------------------------------------------------- runs (processes)
+def _swarmsched(args: list[str], **kw):
+    import os
+    import subprocess
+    env = {**os.environ, "PYTHONPATH": str(ROOT) + os.pathsep + os.environ.get("PYTHONPATH", "")}
+    return subprocess.Popen([sys.executable, "-m", "swarmsched", *map(str, args)], cwd=ROOT, env=env,
+                            stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True, **kw)
+
+
+def _one_line(err: str) -> bool:
+    lines = [ln for ln in err.splitlines() if ln.strip()]
+    return len(lines) == 1 and "Traceback" not in err
+
+
+def _run_concurrent_solves(work: Path) -> tuple[str, str]:
+    out = work / "run"
+    procs = [_swarmsched(["solve", "instances/swarmex-sci.yaml", "--method", "greedy", "--horizon", "2d", "--out", out])
+             for _ in range(2)]
+    results = [(p.wait(), p.communicate()[1]) for p in procs]
+    codes = sorted(c for c, _ in results)
+    if codes == [0, 0]:
+        return "accepted wrongly", "both exit 0"
+    loser = next((e for c, e in results if c != 0), "")
+    return ("refused cleanly" if codes == [0, 2] and _one_line(loser) else "traceback"), loser.strip()[:100]
+
+
+def _run_stations_changed(work: Path) -> tuple[str, str]:
+    for name in ("tle-fleet.yaml", "three-sats.tle", "three-sats.json", "stations-example.csv"):
+        shutil.copy(ROOT / "instances" / name, work / name)
+    (work / "tle-fleet.yaml").write_text((work / "tle-fleet.yaml").read_text().replace(
+        "../models/rax.yaml", str(ROOT / "models/rax.yaml")))
+    args = ["sweep", work / "tle-fleet.yaml", "--workers", "0", "--no-progress", "--out", work / "s.csv",
+            "--evaluator", "swarmsched.uncertainty.sweep:evaluate_battery_reserve", "--param", "duration_s=3600,7200"]
+    first = _swarmsched(args)
+    if first.wait() != 0:
+        return "refused wrongly", first.communicate()[1].strip()[:100]
+    csv_path = work / "stations-example.csv"
+    csv_path.write_text(csv_path.read_text().replace("78.23,15.39,500", "78.23,15.39,501"))
+    again = _swarmsched(args)
+    code, err = again.wait(), again.communicate()[1]
+    if code == 0:
+        return "accepted wrongly", "resumed with old rows"
+    ok = code == 2 and _one_line(err) and "stations-example.csv" in err
+    return ("refused cleanly" if ok else "traceback"), err.strip()[:100]
+
+
+def _run_symlinked_out(work: Path) -> tuple[str, str]:
+    import os
+    target = Path(tempfile.mkdtemp(prefix="hostile-", dir="/dev/shm" if os.path.isdir("/dev/shm") else None)) / "run"
+    link = work / "run"
+    link.symlink_to(target)
+    try:
+        p = _swarmsched(["solve", "instances/rax-1day.yaml", "--method", "greedy", "--horizon", "2h", "--out", link])
+        code, err = p.wait(), p.communicate()[1]
+        ok = code == 0 and link.is_symlink() and (target / "summary.json").exists()
+        return ("accepted rightly" if ok else "traceback" if "Traceback" in err else "refused wrongly"), err.strip()[:100]
+    finally:
+        shutil.rmtree(target.parent, ignore_errors=True)
+
+
+def _run_file_size_limit(work: Path) -> tuple[str, str]:
+    import resource
+    out = work / "run"
+
+    def limit():
+        resource.setrlimit(resource.RLIMIT_FSIZE, (8192, 8192))
+
+    p = _swarmsched(["solve", "instances/rax-1day.yaml", "--method", "greedy", "--out", out], preexec_fn=limit)
+    code, err = p.wait(), p.communicate()[1]
+    ok = code == 1 and _one_line(err) and not out.exists() and "half-written" not in err
+    return ("refused cleanly" if ok else "traceback"), err.strip()[:100]
+
+
+def _run_ctrl_c_in_highs(work: Path) -> tuple[str, str]:
+    import json
+    import signal
+    out = work / "run"
+    p = _swarmsched(["solve", "instances/swarmex-sci.yaml", "--method", "milp", "--fidelity", "actualized",
+                     "--mip-gap", "0", "--out", out])
+    time.sleep(40.0)
+    sent = time.perf_counter()
+    p.send_signal(signal.SIGINT)
+    code, err = p.wait(), p.communicate()[1]
+    seconds = time.perf_counter() - sent
+    try:
+        status = json.loads((out / "summary.json").read_text())["status"]
+    except (OSError, ValueError, KeyError):
+        status = None
+    ok = code == 130 and seconds < 5.0 and status == "interrupted" and _one_line(err)
+    return ("accepted rightly" if ok else "traceback"), f"exit {code} {seconds:.1f} s after SIGINT, status {status}"
+
+
+def _run_compare_100_columns(work: Path) -> tuple[str, str]:
+    import os
+    import pty
+    import re
+    import subprocess
+    master, slave = pty.openpty()
+    env = {**os.environ, "COLUMNS": "100", "PYTHONPATH": str(ROOT)}
+    p = subprocess.Popen([sys.executable, "-m", "swarmsched", "compare", "instances/rax-1day-fdr4.yaml"], cwd=ROOT,
+                         stdout=slave, stderr=slave, env=env)
+    os.close(slave)
+    chunks = []
+    while True:
+        try:
+            data = os.read(master, 65536)
+        except OSError:
+            break
+        if not data:
+            break
+        chunks.append(data)
+    code = p.wait()
+    # a spinner redraws its line after a carriage return: every stretch between \r and \n is a line
+    plain = re.sub(r"\x1b\[[0-9;?]*[A-Za-z]", "", b"".join(chunks).decode("utf-8", "replace"))
+    widest = max((len(ln) for ln in re.split(r"[\r\n]", plain)), default=0)
+    ok = code == 0 and widest <= 100 and "\u2026" not in plain
+    return ("accepted rightly" if ok else "refused wrongly"), f"widest line {widest}"
+
+
+def _run_stale_lock(work: Path) -> tuple[str, str]:
+    (work / ".run.lock").write_text("999999\n")          # left by a killed run: no process holds it
+    p = _swarmsched(["solve", "instances/rax-1day.yaml", "--method", "greedy", "--horizon", "1h", "--out", work / "run"])
+    code, err = p.wait(), p.communicate()[1]
+    return ("accepted rightly" if code == 0 else "refused wrongly"), err.strip()[:100]
+
+
+#: ``(name, run)``: cases that need processes: concurrency, signals, limits, terminals.
+RUN_CASES = (("two concurrent solves into one --out", _run_concurrent_solves),
+             ("stations CSV changed, same sweep again", _run_stations_changed),
+             ("--out a symlink to another filesystem", _run_symlinked_out),
+             ("ulimit -f 8 KB while writing --out", _run_file_size_limit),
+             ("stale lock of a dead process", _run_stale_lock),
+             ("compare at 100 columns (pty)", _run_compare_100_columns),
+             ("Ctrl-C while HiGHS works (swarmex-sci 7 d)", _run_ctrl_c_in_highs))
+
+
 def _table(counts: dict[str, dict[str, int]]) -> str:
     head = "| set | cases | " + " | ".join(OUTCOMES) + " |"
     rule = "|" + "---|" * (len(OUTCOMES) + 2)
@@ -288,10 +497,11 @@ def _table(counts: dict[str, dict[str, int]]) -> str:
 def main(argv: list[str] | None = None) -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--verbose", action="store_true", help="list every case that is not clean")
+    parser.add_argument("--no-runs", action="store_true", help="skip the cases that run processes (about 2 min)")
     args = parser.parse_args(argv)
     import os
     os.chdir(ROOT)
-    counts: dict[str, dict[str, int]] = {"files": {}, "command lines": {}}
+    counts: dict[str, dict[str, int]] = {"files": {}, "orbits, dates, links": {}, "command lines": {}, "runs": {}}
     bad: list[str] = []
     t0 = time.perf_counter()
     with tempfile.TemporaryDirectory(prefix="swarmsched-hostile-") as tmp:
@@ -301,12 +511,25 @@ def main(argv: list[str] | None = None) -> int:
             counts["files"][outcome] = counts["files"].get(outcome, 0) + 1
             if outcome not in ("refused cleanly", "accepted rightly") or args.verbose:
                 bad.append(f"file  [{outcome}] {case.name}: {note}")
+        for case in orbit_cases():
+            outcome, note = run_file_case(case, work / "files")
+            counts["orbits, dates, links"][outcome] = counts["orbits, dates, links"].get(outcome, 0) + 1
+            if outcome not in ("refused cleanly", "accepted rightly") or args.verbose:
+                bad.append(f"orbit [{outcome}] {case.name}: {note}")
         (work / "cli").mkdir()
         for case in cli_cases(work / "cli"):
             outcome, note = run_cli_case(case, work / "cli")
             counts["command lines"][outcome] = counts["command lines"].get(outcome, 0) + 1
             if outcome not in ("refused cleanly", "accepted rightly") or args.verbose:
                 bad.append(f"cli   [{outcome}] {case.name}: {note}")
+        if not args.no_runs:
+            for name, run in RUN_CASES:
+                place = work / "runs" / name.replace(" ", "-").replace("/", "-")
+                place.mkdir(parents=True)
+                outcome, note = run(place)
+                counts["runs"][outcome] = counts["runs"].get(outcome, 0) + 1
+                if outcome not in ("refused cleanly", "accepted rightly") or args.verbose:
+                    bad.append(f"run   [{outcome}] {name}: {note}")
     print(_table(counts))
     print(f"\n({time.perf_counter() - t0:.0f} s)")
     for line in bad:

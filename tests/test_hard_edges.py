@@ -619,7 +619,7 @@ def test_compare_fits_a_100_column_pseudo_terminal(tmp_path):
     import subprocess
     import sys
     master, slave = pty.openpty()
-    env = {**os.environ, "COLUMNS": "100", "TERM": "dumb"}
+    env = {**os.environ, "COLUMNS": "100"}
     proc = subprocess.Popen([sys.executable, "-m", "swarmsched", "compare", "instances/rax-1day-fdr4.yaml",
                              "--horizon", "6h"], cwd=ROOT, stdout=slave, stderr=slave, env=env)
     os.close(slave)
@@ -635,8 +635,8 @@ def test_compare_fits_a_100_column_pseudo_terminal(tmp_path):
     assert proc.wait(timeout=300) == 0
     text = b"".join(chunks).decode("utf-8", "replace")
     import re
-    plain = re.sub(r"\x1b\[[0-9;?]*[A-Za-z]", "", text).replace("\r", "")
-    lines = [ln for ln in plain.split("\n") if ln.strip()]
+    plain = re.sub(r"\x1b\[[0-9;?]*[A-Za-z]", "", text)
+    lines = [ln for ln in re.split(r"[\r\n]", plain) if ln.strip()]    # a spinner redraws after \r
     assert max(len(ln) for ln in lines) <= 100 and "…" not in plain
     row = next(ln.split() for ln in lines if ln.split()[:1] == ["milp_cyclic"])
     assert len(row) == 9 and row[1:3] == ["optimal", "optimal"]    # every compact column, uncut

@@ -48,7 +48,10 @@ def _run_json(argv: list[str]) -> dict:
     out = io.StringIO()
     with contextlib.redirect_stdout(out):
         assert main(argv) == 0
-    return json.loads(out.getvalue())
+
+    def refuse(constant):      # NaN / Infinity: no JSON parser outside Python reads them
+        raise ValueError(f"{argv[0]} --json writes {constant}")
+    return json.loads(out.getvalue(), parse_constant=refuse)
 
 
 @pytest.mark.parametrize("name, argv", RUNS, ids=[f"{n}-{k}" for k, (n, _) in enumerate(RUNS)])
@@ -71,7 +74,8 @@ def test_every_json_command_has_a_schema_and_one_version():
     command = typer.main.get_command(app)
     with_json = {name for name, cmd in command.commands.items() if any(p.name in ("as_json", "json_out")
                  or "--json" in getattr(p, "opts", []) for p in cmd.params)}
-    documented = {n.split("-")[0] for n, _ in RUNS}
+    # replay reads a plan folder: tests/test_ops_loop.py validates its document against replay.json
+    documented = {n.split("-")[0] for n, _ in RUNS} | {"replay"}
     assert with_json <= documented, with_json - documented
     for path in SCHEMAS.glob("*.json"):
         assert json.loads(path.read_text())["properties"]["schema_version"]["const"] == SCHEMA_VERSION, path

@@ -333,8 +333,7 @@ def build(scenario, geometry=None, *, fidelity: str = "topological", horizon_s: 
     horizon_s, step_s : override the scenario's ``duration_s`` / ``step_s`` [s]
     f_dr : replaces every radio's data-rate factor (> 0)
     eol : end-of-life array and battery at the entries' ``mission_year``
-    truncate_at_decay : a satellite sgp4 cannot carry over the horizon shortens it to the last
-        good step (said in ``notes``); otherwise it is refused (InputError)
+    truncate_at_decay : plan to the last step sgp4 carries every satellite (in ``notes``), not refuse
     """
     from swarmsched.geometry import compute_geometry
     from swarmsched.power.generation import mode_power_w

@@ -141,7 +141,7 @@ class SwarmPair(_Strict):
     high: Name = Field(description="group of high-drag timelines")
     from_orbit: int = Field(0, ge=0, le=1_000_000, description="first orbit of the manoeuvre (0 = the first)")
     orbits: Optional[int] = Field(None, ge=1, le=1_000_000, description="length of the manoeuvre [orbits]; None = to the end")
-    min_delta_b_pct: float = Field(0.0, ge=0.0, le=100.0, description="required dB (Eq. 21) of every (high, low) pair [%]")
+    min_delta_b_pct: float = Field(0.0, ge=0.0, le=1e4, description="required dB (Eq. 21) of every (high, low) pair [%]")
 
 
 class MissionRules(_Strict):

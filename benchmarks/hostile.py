@@ -423,13 +423,37 @@ def _run_file_size_limit(work: Path) -> tuple[str, str]:
     return ("refused cleanly" if ok else "traceback"), err.strip()[:100]
 
 
+def wait_for_highs(pid: int, timeout_s: float = 300.0) -> bool:
+    """Wait until process ``pid`` runs HiGHS: its solve runs in threads of their own, so the
+    process gains threads (counted in /proc) over those it had once imported."""
+    import os
+
+    def threads() -> int:
+        try:
+            return len(os.listdir(f"/proc/{pid}/task"))
+        except FileNotFoundError:
+            return 0
+    time.sleep(1.5)
+    base = threads()
+    t0 = time.perf_counter()
+    while time.perf_counter() - t0 < timeout_s:
+        n = threads()
+        if n == 0:
+            return False
+        if n > base:
+            return True
+        time.sleep(0.1)
+    return False
+
+
 def _run_ctrl_c_in_highs(work: Path) -> tuple[str, str]:
     import json
     import signal
     out = work / "run"
     p = _swarmsched(["solve", "instances/swarmex-sci.yaml", "--method", "milp", "--fidelity", "actualized",
                      "--mip-gap", "0", "--out", out])
-    time.sleep(40.0)
+    wait_for_highs(p.pid)
+    time.sleep(10.0)                           # HiGHS at work
     sent = time.perf_counter()
     p.send_signal(signal.SIGINT)
     code, err = p.wait(), p.communicate()[1]

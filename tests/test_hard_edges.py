@@ -588,6 +588,27 @@ def test_ctrl_c_stops_highs_within_a_second_and_keeps_its_incumbent():
     assert time.perf_counter() - sent["t"] < 2.0
 
 
+def _wait_for_highs(pid: int, timeout_s: float = 300.0) -> bool:
+    """Wait until process ``pid`` runs HiGHS: its solve runs in threads of their own, so the
+    process gains threads (counted in /proc) over those it had once imported."""
+    def threads() -> int:
+        try:
+            return len(os.listdir(f"/proc/{pid}/task"))
+        except FileNotFoundError:
+            return 0
+    time.sleep(1.5)
+    base = threads()
+    t0 = time.perf_counter()
+    while time.perf_counter() - t0 < timeout_s:
+        n = threads()
+        if n == 0:
+            return False
+        if n > base:
+            return True
+        time.sleep(0.1)
+    return False
+
+
 def _ctrl_c_solve(tmp_path, horizon: list[str], delay_s: float):
     import signal
     import subprocess
@@ -596,7 +617,8 @@ def _ctrl_c_solve(tmp_path, horizon: list[str], delay_s: float):
     proc = subprocess.Popen([sys.executable, "-m", "swarmsched", "solve", str(ROOT / "instances/swarmex-sci.yaml"),
                              "--method", "milp", "--fidelity", "actualized", "--mip-gap", "0", *horizon,
                              "--out", str(out)], cwd=ROOT, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
-    time.sleep(delay_s)
+    assert _wait_for_highs(proc.pid)
+    time.sleep(delay_s)                        # HiGHS at work
     sent = time.perf_counter()
     proc.send_signal(signal.SIGINT)
     _, err = proc.communicate(timeout=120)
@@ -605,7 +627,7 @@ def _ctrl_c_solve(tmp_path, horizon: list[str], delay_s: float):
 
 @pytest.mark.slow
 def test_ctrl_c_while_highs_works_on_swarmex_sci_keeps_the_plan(tmp_path):
-    code, seconds, err, out = _ctrl_c_solve(tmp_path, [], 40.0)   # 7 days: HiGHS works for minutes
+    code, seconds, err, out = _ctrl_c_solve(tmp_path, [], 10.0)   # 7 days: HiGHS works for minutes
     assert code == 130 and seconds < 5.0, (code, seconds, err)
     line, = err.strip().splitlines()
     assert "best plan found so far" in line and "finished row" not in line

@@ -21,6 +21,7 @@ import numpy as np
 import typer
 
 from swarmsched.cli.app import app
+from swarmsched.comms.rainfade import CONFIDENCE_RANGE
 from swarmsched.errors import InputError, Interrupted
 from swarmsched.jsonout import dumps
 
@@ -53,7 +54,7 @@ def parse_duration(text: str, option: str = "--horizon") -> float:
     return value
 
 
-def _check_options(method, fidelity, horizon, step, f_dr, time_limit, mip_gap, perpetual="cyclic", judge="step"):
+def _check_options(method, fidelity, horizon, step, f_dr, time_limit, mip_gap, perpetual="sustain", judge="auto"):
     from swarmsched.problem import FIDELITIES
     from swarmsched.solvers import METHODS, PERPETUAL
     if method is not None and method not in METHODS:
@@ -78,13 +79,15 @@ def _check_options(method, fidelity, horizon, step, f_dr, time_limit, mip_gap, p
     return horizon_s
 
 
-#: Which replay judges the plan and gives the headline figures: the step replay (the
-#: problem's arrays) or the fine replay (1 s, geometry recomputed; its work estimate
-#: refuses horizons beyond its limit).
-JUDGES = ("step", "fine")
+#: Which replay judges the plan and gives the headline figures: ``auto`` (the fine replay
+#: where its work estimate allows, else the step replay), the step replay (the problem's
+#: arrays) or the fine replay (1 s, geometry recomputed; its work estimate refuses horizons
+#: beyond its limit).
+JUDGES = ("auto", "step", "fine")
 
 
-def _load(instance: str, horizon_s, step, f_dr, fidelity="topological", truncate_at_decay: bool = False):
+def _load(instance: str, horizon_s, step, f_dr, fidelity="topological", link_confidence=None,
+          truncate_at_decay: bool = False):
     from swarmsched.problem.build import build
     from swarmsched.scenario import load_scenario
     if not Path(instance).is_file():
@@ -93,7 +96,7 @@ def _load(instance: str, horizon_s, step, f_dr, fidelity="topological", truncate
     dur = horizon_s if horizon_s is not None else float(sc.duration_s)
     if step is not None and step > dur:
         raise InputError.one("--step", "step", step, f"seconds in (0, horizon = {dur:g} s]")
-    built = build(sc, fidelity=fidelity, horizon_s=horizon_s, step_s=step, f_dr=f_dr,
+    built = build(sc, fidelity=fidelity, horizon_s=horizon_s, step_s=step, f_dr=f_dr, link_confidence=link_confidence,
                   truncate_at_decay=truncate_at_decay)
     _say_truncation(built)
     return built
@@ -108,7 +111,7 @@ TLE_FILE_HELP = "TLE / 3LE or OMM (.json/.csv/.xml) file replacing every orbit o
 
 
 def _load_day(instance, horizon, step, f_dr, fidelity, start=None, state=None, state_max_age=None,
-              tle_file=None, keep=None, freeze=None, truncate_at_decay: bool = False):
+              tle_file=None, keep=None, freeze=None, link_confidence=None, truncate_at_decay: bool = False):
     """The day's problem (:func:`swarmsched.ops.day.prepare_day`) from the command-line options;
     a horizon cut at a decay is said on stderr."""
     from swarmsched.ops.day import prepare_day
@@ -118,7 +121,7 @@ def _load_day(instance, horizon, step, f_dr, fidelity, start=None, state=None, s
                       step_s=step, f_dr=f_dr, start_utc=parse_utc(start) if start else None, element_file=tle_file,
                       state_file=state, keep=keep, freeze_s=parse_duration(freeze, "--freeze") if freeze else None,
                       state_max_age_s=parse_duration(state_max_age, "--state-max-age") if state_max_age
-                      else STATE_MAX_AGE_S, truncate_at_decay=truncate_at_decay)
+                      else STATE_MAX_AGE_S, link_confidence=link_confidence, truncate_at_decay=truncate_at_decay)
     _say_truncation(day.built)
     return day
 
@@ -138,18 +141,12 @@ def _assumed(summ: dict, day, perpetual: str) -> dict:
 
 
 def _fine(built, schedule, judge: str):
-    """The fine replay's summary, or None when ``judge`` is step; a plan the fine replay
-    finds violating gets status ``violates`` (the judge is the fine replay then)."""
-    if judge == "step":
+    """The fine replay's summary, or None when the judge is the step replay (``auto``: the
+    fine replay where it applies, :func:`swarmsched.judge.fine.resolve_judge`)."""
+    from swarmsched.judge.fine import fine_judge, resolve_judge
+    if resolve_judge(judge, built, schedule) == "step":
         return None
-    from swarmsched.judge.fine import fine_replay
-    ft = fine_replay(built, schedule)
-    if ft.violations and schedule.has_plan:
-        kinds = sorted({v["kind"] for v in ft.violations})
-        schedule.info["status_before_fine_replay"] = schedule.status
-        schedule.status = "violates"
-        schedule.reason = f"the fine replay (1 s) finds {len(ft.violations)} violation(s): {', '.join(kinds)}"
-    return ft.summary()
+    return fine_judge(built, schedule).summary()
 
 
 def _console():
@@ -169,6 +166,7 @@ def _print_summary(summ: dict, schedule, trace, built, out_dir=None, written=Non
     from swarmsched.cli.tables import fitted_table
     from swarmsched.report.tables import pass_rows
     con = _console()
+    kind = " (relaxation: a bound, not a plan to fly)" if summ.get("relaxation") else ""
     passes = pass_rows(built, schedule, trace)
     cells = []
     for name, v in summ["per_satellite"].items():
@@ -177,7 +175,7 @@ def _print_summary(summ: dict, schedule, trace, built, out_dir=None, written=Non
         cells.append([name, fixed(v["downlinked_bits"] / 1e6), fixed(v["collected_bits"] / 1e6),
                       fixed(v["onboard_end_bits"] / 1e6), _pct(v["initial_soc"]), _pct(v["min_soc"]),
                       _pct(v["final_soc"]), f"{n_used}/{n_all}"])
-    t = fitted_table(f"{summ['instance']}: {summ['method']} / {summ['fidelity']} / perpetual {summ['perpetual']} "
+    t = fitted_table(f"{summ['instance']}: {summ['method']}{kind} / {summ['fidelity']} / {summ['perpetual_label']} "
                      f"-> {summ['status']}", ["satellite", "downlinked\n[Mbit]", "collected\n[Mbit]",
                                               "on board at\nend [Mbit]", "start\nSoC [%]", "min\nSoC [%]",
                                               "final\nSoC [%]", "passes\nused"], cells)
@@ -185,7 +183,8 @@ def _print_summary(summ: dict, schedule, trace, built, out_dir=None, written=Non
     bound = summ["bound_bits"]
     con.print(f"downlinked ({summ['judge']} replay): {summ['downlinked_bits'] / 1e6:.3f} Mbit; utility "
               f"{summ['utility'] / 1e6:.3f} Mbit"
-              + (f"; solver bound {bound / 1e6:.3f} Mbit" if bound is not None else "")
+              + (f"; solver bound{' (on the guaranteed utility)' if summ.get('robust') else ''} {bound / 1e6:.3f} Mbit"
+                 if bound is not None else "")
               + (f"; MIP gap {summ['mip_gap']:.2e}" if summ["mip_gap"] is not None else ""))
     fine = summ.get("fine")
     if fine:
@@ -195,6 +194,9 @@ def _print_summary(summ: dict, schedule, trace, built, out_dir=None, written=Non
                          f"{_pct(step['final_soc'])} %, {step['violations']} violation(s); fine minus step: "
                          f"{(fine['downlinked_bits'] - step['downlinked_bits']) / 1e6:+.3f} Mbit, min SoC "
                          f"{100 * (min(fine['min_soc']) - step['min_soc']):+.2f} points"))
+    for note in summ["notes"]:
+        if note.startswith("link law:"):
+            con.print(escape(note))
     con.print(f"violations in the replay: {summ['violations']}; build {summ['build_seconds']:.2f} s, "
               f"solve {summ['solve_seconds']:.2f} s")
     for v in summ["violation_list"][:10]:
@@ -204,6 +206,20 @@ def _print_summary(summ: dict, schedule, trace, built, out_dir=None, written=Non
     for note in built.notes:
         if note.startswith("horizon truncated"):
             con.print(escape(f"note: {note}"))
+    if summ.get("relaxation"):
+        con.print(escape(f"relaxation: {summ['relaxation']}; a bound on what the MILP can plan: no commands.csv "
+                         "or passes.ics"))
+    for fade in (summ.get("link_confidence") or {}).get("fades", []):
+        con.print(escape(f"link confidence {100 * summ['link_confidence']['confidence']:g} %: {fade['radio']} to "
+                         f"{fade['station']} holds {fade['fade_db_at_mask']:.2f} dB of rain fade at its mask, "
+                         f"{fade['fade_db_at_zenith']:.2f} dB at zenith (ITU-R P.618, exceeded "
+                         f"{fade['exceedance_percent']:.3g} % of the year)"))
+    rob = summ.get("robust")
+    if rob:
+        con.print(escape(f"if any {rob['budget']} pass(es) are lost: nominal {rob['nominal_bits'] / 1e6:.3f} Mbit, "
+                         f"guaranteed {rob['guaranteed_bits'] / 1e6:.3f} Mbit; {rob['patterns']} of "
+                         f"{rob['patterns_total']} loss patterns replayed, {rob['violating_patterns']} with a violation, "
+                         f"min SoC {_pct(rob['min_soc'])} %, at most {rob['max_onboard_end_bits'] / 1e6:.3f} Mbit on board at the end"))
     if summ.get("assumptions"):
         from swarmsched.ops.assumptions import assumption_lines
         for line in assumption_lines(summ["assumptions"]):
@@ -247,7 +263,8 @@ def _write_outputs(out: Path, built, schedule, trace, summ, plot: bool, force: b
         write_atomic(tmp / "problem.npz", built.problem.to_npz_bytes())
         write_atomic(tmp / "schedule.npz", schedule.to_npz_bytes())
         if schedule.status != "interrupted":
-            write_plan_products(tmp, built, schedule, trace, summ)
+            names = [n for n in names if n not in PRODUCT_NAMES] + [
+                Path(p).name for p in write_plan_products(tmp, built, schedule, trace, summ)]
         if plot:
             from swarmsched.report.figures import write_figures
             names += [Path(p).name for p in write_figures(tmp, built, schedule, trace) or []]
@@ -255,7 +272,7 @@ def _write_outputs(out: Path, built, schedule, trace, summ, plot: bool, force: b
 
 
 def _exit_for(schedule, out=None) -> None:
-    from swarmsched.judge.status import EXIT_CODES
+    from swarmsched.judge.status import EXIT_CODES, is_clean
     if schedule.status == "interrupted":
         bound, gap = schedule.bound_bits, schedule.mip_gap
         figures = ", ".join(x for x in (
@@ -264,7 +281,7 @@ def _exit_for(schedule, out=None) -> None:
         kept = f"written to {out}/ with status interrupted" if out is not None else "not written (no --out)"
         raise Interrupted(f"interrupted: the solver stopped; the best plan found so far"
                           f"{' (' + figures + ')' if figures else ''} is {kept}")
-    if schedule.status not in ("optimal", "heuristic") and schedule.reason:
+    if not is_clean(schedule.status) and schedule.reason:
         print(f"status {schedule.status}: {schedule.reason}", file=sys.stderr)
     code = EXIT_CODES.get(schedule.status, 1)
     if code:
@@ -280,17 +297,17 @@ def _remaining(time_limit, t0):
 @app.command()
 def solve(
     instance: str = typer.Argument(..., help="scenario file (instances/*.yaml)"),
-    method: str = typer.Option("lp", "--method", help="lp | milp | conic | greedy | energy-aware | rolling | decompose"),
+    method: str = typer.Option("milp", "--method", help="milp (default: discrete rates, set-up, minimum pass) | lp (the relaxation: a bound, no commands) | conic | greedy | energy-aware | rolling | decompose"),
     fidelity: str = typer.Option("topological", "--fidelity", help="maximum | topological | actualized"),
     horizon: Optional[str] = typer.Option(None, "--horizon", help="horizon: 86400, 86400s, 90m, 24h, 1d (default: the scenario's)"),
     step: Optional[float] = typer.Option(None, "--step", help="step [s] (default: the scenario's)"),
     f_dr: Optional[float] = typer.Option(None, "--f-dr", help="data-rate factor for every radio [ratio] (replaces the scenario's)"),
     time_limit: Optional[float] = typer.Option(None, "--time-limit", help="wall-clock budget of the program's build, the solve and the replay [s]"),
     mip_gap: Optional[float] = typer.Option(None, "--mip-gap", help="relative MIP gap [fraction], in [0, 1) (default 1e-4)"),
-    perpetual: str = typer.Option("cyclic", "--perpetual", help="cyclic (start chosen, end >= start) | from-start | off"),
+    perpetual: str = typer.Option("sustain", "--perpetual", help="sustain (default: start from the scenario's state, end with at least the lower of the start energy and the steady-state level) | cyclic (the steady state: start chosen, end >= start) | from-start | off"),
     one_mode_per_step: bool = typer.Option(False, "--one-mode-per-step", help="milp: one mode per step (binary duty cycles; for short horizons)"),
     orbits: int = typer.Option(2, "--orbits", help="rolling: orbits planned ahead [count]", min=1),
-    judge: str = typer.Option("step", "--judge", help="replay that judges the plan: step | fine (1 s, geometry recomputed)"),
+    judge: str = typer.Option("auto", "--judge", help="replay that judges the plan: auto (default: fine where its work estimate allows, a week of ten satellites; else step) | step | fine (1 s, geometry recomputed)"),
     truncate_at_decay: bool = typer.Option(False, "--truncate-at-decay", help="plan only up to the last step a decaying satellite can be propagated (said in every product); otherwise such a satellite is refused"),
     export: Optional[str] = typer.Option(None, "--export", help="also write the LP/MILP as FILE.mps or FILE.lp"),
     scheduler: Optional[str] = typer.Option(None, "--scheduler", help="decompose: address of an existing Dask scheduler (tcp://host:8786)"),
@@ -305,6 +322,8 @@ def solve(
     tle_file: Optional[str] = typer.Option(None, "--tle-file", help=TLE_FILE_HELP),
     keep: Optional[str] = typer.Option(None, "--keep", help="a solve --out folder whose commands fly unchanged over --freeze"),
     freeze: Optional[str] = typer.Option(None, "--freeze", help="span from --start kept from --keep (90m, 3h; whole steps)"),
+    robust_passes: int = typer.Option(0, "--robust-passes", help="lp/milp: plan for the most data guaranteed if any G passes are lost (a pass-loss budget) [count]; the summary gives nominal and guaranteed figures", min=0),
+    link_confidence: Optional[float] = typer.Option(None, "--link-confidence", help="each X/Ka-band link's rate closes with this probability [fraction] (ITU-R P.618 rain fade at 1 - confidence)"),
 ) -> None:
     """Plan an instance and replay the plan; every figure comes from the replay."""
     from swarmsched.ops.day import plan_day
@@ -317,6 +336,11 @@ def solve(
         from swarmsched.files import check_output_dir
         hold_output("--out", out)        # one run at a time into one folder, from the check to the end
         check_output_dir("--out", out, force)
+    if robust_passes and method not in ("lp", "milp"):
+        raise InputError.one("--robust-passes", "method", method, "--method lp or milp (the budget is a linear program's rows)")
+    if link_confidence is not None and not CONFIDENCE_RANGE[0] <= link_confidence <= CONFIDENCE_RANGE[1]:
+        raise InputError.one("--link-confidence", "", link_confidence,
+                             "a probability in [0.95, 0.99999] (ITU-R P.618 exceedances 0.001-5 %), e.g. 0.99")
     if one_mode_per_step and method != "milp":
         raise InputError.one("--one-mode-per-step", "method", method, "--method milp (binary duty cycles are a MILP)")
     if export is not None and (method not in ("lp", "milp") or Path(export).suffix.lower() not in (".mps", ".lp")):
@@ -324,7 +348,7 @@ def solve(
     from swarmsched.cli.display import phase
     with phase("geometry, power and the problem's arrays"):
         day = _load_day(instance, horizon, step, f_dr, fidelity, start, state, state_max_age, tle_file, keep, freeze,
-                        truncate_at_decay)
+                        link_confidence, truncate_at_decay)
         built = day.built
     if export is not None:
         from swarmsched.solvers import export_model
@@ -338,19 +362,26 @@ def solve(
                                time_limit_s=_remaining(time_limit, t0), one_mode_per_step=one_mode_per_step,
                                **({"orbits": orbits} if method == "rolling" else {}),
                                **({"scheduler_address": scheduler, "workers": workers} if method == "decompose" else {}),
-                               **({"mip_gap": mip_gap} if mip_gap is not None else {}))
-    with phase("fine replay at 1 s"):
+                               **({"mip_gap": mip_gap} if mip_gap is not None else {}),
+                               **({"robust_passes": robust_passes} if robust_passes else {}))
+    with phase("the judge's replay"):
         fine = _fine(built, schedule, judge if schedule.status != "interrupted" else "step")
     summ = _assumed(summary(instance, built, schedule, trace, judge="fine" if fine else "step", fine=fine), day,
                     schedule.perpetual)
+    if robust_passes and schedule.has_plan:
+        from swarmsched.uncertainty.passloss import guaranteed
+        with phase(f"replays through the loss patterns of {robust_passes} lost passes"):
+            summ["robust"] = guaranteed(built.problem, schedule, robust_passes)
+    if link_confidence is not None:
+        summ["link_confidence"] = {k: v for k, v in built.link_margin.items() if k != "fade_db"}
     written = None
     if out is not None:
         with phase("report: tables, products and figures"):
             written = _write_outputs(Path(out), built, schedule, trace, summ, plot, force,
                            dict(method=method, fidelity=fidelity, f_dr=f_dr, time_limit=time_limit, mip_gap=mip_gap,
                                 perpetual=perpetual, one_mode_per_step=one_mode_per_step, orbits=orbits, judge=judge,
-                                truncate_at_decay=truncate_at_decay,
-                                plot=plot, start=start, state_max_age=state_max_age, freeze=freeze), day)
+                                plot=plot, start=start, state_max_age=state_max_age, freeze=freeze, robust_passes=robust_passes,
+                                link_confidence=link_confidence, truncate_at_decay=truncate_at_decay), day)
     if as_json:
         print(dumps(summ, allow_nan=False))
     else:
@@ -380,7 +411,7 @@ def compare(
     time_limit: Optional[float] = typer.Option(None, "--time-limit", help="solver time limit per plan [s]"),
     mip_gap: Optional[float] = typer.Option(None, "--mip-gap", help="relative MIP gap [fraction], in [0, 1)"),
     orbits: int = typer.Option(2, "--orbits", help="rolling: orbits planned ahead [count]", min=1),
-    judge: str = typer.Option("step", "--judge", help="replay that judges every plan: step | fine (1 s, geometry recomputed)"),
+    judge: str = typer.Option("auto", "--judge", help="replay that judges every plan: auto (default: fine where its work estimate allows; else step) | step | fine (1 s, geometry recomputed)"),
     truncate_at_decay: bool = typer.Option(False, "--truncate-at-decay", help="plan only up to the last step a decaying satellite can be propagated (said in every product); otherwise such a satellite is refused"),
     wide: bool = typer.Option(False, "--wide", help="every column on the console (the default fits a 100-column terminal)"),
     csv_out: Optional[str] = typer.Option(None, "--csv", help="also write every column of every plan to this CSV file (units as the keys say)"),
@@ -391,7 +422,7 @@ def compare(
     tle_file: Optional[str] = typer.Option(None, "--tle-file", help=TLE_FILE_HELP),
 ) -> None:
     """Every baseline (greedy, energy-aware, rolling) beside the LP bound and the MILP,
-    from the heuristics' start and as the repeatable (cyclic) plan."""
+    from the scenario's state and as the steady state (cyclic)."""
     from rich.markup import escape
 
     from swarmsched.cli.display import phase
@@ -417,7 +448,7 @@ def compare(
         return
     if csv_out is not None:
         write_atomic(csv_out, compare_csv(doc))
-    t = compare_table(doc, f"{instance}: {fidelity}", wide=wide, fine=judge == "fine")
+    t = compare_table(doc, f"{instance}: {fidelity}", wide=wide, fine=any("fine" in sm for sm in doc["rows"]))
     con = _console()
     con.print(t)
     for sm in doc["rows"]:

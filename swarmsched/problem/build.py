@@ -9,7 +9,11 @@ docs/architecture.md Sec. 6):
   keys scaled by their data-rate factor, and *without* the processor when the
   processor is drawn per bit (below).
 * ``solar_w`` (S, T, M): :func:`swarmsched.power.generation.mode_power_w`, the
-  geometric array output of each mode's attitude profile.
+  geometric array output of each mode's attitude profile, its mean over each step and
+  (``solar_floor_w``) its lowest value inside the step, both sampled at 1 s where the work
+  allows (:func:`solar_floor`; the samples at step starts where it does not): the
+  optimiser counts on the lowest value wherever a mode consumes at some second of the
+  step, so that its plans hold at 1 s.
 * ``mode_allowed``: all True (collecting modes stay allowed everywhere; they collect
   nothing outside a target zone because ``collect_bps`` is 0 there).
 * ``mode_radio`` (S, M, K): the mode holds the radio's transmitter component.
@@ -81,7 +85,7 @@ from swarmsched.constants import EARTH_MU_KM3_S2, J_PER_WH
 from swarmsched.errors import NO_VALUE, InputError, Problem
 from swarmsched.problem.problem import ScheduleProblem
 
-__all__ = ["BuiltProblem", "build", "build_problem", "step_fractions", "pass_efficiency",
+__all__ = ["BuiltProblem", "build", "build_problem", "step_fractions", "pass_efficiency", "solar_floor",
            "processor_components", "LINK_EFFICIENCY_AT_10_DEG", "LINK_EFFICIENCY_AT_90_DEG"]
 
 #: Link efficiency of a pass culminating at 10 deg / 90 deg elevation (seed 002 Sec. V-B-4,
@@ -107,6 +111,9 @@ class BuiltProblem:
     build_seconds : wall time of the build (geometry included) [s]
     eol : whether the array and battery are at end of life (the ``eol`` build option)
     f_dr_override : the ``f_dr`` build option (None: each radio's own factor)
+    link_margin : with ``link_confidence``: ``{confidence, fades: [{station, radio,
+        frequency_hz, exceedance_percent, fade_db_at_mask, fade_db_at_zenith}], fade_db
+        (S, T, G, K)}``
     """
 
     problem: ScheduleProblem
@@ -121,6 +128,7 @@ class BuiltProblem:
     notes: list = field(default_factory=list)
     eol: bool = False
     f_dr_override: float | None = None
+    link_margin: dict | None = None
 
     @property
     def windows(self):
@@ -219,7 +227,38 @@ def _visibility(geometry, sats, stations) -> tuple[np.ndarray, np.ndarray]:
     return visible, eta
 
 
-def _links(sats, stations, geometry, radio_names, f_used, tx_power_w, rf_w, file):
+def _rain_fades(sats, stations, geometry, radio_names, confidence) -> dict | None:
+    """``{confidence, fades: [records], fade_db (S, T, G, K)}``: the rain fade each
+    link-budget link holds as a margin to close with ``confidence``
+    (:mod:`swarmsched.comms.rainfade`); None without a confidence."""
+    from swarmsched.comms.rainfade import RAIN_FADE_MIN_HZ, exceedance_percent, fade_at, rain_fade_curve_db
+
+    S, T, G, K = len(sats), geometry.grid.n_steps, len(stations), len(radio_names)
+    fade = np.zeros((S, T, G, K))
+    records = []
+    if confidence is None:
+        return None
+    curves = {}
+    for s, sc in enumerate(sats):
+        for r in sc.model.radios:
+            if r.frequency_hz is None or r.frequency_hz < RAIN_FADE_MIN_HZ:
+                continue
+            k = radio_names.index(r.name)
+            for g, st in enumerate(stations):
+                if (st.radios and r.name not in st.radios) or r.name in st.fixed_rate_bps:
+                    continue
+                key = (g, float(r.frequency_hz))
+                if key not in curves:
+                    curves[key] = rain_fade_curve_db(st.lat_deg, st.lon_deg, st.altitude_m, r.frequency_hz, confidence)
+                    records.append({"station": st.name, "radio": r.name, "frequency_hz": float(r.frequency_hz),
+                                    "exceedance_percent": exceedance_percent(confidence),
+                                    "fade_db_at_mask": float(fade_at(curves[key], st.min_elevation_deg)),
+                                    "fade_db_at_zenith": float(fade_at(curves[key], 90.0))})
+                fade[s, :, g, k] = fade_at(curves[key], geometry.elevation_deg[s, :, g])
+    return {"confidence": float(confidence), "fades": records, "fade_db": fade}
+
+
+def _links(sats, stations, geometry, radio_names, f_used, tx_power_w, rf_w, file, fade_db=None):
     """``(alpha, max_rate, snr_c, bandwidth, rate_sets)``: bits per joule of transmitter DC
     draw and the rate cap (S, T, G, K) of every radio-station pair (a fixed rate, or the
     link budget), the Shannon ``c`` [Hz/W] (S, T, G, K) and bandwidth (S, K) of the conic
@@ -266,16 +305,18 @@ def _links(sats, stations, geometry, radio_names, f_used, tx_power_w, rf_w, file
                                              f"a fixed rate, or the link-budget terms ({', '.join(missing)}) "
                                              f"of radio {r.name} and station {st.name}")
                     continue
+                rain = 0.0 if fade_db is None else fade_db[s, :, g, k]
                 a_rf = bits_per_joule(geometry.range_km[s, :, g], r.frequency_hz,
                                       tx_gain_dbi=r.antenna_gain_dbi, rx_gain_dbi=gr,
-                                      line_loss_db=r.line_loss_db or 0.0,
+                                      line_loss_db=r.line_loss_db or 0.0, other_losses_db=rain,
                                       system_noise_temperature_k=tn, required_ebn0_db=r.required_ebn0_db)
                 if tx_power_w[s, k] > 0:
                     # per joule of the transmitter's DC draw: alpha * P_tx = alpha_rf * P_rf
                     alpha[s, :, g, k] = a_rf * rf_w[s, k] / tx_power_w[s, k]
                     c_rf = shannon_snr_per_w(geometry.range_km[s, :, g], r.frequency_hz,
                                              tx_gain_dbi=r.antenna_gain_dbi, rx_gain_dbi=gr,
-                                             line_loss_db=r.line_loss_db or 0.0, system_noise_temperature_k=tn)
+                                             line_loss_db=r.line_loss_db or 0.0, other_losses_db=rain,
+                                             system_noise_temperature_k=tn)
                     snr_c[s, :, g, k] = c_rf * rf_w[s, k] / tx_power_w[s, k]
                 max_rate[s, :, g, k] = r.max_rate_bps * f
     return alpha, max_rate, snr_c, bandwidth, rate_sets
@@ -322,7 +363,8 @@ def _truncated(scenario, file: str):
 
 def build(scenario, geometry=None, *, fidelity: str = "topological", horizon_s: float | None = None,
           step_s: float | None = None, f_dr: float | None = None, eol: bool = False,
-          progress: bool = False, truncate_at_decay: bool = False) -> BuiltProblem:
+          progress: bool = False, link_confidence: float | None = None,
+          truncate_at_decay: bool = False) -> BuiltProblem:
     """Build the :class:`ScheduleProblem` of a loaded scenario (see the module docstring).
 
     Parameters
@@ -333,6 +375,8 @@ def build(scenario, geometry=None, *, fidelity: str = "topological", horizon_s: 
     horizon_s, step_s : override the scenario's ``duration_s`` / ``step_s`` [s]
     f_dr : replaces every radio's data-rate factor (> 0)
     eol : end-of-life array and battery at the entries' ``mission_year``
+    link_confidence : X/Ka-band links close with this probability (ITU-R P.618 rain fade
+        held as a loss, :mod:`swarmsched.comms.rainfade`); None: no rain margin
     truncate_at_decay : plan to the last step sgp4 carries every satellite (in ``notes``), not refuse
     """
     from swarmsched.geometry import compute_geometry
@@ -370,6 +414,7 @@ def build(scenario, geometry=None, *, fidelity: str = "topological", horizon_s: 
 
     solar = mode_power_w(scenario, geometry, eol=eol)
     solar_w = np.stack([solar[sc.name] for sc in sats])          # (S, T, M)
+    solar_floor_w, solar_w = solar_floor(scenario, solar_w, eol=eol)
 
     load_w = np.zeros((S, M))
     mode_radio = np.zeros((S, M, K), bool)
@@ -437,8 +482,9 @@ def build(scenario, geometry=None, *, fidelity: str = "topological", horizon_s: 
 
     start = grid.start_utc
     visible, eta = _visibility(geometry, sats, stations)
+    fades = _rain_fades(sats, stations, geometry, radio_names, link_confidence)
     alpha, max_rate, snr_c, bandwidth, rate_sets = _links(sats, stations, geometry, radio_names, f_used,
-                                                          tx_power_w, rf_w, file)
+                                                          tx_power_w, rf_w, file, None if fades is None else fades["fade_db"])
     zone = _zone_fractions(scenario, geometry, sats)
     collect_bps = _science_bps(sats, mode_collects, collect_rate, zone, geometry.sunlit_fraction, T)
     collect_value = np.array([[m.science.value_per_bit if getattr(m, "science", None) is not None else 0.0
@@ -472,7 +518,7 @@ def build(scenario, geometry=None, *, fidelity: str = "topological", horizon_s: 
         downlink_capacity_bits=dl_cap, raw_initial_bits=raw0, downlink_initial_bits=dl0,
         collect_to_downlink=direct, fix_initial_energy=fixed_energy, fix_initial_buffers=fixed_buffers,
         onboard_value=np.array([sc.onboard_value for sc in sats]), setup_time_s=setup_time, min_pass_s=min_pass,
-        orbit_period_s=orbit_period_s,
+        orbit_period_s=orbit_period_s, solar_floor_w=solar_floor_w,
         shannon_bandwidth_hz=bandwidth, shannon_snr_per_w=snr_c,
         satellite_names=[sc.name for sc in sats], mode_names=mode_names,
         station_names=[st.name for st in stations], radio_names=radio_names, start_utc=start,
@@ -489,7 +535,7 @@ def build(scenario, geometry=None, *, fidelity: str = "topological", horizon_s: 
     return BuiltProblem(problem=problem, scenario=scenario, geometry=geometry, times_utc=times, f_dr=f_used,
                         k_pr_j_per_bit=kpr, p_op_w=p_op, nominal_mode=nominal,
                         build_seconds=time.perf_counter() - t0, notes=notes, eol=bool(eol),
-                        f_dr_override=None if f_dr is None else float(f_dr))
+                        f_dr_override=None if f_dr is None else float(f_dr), link_margin=fades)
 
 
 def _science_bps(sats, mode_collects, collect_rate, zone, sunlit, T):
@@ -508,6 +554,61 @@ def _science_bps(sats, mode_collects, collect_rate, zone, sunlit, T):
             share = {"always": np.ones(T), "dayside": sunlit[s, :T], "target": zone[s]}[sci.when]
             out[s, :, m] = sci.rate_bps * share
     return out
+
+
+#: Most satellite-samples the within-step solar floor may cost: 14 days of one satellite at
+#: 1 s.  Longer runs sample each step more coarsely (the sub-step is the smallest divisor
+#: of the step that fits).
+SOLAR_FLOOR_SAMPLES = 14 * 86400
+
+
+def solar_sub_step_s(step_s: float, n_steps: int, n_sat: int) -> float:
+    """Sub-step [s] at which :func:`solar_floor` samples each step: 1 s where
+    :data:`SOLAR_FLOOR_SAMPLES` allows, else the smallest whole-second divisor of the step
+    that fits (the step itself when none does or the step is not a whole second)."""
+    whole = int(round(step_s))
+    if whole < 2 or abs(step_s - whole) > 1e-9:
+        return float(step_s)
+    for h in range(1, whole):
+        if whole % h == 0 and n_steps * (whole // h) * n_sat <= SOLAR_FLOOR_SAMPLES:
+            return float(h)
+    return float(step_s)
+
+
+def solar_floor(scenario, solar_w: np.ndarray, *, eol: bool = False) -> tuple[np.ndarray, np.ndarray]:
+    """``(floor, mean)`` (S, T, M) [W]: the lowest and the mean array power of each mode
+    inside each step.
+
+    The array output per mode (:func:`swarmsched.power.generation.mode_power_w`) on a grid
+    of :func:`solar_sub_step_s` (1 s where the work allows), its minimum over the sub-steps
+    of each step ``[t_k, t_k + step_s)``.  A plan that counts on this power at every second
+    of a step holds at 1 s wherever the sub-step is 1 s (eclipse entries and exits inside
+    a step, attitude changes).  ``solar_w`` (the samples at step starts) where the sub-step
+    is the step.
+    """
+    from swarmsched.geometry import compute_geometry
+    from swarmsched.power.generation import mode_power_w
+
+    S, T, M = solar_w.shape
+    dt = float(scenario.step_s)
+    h = solar_sub_step_s(dt, T, S)
+    if h >= dt:
+        return solar_w.copy(), solar_w.copy()
+    n = int(round(dt / h))
+    fine = scenario.model_copy(update={"step_s": h})
+    try:
+        geometry = compute_geometry(fine, progress=False)
+    except InputError:        # the sub-sampled geometry is over the work limits: the samples
+        return solar_w.copy(), solar_w.copy()
+    power = mode_power_w(fine, geometry, eol=eol)
+    low, mean = np.empty_like(solar_w), np.empty_like(solar_w)
+    for s, sc in enumerate(scenario.spacecraft):
+        p = power[sc.name][:T * n]
+        if p.shape[0] < T * n:
+            p = np.concatenate([p, np.repeat(p[-1:], T * n - p.shape[0], axis=0)])
+        low[s] = p.reshape(T, n, M).min(axis=1)
+        mean[s] = p.reshape(T, n, M).mean(axis=1)
+    return low, mean
 
 
 def _union(intervals):

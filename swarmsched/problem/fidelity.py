@@ -14,6 +14,8 @@
 """
 from __future__ import annotations
 
+import copy
+
 import numpy as np
 
 from swarmsched.problem.problem import ScheduleProblem
@@ -48,6 +50,7 @@ def maximum_model(problem: ScheduleProblem) -> ScheduleProblem:
     no_stage = p.collect_to_downlink | (p.processing_bps <= 0)
     return p.copy(
         solar_w=np.repeat(solar_mean, T, axis=1),
+        solar_floor_w=None,
         load_w=np.repeat(p.load_stm_w.mean(axis=1, keepdims=True), T, axis=1),
         mode_allowed=np.repeat(allowed_any, T, axis=1),
         visible=np.ones_like(p.visible),
@@ -80,5 +83,8 @@ def at_fidelity(problem: ScheduleProblem, fidelity: str) -> ScheduleProblem:
     if fidelity == "topological":
         if np.all(problem.eta == 1.0):
             return problem
-        return problem.copy(eta=np.ones_like(problem.eta))
+        # the other arrays are shared, not copied (nothing writes into a problem's arrays)
+        out = copy.copy(problem)
+        out.eta = np.ones_like(problem.eta)
+        return out
     return problem

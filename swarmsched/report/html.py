@@ -17,6 +17,7 @@ from datetime import datetime, timezone
 import numpy as np
 
 from swarmsched.constants import J_PER_WH
+from swarmsched.judge.status import is_clean
 
 __all__ = ["report_html", "COMMAND_ORDER_NOTE"]
 
@@ -80,14 +81,22 @@ def figure_png_base64(fig, dpi: int = 100) -> str:
 
 def _summary_section(summ: dict, trace, pass_rows: list[dict]) -> str:
     status = summ["status"]
-    cls = "ok" if status in ("optimal", "heuristic") and summ["violations"] == 0 else "bad"
+    cls = "ok" if is_clean(status) and summ["violations"] == 0 and not summ.get("relaxation") else "bad"
     kpis = [("downlinked", f"{summ['downlinked_bits'] / 1e6:,.3f} Mbit"),
             ("status", f'<span class="{cls}">{_esc(status)}</span>'),
             ("min SoC", f"{100 * summ['min_soc']:.2f} %"), ("final SoC", f"{100 * summ['final_soc']:.2f} %"),
             ("violations", str(summ["violations"])),
             ("passes used", f"{sum(r['used'] for r in pass_rows)} / {len(pass_rows)}")]
     if summ.get("bound_bits") is not None:
-        kpis.insert(1, ("solver bound", f"{summ['bound_bits'] / 1e6:,.3f} Mbit"))
+        kpis.insert(1, ("solver bound" + (" (guaranteed)" if summ.get("robust") else ""),
+                        f"{summ['bound_bits'] / 1e6:,.3f} Mbit"))
+    rob = summ.get("robust")
+    if rob:
+        kpis.insert(1, (f"guaranteed if any {rob['budget']} passes are lost",
+                        f"{rob['guaranteed_bits'] / 1e6:,.3f} Mbit"))
+        kpis.insert(1, ("nominal", f"{rob['nominal_bits'] / 1e6:,.3f} Mbit"))
+    if summ.get("relaxation"):
+        kpis.insert(1, ("plan", '<span class="bad">relaxation: a bound, not a plan to fly</span>'))
     top = "".join(f'<div class="kpi">{_esc(k)}<b>{v}</b></div>' for k, v in kpis)
     rows = []
     for name, v in summ["per_satellite"].items():
@@ -164,29 +173,41 @@ def _timeline_section(timeline_rows: list[dict]) -> str:
             f"<div class='scroll'>{table_html(rows, cols, left=('satellite', 'start_utc'))}</div>")
 
 
-def _outside_view_note(built, command_rows: list[dict] | None) -> str:
-    from swarmsched.report.commands import commands_outside_view
-    bad = commands_outside_view(built, command_rows or [])
-    if not bad:
+def _flyable_note(check, checked: bool) -> str:
+    """The flyable verdict of ``swarmsched check`` (:mod:`swarmsched.judge.check`)."""
+    if not checked:
         return ""
-    first = bad[0]
-    return (f"not flyable as planned: {len(bad)} downlink command(s) transmit longer than the station is in view "
-            f"during the command (the plan's radios claim the same view), first {first['satellite']} "
-            f"{first['mode']} at {first['start_utc']}")
+    from swarmsched.judge.check import verdict_text
+    return verdict_text(check)
 
 
-def plan_notes(built, schedule, trace, summ: dict, command_rows: list[dict] | None = None) -> list[str]:
+def plan_notes(built, schedule, trace, summ: dict, command_rows: list[dict] | None = None,
+               check=None) -> list[str]:
     """Every note and assumption that qualifies the plan's figures, one sentence each."""
     sc = built.scenario
     p = built.problem
     notes = [f"scenario {sc.name}: {getattr(sc, 'description', '') or ''}".rstrip(": "),
              f"horizon {p.horizon_s / 3600:g} h from {built.times_utc[0]:%Y-%m-%d %H:%M:%S} UTC in {p.n_steps} steps "
              f"of {p.step_s:g} s",
-             f"method {schedule.method}, fidelity {schedule.fidelity}, status {summ['status']}"]
-    for e in sc.spacecraft:
-        notes.append(f"{e.name}: model {e.model.name} ({e.model_path}), initial SoC {100 * e.soc0:.1f} %")
+             f"method {schedule.method}, fidelity {schedule.fidelity}, status {summ['status']}",
+             f"perpetuity: {summ.get('perpetual_label', schedule.perpetual)}"]
+    if summ.get("relaxation"):
+        notes.append(f"relaxation: {summ['relaxation']}; a bound, not a plan to fly (no commands.csv or passes.ics)")
+    if getattr(schedule, "end_energy_j", None) is not None:
+        need = np.asarray(schedule.end_energy_j, float) / built.problem.battery_capacity_j
+        steady = (getattr(schedule, "info", {}) or {}).get("steady_state_energy_j")
+        notes.append("end energy at least " + ", ".join(f"{100 * x:.1f} %" for x in need) + " SoC"
+                     + ("" if steady is None else " (the lower of the start and the steady-state level "
+                        + ", ".join(f"{100 * e / c:.1f} %" for e, c in zip(steady, built.problem.battery_capacity_j))
+                        + ")"))
+    start_soc = trace.energy_j[:, 0] / built.problem.battery_capacity_j
+    for s, e in enumerate(sc.spacecraft):
+        given = f"; the scenario's state is {100 * e.soc0:.1f} %" if abs(start_soc[s] - e.soc0) > 5e-4 else ""
+        notes.append(f"{e.name}: model {e.model.name} ({e.model_path}), initial SoC {100 * start_soc[s]:.1f} %"
+                     + (f" (the {summ.get('perpetual_label')} start{given})" if given else ""))
     notes.append("data-rate factor per radio: " + ", ".join(f"{k} {v:g}" for k, v in built.f_dr.items()))
     notes += list(built.notes)
+    notes += [n for n in summ.get("notes", []) if n.startswith("link law:")]
     if schedule.reason:
         notes.append(f"solver: {schedule.reason}")
     info = getattr(schedule, "info", {}) or {}
@@ -194,7 +215,7 @@ def plan_notes(built, schedule, trace, summ: dict, command_rows: list[dict] | No
         if k in info:
             notes.append(f"{k}: {info[k]}")
     notes.append(COMMAND_ORDER_NOTE)
-    notes.append(_outside_view_note(built, command_rows))
+    notes.append(_flyable_note(check, bool(command_rows)))
     kinds: dict[str, int] = {}
     for v in trace.violations:
         kinds[v.kind] = kinds.get(v.kind, 0) + 1
@@ -205,7 +226,7 @@ def plan_notes(built, schedule, trace, summ: dict, command_rows: list[dict] | No
 
 def report_html(built, schedule, trace, summ: dict, pass_rows: list[dict], timeline_rows: list[dict],
                 compare_rows: list[dict] | None = None, generated_utc: datetime | None = None,
-                command_rows: list[dict] | None = None) -> str:
+                command_rows: list[dict] | None = None, check=None) -> str:
     """The whole page (see the module docstring).
 
     Parameters
@@ -216,17 +237,21 @@ def report_html(built, schedule, trace, summ: dict, pass_rows: list[dict], timel
         :func:`~swarmsched.report.tables.timeline_rows` of the plan
     compare_rows : optional rows of a comparison of plans (one dict per plan, shown as given)
     generated_utc : the time printed in the header (now when None)
-    command_rows : :func:`~swarmsched.report.commands.command_rows` of the plan, to note the
-        commands that are not flyable as planned
+    command_rows : :func:`~swarmsched.report.commands.command_rows` of the plan
+    check : :func:`swarmsched.judge.check.check_built_plan` of those commands: the flyable verdict
+        (None with command rows: not checked, the horizon is too long for the 1 s check)
     """
     when = (generated_utc or datetime.now(timezone.utc)).strftime("%Y-%m-%d %H:%M UTC")
     title = f"{summ['instance']}: {summ['method']} / {summ['fidelity']}"
-    notes = "".join(f"<li>{_esc(n)}</li>" for n in plan_notes(built, schedule, trace, summ, command_rows))
+    notes = "".join(f"<li>{_esc(n)}</li>" for n in plan_notes(built, schedule, trace, summ, command_rows, check))
+    verdict = _flyable_note(check, bool(command_rows))
+    css = "sub" if check is None else ("ok" if check.flyable else "bad")
+    verdict_html = f"<p class='{css}'>{_esc(verdict)}</p>" if verdict else ""
     from swarmsched import __version__
     return (f"<!DOCTYPE html><html lang='en'><head><meta charset='utf-8'>"
             f"<meta name='viewport' content='width=device-width, initial-scale=1'>"
             f"<title>{_esc(title)}</title><style>{_CSS}</style></head><body>"
-            f"<h1>{_esc(title)}</h1><p class='sub'>swarmsched {__version__}, generated {when}</p>"
+            f"<h1>{_esc(title)}</h1><p class='sub'>swarmsched {__version__}, generated {when}</p>{verdict_html}"
             f"{_summary_section(summ, trace, pass_rows)}{_assumptions_section(summ)}{_compare_section(compare_rows)}"
             f"{_figures_section(built, schedule, trace)}{_passes_section(pass_rows)}"
             f"{_timeline_section(timeline_rows)}<h2>Notes and assumptions</h2><ul class='notes'>{notes}</ul>"

@@ -14,19 +14,33 @@ import numpy as np
 
 from swarmsched.constants import J_PER_WH
 from swarmsched.jsonout import SCHEMA_VERSION
+from swarmsched.judge.status import relaxation_of
+from swarmsched.solvers.program import PERPETUAL_LABELS
 
 __all__ = ["SCHEMA_VERSION", "summary", "schedule_rows", "schedule_csv", "pass_rows", "timeline_rows", "ascending_node_orbits",
            "rows_to_csv", "SUMMARY_KEYS"]
 
 #: Keys of a plan's summary (``solve --json``, ``summary.json``), in order.
-SUMMARY_KEYS = ("schema_version", "instance", "method", "fidelity", "perpetual", "status", "reason", "judge",
+SUMMARY_KEYS = ("schema_version", "instance", "method", "fidelity", "perpetual", "perpetual_label", "status", "reason",
+                "relaxation", "judge",
                 "downlinked_bits", "utility", "bound_bits", "mip_gap", "data", "per_satellite", "initial_soc",
                 "min_soc", "final_soc", "violations", "violation_list", "build_seconds", "solve_seconds", "notes")
+
+
+#: The note a plan of the Shannon link (``conic``) carries: a different link law, not a bound.
+SHANNON_NOTE = ("link law: Shannon (B log2(1 + c P / B), transmit power a decision; fixed-rate stations get the "
+                "curve through their operating point): a different link law from the linear link of lp and milp, "
+                "not a bound on them")
 
 
 def _iso(dt) -> str:
     from swarmsched.geometry.timegrid import iso_utc
     return iso_utc(dt)
+
+
+def _iso_ms(dt) -> str:
+    from swarmsched.geometry.timegrid import iso_utc_ms
+    return iso_utc_ms(dt)
 
 
 def _seen(built, schedule):
@@ -67,8 +81,10 @@ def summary(instance: str, built, schedule, trace, *, judge: str = "step", fine=
         "method": schedule.method,
         "fidelity": schedule.fidelity,
         "perpetual": schedule.perpetual,
+        "perpetual_label": PERPETUAL_LABELS.get(schedule.perpetual, schedule.perpetual),
         "status": schedule.status,
         "reason": schedule.reason,
+        "relaxation": relaxation_of(schedule),
         "judge": judge,
         "downlinked_bits": float(trace.downlinked_bits),
         "utility": float(trace.utility),
@@ -83,7 +99,7 @@ def summary(instance: str, built, schedule, trace, *, judge: str = "step", fine=
         "violation_list": list(schedule.violations),
         "build_seconds": float(built.build_seconds + schedule.build_seconds),
         "solve_seconds": float(schedule.solve_seconds),
-        "notes": list(built.notes),
+        "notes": list(built.notes) + ([SHANNON_NOTE] if getattr(schedule, "link", "linear") == "shannon" else []),
     }
     if fine is not None:
         # the fine replay (1 s, geometry recomputed) is the judge: its figures are the
@@ -210,10 +226,10 @@ def pass_rows(built, schedule, trace) -> list[dict]:
         t_on = float(tx_s.sum())
         look = window_look_angles(built.geometry, w)
         margin = pass_margin_db(p, s, g, slice(k0, k1), trace.bits[s, :, g, :], tx[s, :, g, :], fixed[g])
-        rows.append({"satellite": w.satellite, "station": w.station, "aos_utc": _iso(w.aos_utc),
-                     "los_utc": _iso(w.los_utc), "duration_s": float(w.duration_s),
+        rows.append({"satellite": w.satellite, "station": w.station, "aos_utc": _iso_ms(w.aos_utc),
+                     "los_utc": _iso_ms(w.los_utc), "duration_s": float(w.duration_s),
                      "aos_azimuth_deg": look.aos_azimuth_deg, "aos_elevation_deg": look.aos_elevation_deg,
-                     "max_utc": _iso(look.max_utc), "max_azimuth_deg": look.max_azimuth_deg,
+                     "max_utc": _iso_ms(look.max_utc), "max_azimuth_deg": look.max_azimuth_deg,
                      "max_elevation_deg": float(w.max_elevation_deg),
                      "los_azimuth_deg": look.los_azimuth_deg, "los_elevation_deg": look.los_elevation_deg,
                      "used": used,

@@ -26,28 +26,30 @@ __all__ = ["solve", "METHODS", "OPTIMAL_METHODS", "HEURISTIC_METHODS", "FLEET_ME
 
 HEURISTIC_METHODS = ("greedy", "energy-aware", "rolling")
 #: Options only the optimal methods take (the others ignore them).
-OPTIMAL_OPTIONS = ("one_mode_per_step", "start", "station_price", "backend", "verbose")
+OPTIMAL_OPTIONS = ("one_mode_per_step", "start", "station_price", "backend", "verbose", "robust_passes",
+                   "end_raw_bits", "end_downlink_bits")
 #: Methods that split the fleet (:mod:`swarmsched.solvers.decompose`).
 FLEET_METHODS = ("decompose",)
 METHODS = OPTIMAL_METHODS + HEURISTIC_METHODS + FLEET_METHODS
 
 
 def solve(problem: ScheduleProblem, method: str = "milp", *, fidelity: str = "topological",
-          perpetual: str = "cyclic", end_energy_j=None, time_limit_s: float | None = None,
+          perpetual: str = "sustain", end_energy_j=None, time_limit_s: float | None = None,
           mip_gap: float = 1e-4, orbits: int = 2, **options) -> Schedule:
     """Plan ``problem`` with ``method`` (:data:`METHODS`).
 
     Parameters
     ----------
     fidelity : maximum | topological | actualized (seed 002 Sec. III)
-    perpetual : cyclic | from-start | off (seed 002 Eq. 12; see
-        :data:`swarmsched.solvers.program.PERPETUAL`)
+    perpetual : sustain (start where the spacecraft is, end with at least the lower of
+        the start energy and the steady-state level) | cyclic (the steady state) |
+        from-start | off (seed 002 Eq. 12; :data:`swarmsched.solvers.program.PERPETUAL`)
     end_energy_j : (S,) or scalar [J], energy each battery must end with, on top of
         the perpetuity rule
     time_limit_s : wall-clock budget [s]
     mip_gap : relative MIP gap at which HiGHS stops
     orbits : rolling only: the window, in orbits
-    options : of the optimal methods (``one_mode_per_step``, ``start``, ``station_price``,
+    options : of the optimal methods (``one_mode_per_step``, ``start``, ``station_price``, ``robust_passes``,
         ``backend``, ``verbose``; :func:`~swarmsched.solvers.optimal.solve_optimal`) and of
         ``decompose`` (``scheduler_address``, ``workers``, ``iterations``)
 
@@ -72,6 +74,8 @@ def solve(problem: ScheduleProblem, method: str = "milp", *, fidelity: str = "to
 
 def _decompose(problem, fidelity, perpetual, end_energy_j, time_limit_s, mip_gap, options) -> Schedule:
     """``decompose``: the energy budget check first, then :func:`swarmsched.solvers.decompose.decompose`."""
+    if perpetual == "sustain":   # per satellite the steady state is not known: end with the start energy
+        perpetual = "from-start"
     p = at_fidelity(problem, fidelity)
     reason = infeasibility_reason(p, end_energy_j, perpetual=perpetual)
     if reason is not None:

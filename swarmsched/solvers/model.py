@@ -26,6 +26,8 @@ from dataclasses import dataclass, field
 import numpy as np
 import scipy.sparse as sp
 
+from swarmsched.judge.status import map_highs_status
+
 __all__ = ["VarBlock", "LinearModel", "HighsResult", "solve_highs", "keep_interrupted", "to_cvxpy", "write_model"]
 
 
@@ -211,13 +213,6 @@ def _highs_lp(model: LinearModel, names: bool):
     return lp
 
 
-_HIGHS_STATUS = {
-    "Optimal": "optimal", "Time limit reached": "time_limit", "Infeasible": "infeasible",
-    "Primal infeasible or unbounded": "infeasible", "Unbounded": "unbounded",
-    "Iteration limit reached": "time_limit", "Interrupted by user": "interrupted",
-}
-
-
 #: Depth of :func:`keep_interrupted` blocks: inside one, Ctrl-C during a HiGHS solve returns
 #: its best solution so far (status ``interrupted``) instead of raising KeyboardInterrupt.
 _KEEP_INTERRUPTED = 0
@@ -301,7 +296,7 @@ def solve_highs(model: LinearModel, *, time_limit_s: float | None = None, mip_ga
         interrupted = _run_interruptible(h)
     seconds = _time.perf_counter() - t0
     text = h.modelStatusToString(h.getModelStatus())
-    status = "interrupted" if interrupted else _HIGHS_STATUS.get(text, "error")
+    status = "interrupted" if interrupted else map_highs_status(text)
     if interrupted and not _KEEP_INTERRUPTED:
         raise KeyboardInterrupt
     info = h.getInfo()

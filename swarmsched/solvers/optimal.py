@@ -17,12 +17,12 @@ import warnings
 
 import numpy as np
 
-from swarmsched.heuristics.greedy import greedy
+from swarmsched.heuristics.greedy import greedy_keeping
 from swarmsched.judge.simulate import simulate
 from swarmsched.judge.status import map_status
 from swarmsched.problem.fidelity import at_fidelity, is_exclusive
 from swarmsched.problem.infeasibility import infeasibility_reason
-from swarmsched.problem.problem import ScheduleProblem, find_passes
+from swarmsched.problem.problem import ScheduleProblem
 from swarmsched.problem.schedule import Schedule
 from swarmsched.solvers.model import (
     HighsResult,
@@ -34,7 +34,8 @@ from swarmsched.solvers.model import (
 )
 from swarmsched.solvers.program import KJ, MBIT, PERPETUAL, Index, build_program
 
-__all__ = ["solve_optimal", "OPTIMAL_METHODS", "CONIC_ATTEMPTS", "export_model", "PERPETUAL", "perpetual_rule"]
+__all__ = ["solve_optimal", "OPTIMAL_METHODS", "CONIC_ATTEMPTS", "export_model", "PERPETUAL", "perpetual_rule",
+           "steady_state_energy_j", "sustain_end_energy_j"]
 
 OPTIMAL_METHODS = ("lp", "milp", "conic")
 
@@ -54,6 +55,13 @@ CONIC_ATTEMPTS = (
 _TIME_OPTION = {"CLARABEL": "time_limit", "SCS": "time_limit_secs"}
 #: Clock budget [s] of the SCS last resort when the caller gives no time limit.
 SCS_DEFAULT_TIME_S = 60.0
+#: Share of a time limit the start heuristic may take (past it, its plan idles to the end).
+_HEURISTIC_SHARE = 0.6
+#: Seconds the start heuristic may take on top of its share (within the 2 s a limit allows).
+_HEURISTIC_GRACE_S = 1.0
+#: Share of a time limit that must be left after the start heuristic to build and run the
+#: solver at all (below it the heuristic's plan is returned).
+_SOLVER_SHARE = 0.3
 #: Share of a time limit kept for decoding and the replay after the solver stops.
 _REPLAY_SHARE = 0.05
 
@@ -65,17 +73,43 @@ def perpetual_rule(perpetual) -> str:
     return perpetual
 
 
+def steady_state_energy_j(problem: ScheduleProblem, method: str = "milp", *, fidelity: str = "topological",
+                          time_limit_s: float | None = None, mip_gap: float = 1e-4) -> np.ndarray | None:
+    """(S,) [J]: the steady-state level, the start energy of the ``cyclic`` optimum of
+    ``method`` with the start energy and buffers free (the plan that repeats, whatever the
+    state now; None when that optimum has no plan)."""
+    free = problem.copy(fix_initial_energy=np.zeros(problem.n_sat, bool), fix_initial_buffers=np.zeros(problem.n_sat, bool))
+    cyc = solve_optimal(free, method, fidelity=fidelity, perpetual="cyclic", time_limit_s=time_limit_s,
+                        mip_gap=mip_gap)
+    if not cyc.has_plan or cyc.initial_energy_j is None:
+        return None
+    return np.asarray(cyc.initial_energy_j, float)
+
+
+def sustain_end_energy_j(problem: ScheduleProblem, steady_j, end_energy_j=None) -> np.ndarray:
+    """(S,) [J] a ``sustain`` plan must end with: the lower of the start energy and the
+    steady-state level ``steady_j`` (the start energy where it is None), and at least
+    ``end_energy_j`` where given."""
+    start = np.asarray(problem.battery_initial_j, float)
+    need = start if steady_j is None else np.minimum(start, np.asarray(steady_j, float))
+    if end_energy_j is not None:
+        need = np.maximum(need, np.broadcast_to(np.asarray(end_energy_j, float), need.shape))
+    return np.minimum(need, problem.battery_capacity_j)
+
+
 def solve_optimal(problem: ScheduleProblem, method: str = "milp", *, fidelity: str = "topological",
-          perpetual: str = "cyclic", end_energy_j=None, time_limit_s: float | None = None,
+          perpetual: str = "sustain", end_energy_j=None, time_limit_s: float | None = None,
           mip_gap: float = 1e-4, one_mode_per_step: bool = False, start: Schedule | None = None,
-          station_price=None, backend: str = "highs", verbose: bool = False) -> Schedule:
+          station_price=None, backend: str = "highs", verbose: bool = False,
+          robust_passes: int = 0, end_raw_bits=None, end_downlink_bits=None) -> Schedule:
     """The optimal plan of ``problem`` by ``method`` (lp | milp | conic).
 
     Parameters
     ----------
     fidelity : maximum | topological | actualized (seed 002 Sec. III)
-    perpetual : cyclic | from-start | off (seed 002 Eq. 12; see
-        :data:`swarmsched.solvers.program.PERPETUAL`)
+    perpetual : sustain | cyclic | from-start | off (seed 002 Eq. 12; see
+        :data:`swarmsched.solvers.program.PERPETUAL`); ``sustain`` solves the ``cyclic``
+        program first for the steady-state level
     end_energy_j : (S,) or scalar [J], energy each battery must end with, on top of
         the perpetuity rule (``compare`` passes greedy's replayed end energy)
     time_limit_s : wall-clock budget [s] of the build and the solve
@@ -86,6 +120,10 @@ def solve_optimal(problem: ScheduleProblem, method: str = "milp", *, fidelity: s
     station_price : (T, G) [Mbit per unit of station time share] subtracted from the
         objective (the multipliers of a Lagrangian decomposition)
     backend : highs (LP/MILP straight to HiGHS) | cvxpy (the same model through cvxpy)
+    robust_passes : the pass-loss budget G (:mod:`swarmsched.solvers.robust`): maximise
+        the utility guaranteed if any G passes are lost, with buffer room for their data
+        (0: the nominal plan)
+    end_raw_bits, end_downlink_bits : (S,) or scalar [bit], the least each buffer ends with
 
     Returns a :class:`Schedule`; infeasible problems come back with
     ``status == "infeasible"`` and a ``reason``, never an exception.
@@ -93,7 +131,27 @@ def solve_optimal(problem: ScheduleProblem, method: str = "milp", *, fidelity: s
     if method not in OPTIMAL_METHODS:
         raise ValueError(f"method: got {method!r}; expected one of {', '.join(OPTIMAL_METHODS)}")
     perpetual = perpetual_rule(perpetual)
+    robust_passes = _budget(robust_passes)
     t0 = time.perf_counter()
+    if perpetual == "sustain" and fidelity == "maximum":
+        # the maximum model's battery is sized never to bind: its steady state is any start,
+        # and its perpetuity is Eq. 12's (end with the start energy)
+        perpetual = "from-start"
+    if perpetual == "sustain":
+        # the steady state takes at most half of a time limit; the plan from the state, the rest
+        steady = steady_state_energy_j(problem, method, fidelity=fidelity, mip_gap=mip_gap,
+                                       time_limit_s=None if time_limit_s is None else 0.5 * float(time_limit_s))
+        end_energy_j = sustain_end_energy_j(at_fidelity(problem, fidelity), steady, end_energy_j)
+        if time_limit_s is not None:
+            time_limit_s = max(float(time_limit_s) - (time.perf_counter() - t0), 1e-3)
+        sched = solve_optimal(problem, method, fidelity=fidelity, perpetual="off", end_energy_j=end_energy_j,
+                              time_limit_s=time_limit_s, mip_gap=mip_gap, one_mode_per_step=one_mode_per_step,
+                              start=start, station_price=station_price, backend=backend, verbose=verbose,
+                              robust_passes=robust_passes, end_raw_bits=end_raw_bits,
+                              end_downlink_bits=end_downlink_bits)
+        sched.perpetual = "sustain"
+        sched.info["steady_state_energy_j"] = None if steady is None else [float(v) for v in steady]
+        return sched
     p = at_fidelity(problem, fidelity)
     if end_energy_j is not None:
         end_energy_j = np.minimum(np.broadcast_to(np.asarray(end_energy_j, float), (p.n_sat,)), p.battery_capacity_j)
@@ -103,17 +161,29 @@ def solve_optimal(problem: ScheduleProblem, method: str = "milp", *, fidelity: s
     if reason is not None:
         return Schedule.idle(p, method, "infeasible", reason=reason, fidelity=fidelity, perpetual=perpetual,
                              build_seconds=time.perf_counter() - t0)
-    if method == "milp" and start is None and station_price is None:
-        start = greedy(problem, fidelity=fidelity)
+    fallback = None
+    if method == "milp" and station_price is None:
+        # the MIP start, and under a time limit the plan returned when the solver is stopped
+        # before it does better: a heuristic that keeps the rule
+        if start is None or (time_limit_s is not None and not _keeps(problem, start, perpetual, end_energy_j)):
+            deadline = None if time_limit_s is None else \
+                t0 + _HEURISTIC_SHARE * float(time_limit_s) + _HEURISTIC_GRACE_S
+            fallback = greedy_keeping(problem, fidelity=fidelity, perpetual=perpetual, end_energy_j=end_energy_j,
+                                      deadline=deadline)
+        else:
+            fallback = start
+        start = fallback if start is None else start
     budget = None if time_limit_s is None else float(time_limit_s) * (1 - _REPLAY_SHARE)
-    if budget is not None and method == "milp" and start is not None and time.perf_counter() - t0 >= budget:
-        return _out_of_time(start, method, fidelity, time.perf_counter() - t0, "its start plan took the budget")
+    if budget is not None and fallback is not None and time.perf_counter() - t0 >= budget - _SOLVER_SHARE * time_limit_s:
+        return _out_of_time(fallback, method, fidelity, time.perf_counter() - t0,
+                            "its start plan left too little of the budget for the solver")
     model, ix = build_program(p, method, exclusive=is_exclusive(fidelity), perpetual=perpetual,
                               end_energy_j=end_energy_j, one_mode_per_step=one_mode_per_step,
-                              station_price=station_price)
+                              station_price=station_price, robust_passes=robust_passes,
+                              end_raw_bits=end_raw_bits, end_downlink_bits=end_downlink_bits)
     build_s = time.perf_counter() - t0
-    if budget is not None and method == "milp" and start is not None and build_s >= budget:
-        return _out_of_time(start, method, fidelity, build_s, "the program's build took the budget")
+    if budget is not None and fallback is not None and build_s >= budget:
+        return _out_of_time(fallback, method, fidelity, build_s, "the program's build took the budget")
     left = None if budget is None else max(budget - build_s, 1e-3)
     if method == "conic" or backend == "cvxpy":
         res = _solve_cvxpy(model, method, left, mip_gap, verbose, ix.bits_ub_mbit)
@@ -122,16 +192,24 @@ def solve_optimal(problem: ScheduleProblem, method: str = "milp", *, fidelity: s
         # a time limit the start is kept aside instead and returned if the solver does worse
         res = solve_highs(model, time_limit_s=left, mip_gap=mip_gap, verbose=verbose,
                           start=_mip_start(model, ix, start) if method == "milp" and left is None else None)
-    sched = _schedule_from(p, model, ix, res, method, fidelity, perpetual, build_s, start)
-    if method == "milp" and res.status in _STOPPED and start is not None and start.has_plan \
+    sched = _schedule_from(p, model, ix, res, method, fidelity, perpetual, build_s, fallback)
+    if end_energy_j is not None:
+        sched.end_energy_j = np.asarray(end_energy_j, float).copy()
+    if robust_passes:
+        sched.info["robust_passes"] = robust_passes
+    if method == "milp" and res.status in _STOPPED and fallback is not None and fallback.has_plan \
             and sched.method == method and sched.info.get("plan_from") is None:
-        if simulate(problem, start).utility > simulate(problem, sched).utility:
+        if simulate(problem, fallback).utility > simulate(problem, sched).utility:
             bound = sched.bound_bits
-            sched = start.copy_as(method, res.status, reason=(
-                f"{_STOPPED[res.status]}: the MILP's incumbent is below its start plan ({start.method}): the start plan, "
-                + ("with the solver's bound" if bound is not None else "no bound yet")),
-                fidelity=fidelity, build_seconds=build_s, solve_seconds=res.seconds)
+            sched = fallback.copy_as(method, res.status, reason=(
+                f"{_STOPPED[res.status]}: the MILP's incumbent is below its start plan ({fallback.method}, perpetuity "
+                f"{perpetual}): the start plan, {_bound_words(sched.bound_bits)}"), fidelity=fidelity,
+                build_seconds=build_s, solve_seconds=res.seconds)
             sched.bound_bits = bound
+    if method == "milp" and res.status in _STOPPED:
+        sched.mip_gap = _gap(problem, sched)
+        if sched.info.get("cut_at_step") is not None and not np.any(sched.bits):
+            return _out_of_time(sched, method, fidelity, time.perf_counter() - t0, "the solver found nothing better")
     return sched
 
 
@@ -139,10 +217,52 @@ def solve_optimal(problem: ScheduleProblem, method: str = "milp", *, fidelity: s
 _STOPPED = {"time_limit": "time limit", "interrupted": "interrupted (Ctrl-C)"}
 
 
+def _budget(robust_passes) -> int:
+    """``robust_passes`` checked: a whole number of passes >= 0."""
+    if isinstance(robust_passes, bool) or not isinstance(robust_passes, (int, np.integer)) or robust_passes < 0:
+        raise ValueError(f"robust_passes: got {robust_passes!r}; expected a whole number of passes >= 0")
+    return int(robust_passes)
+
+
+def _bound_words(bound_bits) -> str:
+    return ("with the solver's bound" if bound_bits is not None else
+            "no bound (the solver had not finished its root relaxation)")
+
+
+def _keeps(problem: ScheduleProblem, plan: Schedule, perpetual: str, end_energy_j) -> bool:
+    """``plan`` replays without a violation under the perpetuity rule ``perpetual`` and ends
+    with at least ``end_energy_j``."""
+    from dataclasses import replace
+    if not plan.has_plan:
+        return False
+    tr = simulate(problem, replace(plan, perpetual=perpetual))
+    need = -np.inf if end_energy_j is None else np.asarray(end_energy_j, float)
+    tol = 1e-6 * tr.capacity_j + 1e-2
+    return not tr.violations and bool(np.all(tr.final_energy_j >= need - tol))
+
+
+def _gap(problem: ScheduleProblem, plan: Schedule) -> float | None:
+    """Relative gap of a time-limited plan: (bound - replayed bits) / bound, where the bound is
+    in downlinked bits (:func:`_bound_bits`)."""
+    if plan.bound_bits is None or plan.bound_bits <= 0:
+        return None
+    got = simulate(problem, plan).downlinked_bits
+    return float(max(plan.bound_bits - got, 0.0) / plan.bound_bits)
+
+
 def _out_of_time(start: Schedule, method: str, fidelity: str, seconds: float, why: str) -> Schedule:
-    """The start plan, returned when the time limit runs out before the solver starts."""
+    """The start plan (it keeps the perpetuity rule), returned when the time limit runs out
+    before the solver starts; no plan (status ``error``) when the limit cut the start
+    heuristic before it brought anything down."""
+    cut = start.info.get("cut_at_step")
+    if cut is not None and not np.any(start.bits):
+        return start.copy_as(method, "error", reason=(
+            f"time limit: {why} ({seconds:.1f} s), and the start heuristic was cut at step {cut} of "
+            f"{start.duty.shape[1]} before it brought any data down: no plan (give a longer --time-limit)"),
+            fidelity=fidelity, build_seconds=seconds, solve_seconds=0.0, bound_bits=None, mip_gap=None)
     return start.copy_as(method, "time_limit", reason=(
-        f"time limit: {why} ({seconds:.1f} s); the start plan ({start.method}), no bound"),
+        f"time limit: {why} ({seconds:.1f} s); the start plan ({start.method}, perpetuity "
+        f"{start.perpetual}), no bound"),
         fidelity=fidelity, build_seconds=seconds, solve_seconds=0.0, bound_bits=None, mip_gap=None)
 
 
@@ -236,9 +356,10 @@ def _mip_start(model: LinearModel, ix: Index, start: Schedule | None) -> dict | 
         return None
     out = {}
     tx = np.asarray(start.tx_time, float)
-    if ix.y_info is not None:
-        y_s, y_t0, y_g, y_k, y_pass, y_j = ix.y_info
-        passes = find_passes(ix.support.any(axis=3).astype(float))
+    if ix.y_vars is not None:
+        yv = ix.y_vars
+        y_s, y_g, y_k, y_pass, y_j = yv.satellite, yv.station, yv.radio, yv.pass_id, yv.rate_option
+        passes = ix.p.link_passes
         used = np.array([tx[s, passes.start[i]:passes.stop[i], g, k].sum() > 1e-9
                          for s, g, k, i in zip(y_s, y_g, y_k, y_pass)], bool)
         rates = ix.p.rates_bps
@@ -247,10 +368,8 @@ def _mip_start(model: LinearModel, ix: Index, start: Schedule | None) -> dict | 
         chosen = np.array([(rates[k][j] if rates[k] else np.nan) for k, j in zip(y_k, y_j)])
         match = np.where(np.isnan(chosen), True, np.isclose(rate_of, chosen, rtol=1e-6))
         out["y"] = (used & match).astype(float)
-    if ix.v_info is not None:
-        key, v_s = ix.v_info
-        G = ix.p.n_stations
-        v_t, v_g = key // G, key % G
+    if ix.v_vars is not None:
+        v_s, v_t, v_g = ix.v_vars.satellite, ix.v_vars.step, ix.v_vars.station
         out["v"] = (tx[v_s, v_t, v_g, :].sum(axis=-1) > 1e-9).astype(float)
     if model.blocks["x"].integer:
         duty = np.asarray(start.duty, float).reshape(-1)[ix.ax]
@@ -288,12 +407,11 @@ def _decode(p: ScheduleProblem, model: LinearModel, ix: Index, xv: np.ndarray) -
         else:
             np.add.at(bits, idx, ix.bits_coef * w * MBIT)
     used = np.zeros((S, T, G, K), bool)
-    if "y" in model.blocks:
-        y_s, y_t0, y_g, y_k, _, _ = ix.y_info
+    if ix.y_vars is not None:
+        yv = ix.y_vars
         on = model.value(xv, "y") > 0.5
-        if ix.y_paid is not None:   # a pass set up before the horizon is not set up again
-            on &= ~ix.y_paid
-        used[y_s[on], y_t0[on], y_g[on], y_k[on]] = True
+        on &= ~yv.paid              # a pass set up before the horizon is not set up again
+        used[yv.satellite[on], yv.first_step[on], yv.station[on], yv.radio[on]] = True
     mode_proc = np.zeros(S * T * M)
     mode_col = np.zeros(S * T * M)
     if "pm" in model.blocks:
@@ -317,19 +435,24 @@ def _schedule_from(p, model, ix, res: HighsResult, method, fidelity, perpetual, 
         info["attempts"] = res.attempts
     if res.inaccurate:
         info["inaccurate"] = True   # the replay's violations say how much
-    if method in ("lp", "conic") and (any(len(r) > 1 for r in p.rates_bps) or np.any(p.setup_energy_j > 0) or np.any(p.setup_time_s > 0)):
-        # the relaxation ignores pass overheads and discrete rates: a bound, replayed
-        # under its own rules (simulate skips the overhead checks for it)
+    if method == "lp":
+        # the relaxation of the MILP: a bound, replayed under its own rules (the judges skip
+        # the set-up checks for it); it writes no commands
+        info["relaxation"] = ("LP relaxation: continuous rates, no pass set-up energy or time, no minimum pass"
+                              if p.has_pass_decisions or np.any(p.min_pass_s > 0) else
+                              "LP relaxation (no discrete rates or pass overheads here: its value is the MILP's)")
+    elif method == "conic" and (any(len(r) > 1 for r in p.rates_bps) or np.any(p.setup_energy_j > 0)
+                                or np.any(p.setup_time_s > 0)):
         info["relaxation"] = "no pass set-up energy or time, continuous rates"
     common = dict(fidelity=fidelity, build_seconds=build_s, solve_seconds=res.seconds, info=info,
                   perpetual=perpetual)
     bound_bits = _bound_bits(res, model, ix)
     if res.x is None:
         if res.status in _STOPPED and start is not None and start.has_plan:
-            keep = {k: v for k, v in common.items() if k != "perpetual"}   # the start's own rule
+            keep = {k: v for k, v in common.items() if k != "perpetual"}   # the start keeps the rule
             kept = start.copy_as(method, res.status, reason=(
-                f"{_STOPPED[res.status]} before the MILP improved on its start ({start.method}): the start plan, "
-                + ("with the solver's bound" if bound_bits is not None else "no bound yet")), **keep)
+                f"{_STOPPED[res.status]} before the MILP improved on its start ({start.method}, perpetuity "
+                f"{start.perpetual}): the start plan, {_bound_words(bound_bits)}"), **keep)
             kept.bound_bits = bound_bits
             return kept
         reason = res.detail or f"solver status {res.status}"

@@ -216,9 +216,6 @@ def _highs_lp(model: LinearModel, names: bool):
 #: Depth of :func:`keep_interrupted` blocks: inside one, Ctrl-C during a HiGHS solve returns
 #: its best solution so far (status ``interrupted``) instead of raising KeyboardInterrupt.
 _KEEP_INTERRUPTED = 0
-#: A Ctrl-C came inside the current :func:`keep_interrupted` block: later solves of the same
-#: command (a plan made of several solves) return at once, status ``interrupted``, no plan.
-_STOP_REQUESTED = False
 
 
 @contextlib.contextmanager
@@ -226,9 +223,7 @@ def keep_interrupted():
     """Within this block a Ctrl-C stops HiGHS and :func:`solve_highs` returns what it has
     (status ``interrupted``, with its incumbent, bound and gap); elsewhere it raises
     KeyboardInterrupt once the solver has stopped."""
-    global _KEEP_INTERRUPTED, _STOP_REQUESTED
-    if not _KEEP_INTERRUPTED:
-        _STOP_REQUESTED = False
+    global _KEEP_INTERRUPTED
     _KEEP_INTERRUPTED += 1
     try:
         yield
@@ -276,9 +271,6 @@ def solve_highs(model: LinearModel, *, time_limit_s: float | None = None, mip_ga
     import time as _time
 
     import highspy
-    if _KEEP_INTERRUPTED and _STOP_REQUESTED:
-        return HighsResult(status="interrupted", x=None, objective=float("nan"), bound=None, gap=None, seconds=0.0,
-                           detail="Interrupted by user")
     with _quiet_stdout(not verbose):
         h = highspy.Highs()
     h.setOptionValue("output_flag", bool(verbose))
@@ -307,9 +299,6 @@ def solve_highs(model: LinearModel, *, time_limit_s: float | None = None, mip_ga
     status = "interrupted" if interrupted else map_highs_status(text)
     if interrupted and not _KEEP_INTERRUPTED:
         raise KeyboardInterrupt
-    if interrupted:
-        global _STOP_REQUESTED
-        _STOP_REQUESTED = True
     info = h.getInfo()
     sol = h.getSolution()
     # a time-limited LP has no plan to stand behind; a MIP has its incumbent (2 = feasible)

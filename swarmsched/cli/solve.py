@@ -9,6 +9,7 @@ scenario's).
 """
 from __future__ import annotations
 
+import contextlib
 import math
 import re
 import sys
@@ -19,11 +20,12 @@ from typing import Optional
 import numpy as np
 import typer
 
-from swarmsched.cli.app import app
+from swarmsched.cli.app import app, hold_output
 from swarmsched.cli.display import phase
+from swarmsched.cli.tables import compare_csv, compare_table
 from swarmsched.comms.rainfade import CONFIDENCE_RANGE
-from swarmsched.errors import InputError
-from swarmsched.files import check_output_dir, run_folder, run_identity, write_atomic
+from swarmsched.errors import InputError, Interrupted
+from swarmsched.files import check_output_dir, check_output_path, run_folder, run_identity, write_atomic
 from swarmsched.jsonout import dumps
 from swarmsched.ops.assumptions import assumption_lines, plan_assumptions
 from swarmsched.ops.inputs import parse_utc
@@ -91,7 +93,8 @@ def _check_options(method, fidelity, horizon, step, f_dr, time_limit, mip_gap, p
 JUDGES = ("auto", "step", "fine")
 
 
-def _load(instance: str, horizon_s, step, f_dr, fidelity="topological", link_confidence=None):
+def _load(instance: str, horizon_s, step, f_dr, fidelity="topological", link_confidence=None,
+          truncate_at_decay: bool = False):
     from swarmsched.problem.build import build
     if not Path(instance).is_file():
         raise InputError.one(instance, "", instance, "an existing scenario YAML file (instances/*.yaml)")
@@ -99,7 +102,10 @@ def _load(instance: str, horizon_s, step, f_dr, fidelity="topological", link_con
     dur = horizon_s if horizon_s is not None else float(sc.duration_s)
     if step is not None and step > dur:
         raise InputError.one("--step", "step", step, f"seconds in (0, horizon = {dur:g} s]")
-    return build(sc, fidelity=fidelity, horizon_s=horizon_s, step_s=step, f_dr=f_dr, link_confidence=link_confidence)
+    built = build(sc, fidelity=fidelity, horizon_s=horizon_s, step_s=step, f_dr=f_dr, link_confidence=link_confidence,
+                  truncate_at_decay=truncate_at_decay)
+    _say_truncation(built)
+    return built
 
 
 #: Help texts of the daily-loop options ``solve``, ``compare`` and ``conops`` share.
@@ -111,14 +117,23 @@ TLE_FILE_HELP = "TLE / 3LE or OMM (.json/.csv/.xml) file replacing every orbit o
 
 
 def _load_day(instance, horizon, step, f_dr, fidelity, start=None, state=None, state_max_age=None,
-              tle_file=None, keep=None, freeze=None, link_confidence=None):
-    """The day's problem (:func:`swarmsched.ops.day.prepare_day`) from the command-line options."""
+              tle_file=None, keep=None, freeze=None, link_confidence=None, truncate_at_decay: bool = False):
+    """The day's problem (:func:`swarmsched.ops.day.prepare_day`) from the command-line options;
+    a horizon cut at a decay is said on stderr."""
     from swarmsched.ops.day import prepare_day
-    return prepare_day(instance, fidelity=fidelity, horizon_s=parse_duration(horizon) if horizon else None,
-                       step_s=step, f_dr=f_dr, start_utc=parse_utc(start) if start else None, element_file=tle_file,
-                       state_file=state, keep=keep, freeze_s=parse_duration(freeze, "--freeze") if freeze else None,
-                       state_max_age_s=parse_duration(state_max_age, "--state-max-age") if state_max_age
-                       else STATE_MAX_AGE_S, link_confidence=link_confidence)
+    day = prepare_day(instance, fidelity=fidelity, horizon_s=parse_duration(horizon) if horizon else None,
+                      step_s=step, f_dr=f_dr, start_utc=parse_utc(start) if start else None, element_file=tle_file,
+                      state_file=state, keep=keep, freeze_s=parse_duration(freeze, "--freeze") if freeze else None,
+                      state_max_age_s=parse_duration(state_max_age, "--state-max-age") if state_max_age
+                      else STATE_MAX_AGE_S, link_confidence=link_confidence, truncate_at_decay=truncate_at_decay)
+    _say_truncation(day.built)
+    return day
+
+
+def _say_truncation(built) -> None:
+    for note in built.notes:
+        if note.startswith("horizon truncated"):
+            print(f"warning: {note}", file=sys.stderr)
 
 
 def _assumed(summ: dict, day, perpetual: str) -> dict:
@@ -138,35 +153,35 @@ def _fine(built, schedule, judge: str):
 
 
 def _console():
-    from rich.console import Console
-    con = Console()
-    # piped or captured output: wide enough that the tables do not wrap their headers
-    return con if con.is_terminal else Console(width=220)
+    from swarmsched.cli.display import console
+    return console()
 
 
 def _pct(x) -> str:
-    return "-" if x is None else f"{100.0 * x:.2f}"
+    from swarmsched.cli.display import fixed
+    return fixed(None if x is None else 100.0 * x, 2)
 
 
-def _print_summary(summ: dict, schedule, trace, built, out_dir=None) -> None:
+def _print_summary(summ: dict, schedule, trace, built, out_dir=None, written=None) -> None:
     from rich.markup import escape
-    from rich.table import Table
 
+    from swarmsched.cli.display import fixed
+    from swarmsched.cli.tables import fitted_table
     from swarmsched.report.tables import pass_rows
     con = _console()
     kind = " (relaxation: a bound, not a plan to fly)" if summ.get("relaxation") else ""
-    t = Table(title=escape(f"{summ['instance']}: {summ['method']}{kind} / {summ['fidelity']} / "
-                           f"{summ['perpetual_label']} -> {summ['status']}"))
-    for c in ("satellite", "downlinked [Mbit]", "collected [Mbit]", "on board at end [Mbit]", "start SoC [%]",
-              "min SoC [%]", "final SoC [%]", "passes used"):
-        t.add_column(escape(c), justify="left" if c == "satellite" else "right")
     passes = pass_rows(built, schedule, trace)
+    cells = []
     for name, v in summ["per_satellite"].items():
         n_used = sum(1 for r in passes if r["satellite"] == name and r["used"])
         n_all = sum(1 for r in passes if r["satellite"] == name)
-        t.add_row(name, f"{v['downlinked_bits'] / 1e6:.3f}", f"{v['collected_bits'] / 1e6:.3f}",
-                  f"{v['onboard_end_bits'] / 1e6:.3f}", _pct(v["initial_soc"]), _pct(v["min_soc"]),
-                  _pct(v["final_soc"]), f"{n_used}/{n_all}")
+        cells.append([name, fixed(v["downlinked_bits"] / 1e6), fixed(v["collected_bits"] / 1e6),
+                      fixed(v["onboard_end_bits"] / 1e6), _pct(v["initial_soc"]), _pct(v["min_soc"]),
+                      _pct(v["final_soc"]), f"{n_used}/{n_all}"])
+    t = fitted_table(f"{summ['instance']}: {summ['method']}{kind} / {summ['fidelity']} / {summ['perpetual_label']} "
+                     f"-> {summ['status']}", ["satellite", "downlinked\n[Mbit]", "collected\n[Mbit]",
+                                              "on board at\nend [Mbit]", "start\nSoC [%]", "min\nSoC [%]",
+                                              "final\nSoC [%]", "passes\nused"], cells)
     con.print(t)
     bound = summ["bound_bits"]
     con.print(f"downlinked ({summ['judge']} replay): {summ['downlinked_bits'] / 1e6:.3f} Mbit; utility "
@@ -191,6 +206,9 @@ def _print_summary(summ: dict, schedule, trace, built, out_dir=None) -> None:
         con.print(escape(f"  {v['kind']}: {v['satellite']} {v['utc']}: {v['amount']:.6g} {v['unit']}"))
     if schedule.reason:
         con.print(escape(f"reason: {schedule.reason}"))
+    for note in built.notes:
+        if note.startswith("horizon truncated"):
+            con.print(escape(f"note: {note}"))
     if summ.get("relaxation"):
         con.print(escape(f"relaxation: {summ['relaxation']}; a bound on what the MILP can plan: no commands.csv "
                          "or passes.ics"))
@@ -209,20 +227,20 @@ def _print_summary(summ: dict, schedule, trace, built, out_dir=None) -> None:
         for line in assumption_lines(summ["assumptions"]):
             con.print(escape(f"assumed: {line}"))
     if out_dir is not None:
-        con.print(f"written: {out_dir}/ (schedule.csv, passes.csv, timeline.csv, summary.json, problem.npz, "
-                  "schedule.npz, " + ("report.html)" if summ.get("relaxation") else "commands.csv, passes.ics, report.html)"))
+        con.print(escape(f"written: {out_dir}/ ({', '.join(written or [])})"))
+
+
+#: What an interrupted solve writes at once: the plan, its summary and its problem (the
+#: tables and products that take seconds more on a long horizon are left out, and listed).
+INTERRUPTED_FILES = ("schedule.csv", "summary.json", "problem.npz", "schedule.npz")
 
 
 def _write_outputs(out: Path, built, schedule, trace, summ, plot: bool, force: bool = False,
-                   options: dict | None = None, day=None) -> None:
-    """The run's files, written into a temporary folder that then replaces ``out`` as a whole."""
-    from swarmsched.report.tables import (
-        dumps,
-        pass_rows,
-        rows_to_csv,
-        schedule_rows,
-        timeline_rows,
-    )
+                   options: dict | None = None, day=None) -> list[str]:
+    """The run's files, written into a temporary folder that then replaces ``out`` as a whole;
+    returns their names."""
+    from swarmsched.report.products import PRODUCT_NAMES, write_plan_products
+    from swarmsched.report.tables import dumps, pass_rows, rows_to_csv, schedule_csv, timeline_rows
     full = dict(summ)
     full.update({"f_dr": built.f_dr,
                  "final_energy_j": {n: float(trace.energy_j[s, -1]) for s, n in enumerate(built.problem.satellite_names)},
@@ -232,24 +250,38 @@ def _write_outputs(out: Path, built, schedule, trace, summ, plot: bool, force: b
     if day is not None:
         from swarmsched.ops.day import identity_inputs
         full["identity"]["inputs"] = identity_inputs(day)
-    texts = {"schedule.csv": rows_to_csv(schedule_rows(built, schedule, trace)),
-             "passes.csv": rows_to_csv(pass_rows(built, schedule, trace)),
-             "timeline.csv": rows_to_csv(timeline_rows(built, schedule, trace)),
-             "summary.json": dumps(full) + "\n"}
+    tables = {"schedule.csv": schedule_csv, "passes.csv": lambda *a: rows_to_csv(pass_rows(*a)),
+              "timeline.csv": lambda *a: rows_to_csv(timeline_rows(*a))}
+    names = list(tables) + ["summary.json", "problem.npz", "schedule.npz", *PRODUCT_NAMES]
+    if schedule.status == "interrupted":
+        names = list(INTERRUPTED_FILES)
+        full["files_not_written"] = [n for n in list(tables) + list(PRODUCT_NAMES) if n not in names]
     with run_folder(out, force) as tmp:
-        for name, text in texts.items():
-            write_atomic(tmp / name, text)
+        for name in names:
+            if name in tables:
+                write_atomic(tmp / name, tables[name](built, schedule, trace))
+        write_atomic(tmp / "summary.json", dumps(full) + "\n")
         write_atomic(tmp / "problem.npz", built.problem.to_npz_bytes())
         write_atomic(tmp / "schedule.npz", schedule.to_npz_bytes())
-        from swarmsched.report.products import write_plan_products
-        write_plan_products(tmp, built, schedule, trace, summ)
+        if schedule.status != "interrupted":
+            names = [n for n in names if n not in PRODUCT_NAMES] + [
+                Path(p).name for p in write_plan_products(tmp, built, schedule, trace, summ)]
         if plot:
             from swarmsched.report.figures import write_figures
-            write_figures(tmp, built, schedule, trace)
+            names += [Path(p).name for p in write_figures(tmp, built, schedule, trace) or []]
+    return names
 
 
-def _exit_for(schedule) -> None:
+def _exit_for(schedule, out=None) -> None:
     from swarmsched.judge.status import EXIT_CODES, is_clean
+    if schedule.status == "interrupted":
+        bound, gap = schedule.bound_bits, schedule.mip_gap
+        figures = ", ".join(x for x in (
+            f"solver bound {bound / 1e6:.3f} Mbit" if bound is not None and np.isfinite(bound) else "",
+            f"MIP gap {gap:.2e}" if gap is not None and np.isfinite(gap) else "") if x)
+        kept = f"written to {out}/ with status interrupted" if out is not None else "not written (no --out)"
+        raise Interrupted(f"interrupted: the solver stopped; the best plan found so far"
+                          f"{' (' + figures + ')' if figures else ''} is {kept}")
     if not is_clean(schedule.status) and schedule.reason:
         print(f"status {schedule.status}: {schedule.reason}", file=sys.stderr)
     code = EXIT_CODES.get(schedule.status, 1)
@@ -278,6 +310,7 @@ def solve(
     exclusivity: str = typer.Option("step", "--exclusivity", help="lp | milp: station sharing per step (hand-over at any step end) or per contact (hand-over where a pass starts or stops); decompose always uses contacts"),
     orbits: int = typer.Option(2, "--orbits", help="rolling: orbits planned ahead [count]", min=1),
     judge: str = typer.Option("auto", "--judge", help="replay that judges the plan: auto (default: fine where its work estimate allows, a week of ten satellites; else step) | step | fine (1 s, geometry recomputed)"),
+    truncate_at_decay: bool = typer.Option(False, "--truncate-at-decay", help="plan only up to the last step a decaying satellite can be propagated (said in every product); otherwise such a satellite is refused"),
     export: Optional[str] = typer.Option(None, "--export", help="also write the LP/MILP as FILE.mps or FILE.lp"),
     scheduler: Optional[str] = typer.Option(None, "--scheduler", help="decompose: address of an existing Dask scheduler (tcp://host:8786)"),
     workers: Optional[int] = typer.Option(None, "--workers", help="decompose: LocalCluster worker processes [count] (default 2; 0: serial)", min=0),
@@ -301,6 +334,7 @@ def solve(
     if plot and out is None:
         raise InputError.one("--plot", "output directory", None, "--out DIR (the figures go there)")
     if out is not None:
+        hold_output("--out", out)        # one run at a time into one folder, from the check to the end
         check_output_dir("--out", out, force)
     if exclusivity not in ("step", "contact"):
         raise InputError.one("--exclusivity", "", exclusivity, "step or contact")
@@ -317,14 +351,16 @@ def solve(
         raise InputError.one("--export", "model file", export, "FILE.mps or FILE.lp with --method lp or milp")
     with phase("geometry, power and the problem's arrays"):
         day = _load_day(instance, horizon, step, f_dr, fidelity, start, state, state_max_age, tle_file, keep, freeze,
-                        link_confidence)
+                        link_confidence, truncate_at_decay)
         built = day.built
     if export is not None:
         from swarmsched.solvers import export_model
         export_model(built.problem, export, method, fidelity=fidelity, perpetual=perpetual,
                      one_mode_per_step=one_mode_per_step, exclusivity=exclusivity)
     t0 = time.perf_counter()   # the time limit covers the program's build, the solve and the replay
-    with phase(f"{method}: build, solve and replay"):
+    from swarmsched.solvers.model import keep_interrupted
+    keep_plan = keep_interrupted() if method in ("lp", "milp") else contextlib.nullcontext()
+    with phase(f"{method}: build, solve and replay"), keep_plan:   # Ctrl-C in HiGHS: the plan so far
         schedule, trace = plan_day(day, method, fidelity=fidelity, perpetual=perpetual,
                                time_limit_s=_remaining(time_limit, t0), one_mode_per_step=one_mode_per_step,
                                **({"orbits": orbits} if method == "rolling" else {}),
@@ -333,7 +369,7 @@ def solve(
                                **({"mip_gap": mip_gap} if mip_gap is not None else {}),
                                **({"robust_passes": robust_passes} if robust_passes else {}))
     with phase("the judge's replay"):
-        fine = _fine(built, schedule, judge)
+        fine = _fine(built, schedule, judge if schedule.status != "interrupted" else "step")
     summ = _assumed(summary(instance, built, schedule, trace, judge="fine" if fine else "step", fine=fine), day,
                     schedule.perpetual)
     if robust_passes and schedule.has_plan:
@@ -342,18 +378,19 @@ def solve(
             summ["robust"] = guaranteed(built.problem, schedule, robust_passes)
     if link_confidence is not None:
         summ["link_confidence"] = {k: v for k, v in built.link_margin.items() if k != "fade_db"}
+    written = None
     if out is not None:
         with phase("report: tables, products and figures"):
-                _write_outputs(Path(out), built, schedule, trace, summ, plot, force,
+            written = _write_outputs(Path(out), built, schedule, trace, summ, plot, force,
                            dict(method=method, fidelity=fidelity, f_dr=f_dr, time_limit=time_limit, mip_gap=mip_gap,
                                 perpetual=perpetual, one_mode_per_step=one_mode_per_step, orbits=orbits, judge=judge,
                                 plot=plot, start=start, state_max_age=state_max_age, freeze=freeze, robust_passes=robust_passes,
-                                link_confidence=link_confidence), day)
+                                link_confidence=link_confidence, truncate_at_decay=truncate_at_decay), day)
     if as_json:
         print(dumps(summ, allow_nan=False))
     else:
-        _print_summary(summ, schedule, trace, built, out)
-    _exit_for(schedule)
+        _print_summary(summ, schedule, trace, built, out, written)
+    _exit_for(schedule, out)
 
 
 def _compare_json(instance, built, rows, judge: str = "step") -> dict:
@@ -379,6 +416,9 @@ def compare(
     mip_gap: Optional[float] = typer.Option(None, "--mip-gap", help="relative MIP gap [fraction], in [0, 1)"),
     orbits: int = typer.Option(2, "--orbits", help="rolling: orbits planned ahead [count]", min=1),
     judge: str = typer.Option("auto", "--judge", help="replay that judges every plan: auto (default: fine where its work estimate allows; else step) | step | fine (1 s, geometry recomputed)"),
+    truncate_at_decay: bool = typer.Option(False, "--truncate-at-decay", help="plan only up to the last step a decaying satellite can be propagated (said in every product); otherwise such a satellite is refused"),
+    wide: bool = typer.Option(False, "--wide", help="every column on the console (the default fits a 100-column terminal)"),
+    csv_out: Optional[str] = typer.Option(None, "--csv", help="also write every column of every plan to this CSV file (units as the keys say)"),
     as_json: bool = typer.Option(False, "--json", help="print {schema_version, instance, rows: [...]}"),
     start: Optional[str] = typer.Option(None, "--start", help=START_HELP),
     state: Optional[str] = typer.Option(None, "--state", help=STATE_HELP),
@@ -388,12 +428,16 @@ def compare(
     """Every baseline (greedy, energy-aware, rolling) beside the LP bound and the MILP,
     from the scenario's state and as the steady state (cyclic)."""
     from rich.markup import escape
-    from rich.table import Table
 
     from swarmsched.solvers.compare import compare_plans
     horizon_s = _check_options(None, fidelity, horizon, step, f_dr, time_limit, mip_gap, judge=judge)
+    if csv_out is not None:
+        if Path(csv_out).suffix.lower() != ".csv":
+            raise InputError.one("--csv", "", csv_out, "a .csv file name")
+        check_output_path("--csv", csv_out)
     with phase("geometry, power and the problem's arrays"):
-        day = _load_day(instance, horizon, step, f_dr, fidelity, start, state, state_max_age, tle_file)
+        day = _load_day(instance, horizon, step, f_dr, fidelity, start, state, state_max_age, tle_file,
+                        truncate_at_decay=truncate_at_decay)
         built = day.built
     with phase("every baseline and the optimum: build, solve and replay"):
         rows = compare_plans(built.problem, fidelity, time_limit_s=time_limit, mip_gap=mip_gap, orbits=orbits)
@@ -403,22 +447,9 @@ def compare(
     if as_json:
         print(dumps(doc, allow_nan=False))
         return
-    t = Table(title=escape(f"{instance}: {fidelity}"))
-    fine_col = any("fine" in sm for sm in doc["rows"])
-    for c in ("plan", "kind", "status", "downlinked [Mbit]") + (("step replay [Mbit]",) if fine_col else ()) + (
-              "vs greedy", "vs best heuristic", "collected [Mbit]",
-              "on board at end [Mbit]", "start SoC [%]", "min SoC [%]", "final SoC [%]", "passes used",
-              "violations", "time [s]", "gap"):
-        t.add_column(escape(c), justify="left" if c in ("plan", "kind", "status") else "right")
-    gain = lambda x: "-" if x is None else f"{100 * x:+.1f} %"
-    for sm in doc["rows"]:
-        onboard = sum(v["onboard_end_bits"] for v in sm["per_satellite"].values())
-        step_col = (f"{sm.get('step', sm)['downlinked_bits'] / 1e6:.3f}",) if fine_col else ()
-        t.add_row(sm["plan"], sm["kind"], sm["status"], f"{sm['downlinked_bits'] / 1e6:.3f}", *step_col,
-                  gain(sm["gain_over_greedy"]), gain(sm["gain_over_best_heuristic"]),
-                  f"{sm['data']['collected_bits'] / 1e6:.3f}", f"{onboard / 1e6:.3f}", _pct(sm["initial_soc"]),
-                  _pct(sm["min_soc"]), _pct(sm["final_soc"]), str(sm["passes_used"]), str(sm["violations"]),
-                  f"{sm['seconds']:.2f}", "-" if sm["mip_gap"] is None else f"{sm['mip_gap']:.1e}")
+    if csv_out is not None:
+        write_atomic(csv_out, compare_csv(doc))
+    t = compare_table(doc, f"{instance}: {fidelity}", wide=wide, fine=any("fine" in sm for sm in doc["rows"]))
     con = _console()
     con.print(t)
     for sm in doc["rows"]:

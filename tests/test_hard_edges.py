@@ -588,6 +588,25 @@ def test_ctrl_c_stops_highs_within_a_second_and_keeps_its_incumbent():
     assert time.perf_counter() - sent["t"] < 2.0
 
 
+def test_after_ctrl_c_the_next_solve_of_the_same_plan_does_not_start():
+    """A plan made of several solves (the steady state, then the plan from the state): once
+    Ctrl-C stopped one, the rest return ``interrupted`` at once; a new block solves again."""
+    import signal
+    import threading
+    from swarmsched.solvers.model import keep_interrupted, solve_highs
+    model, _ = _knapsack()
+    threading.Timer(1.0, lambda: os.kill(os.getpid(), signal.SIGINT)).start()
+    with keep_interrupted():
+        first = solve_highs(model, mip_gap=0.0)
+        t0 = time.perf_counter()
+        second = solve_highs(model, mip_gap=0.0, time_limit_s=30.0)
+        assert time.perf_counter() - t0 < 0.5
+    assert first.status == "interrupted" and second.status == "interrupted" and second.x is None
+    with keep_interrupted():
+        third = solve_highs(model, mip_gap=0.5, time_limit_s=5.0)
+    assert third.status != "interrupted" and third.x is not None
+
+
 def _wait_for_highs(pid: int, timeout_s: float = 300.0) -> bool:
     """Wait until process ``pid`` runs HiGHS: its solve runs in threads of their own, so the
     process gains threads (counted in /proc) over those it had once imported."""

@@ -216,6 +216,10 @@ def _highs_lp(model: LinearModel, names: bool):
 #: Depth of :func:`keep_interrupted` blocks: inside one, Ctrl-C during a HiGHS solve returns
 #: its best solution so far (status ``interrupted``) instead of raising KeyboardInterrupt.
 _KEEP_INTERRUPTED = 0
+#: Set by a Ctrl-C inside a :func:`keep_interrupted` block: the solves after it in the same
+#: block (a plan made of several solves, such as the steady state before the plan) return
+#: ``interrupted`` at once instead of starting.
+_INTERRUPT_REQUESTED = False
 
 
 @contextlib.contextmanager
@@ -223,12 +227,16 @@ def keep_interrupted():
     """Within this block a Ctrl-C stops HiGHS and :func:`solve_highs` returns what it has
     (status ``interrupted``, with its incumbent, bound and gap); elsewhere it raises
     KeyboardInterrupt once the solver has stopped."""
-    global _KEEP_INTERRUPTED
+    global _KEEP_INTERRUPTED, _INTERRUPT_REQUESTED
+    if not _KEEP_INTERRUPTED:
+        _INTERRUPT_REQUESTED = False
     _KEEP_INTERRUPTED += 1
     try:
         yield
     finally:
         _KEEP_INTERRUPTED -= 1
+        if not _KEEP_INTERRUPTED:
+            _INTERRUPT_REQUESTED = False
 
 
 def _run_interruptible(h) -> bool:
@@ -271,6 +279,10 @@ def solve_highs(model: LinearModel, *, time_limit_s: float | None = None, mip_ga
     import time as _time
 
     import highspy
+    global _INTERRUPT_REQUESTED
+    if _KEEP_INTERRUPTED and _INTERRUPT_REQUESTED:
+        return HighsResult(status="interrupted", x=None, objective=float("nan"), bound=None, gap=None,
+                           seconds=0.0, detail="not started: interrupted")
     with _quiet_stdout(not verbose):
         h = highspy.Highs()
     h.setOptionValue("output_flag", bool(verbose))
@@ -299,6 +311,7 @@ def solve_highs(model: LinearModel, *, time_limit_s: float | None = None, mip_ga
     status = "interrupted" if interrupted else map_highs_status(text)
     if interrupted and not _KEEP_INTERRUPTED:
         raise KeyboardInterrupt
+    _INTERRUPT_REQUESTED = _INTERRUPT_REQUESTED or interrupted
     info = h.getInfo()
     sol = h.getSolution()
     # a time-limited LP has no plan to stand behind; a MIP has its incumbent (2 = feasible)

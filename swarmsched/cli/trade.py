@@ -10,7 +10,7 @@ from typing import List, Optional
 
 import typer
 
-from swarmsched.cli.app import app
+from swarmsched.cli.app import app, hold_output
 from swarmsched.cli.display import console_frame, console_label
 from swarmsched.errors import InputError
 from swarmsched.files import (
@@ -378,6 +378,7 @@ def _montecarlo_journals(instance: str, out: Optional[str], means: list[float], 
     """
     if out is None:
         return [None] * len(means)
+    hold_output("--out", out)      # one run at a time into one table, to the command's end
     table = Path(out)
     journals = [table.with_name(f"{table.name}.mean{m:g}.partial.csv") for m in means]
     earlier = sorted(table.parent.glob(f"{table.name}.mean*.partial.csv"))

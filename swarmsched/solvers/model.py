@@ -28,7 +28,7 @@ import scipy.sparse as sp
 
 from swarmsched.judge.status import map_highs_status
 
-__all__ = ["VarBlock", "LinearModel", "HighsResult", "solve_highs", "to_cvxpy", "write_model"]
+__all__ = ["VarBlock", "LinearModel", "HighsResult", "solve_highs", "keep_interrupted", "to_cvxpy", "write_model"]
 
 
 @dataclass
@@ -176,7 +176,7 @@ class LinearModel:
 class HighsResult:
     """What HiGHS returned: model status text, primal vector, objective, bound, gap."""
 
-    status: str                 # optimal | time_limit | infeasible | unbounded | error
+    status: str                 # optimal | time_limit | interrupted | infeasible | unbounded | error
     x: np.ndarray | None
     objective: float
     bound: float | None
@@ -213,6 +213,60 @@ def _highs_lp(model: LinearModel, names: bool):
     return lp
 
 
+#: Depth of :func:`keep_interrupted` blocks: inside one, Ctrl-C during a HiGHS solve returns
+#: its best solution so far (status ``interrupted``) instead of raising KeyboardInterrupt.
+_KEEP_INTERRUPTED = 0
+#: Set by a Ctrl-C inside a :func:`keep_interrupted` block: the solves after it in the same
+#: block (a plan made of several solves, such as the steady state before the plan) return
+#: ``interrupted`` at once instead of starting.
+_INTERRUPT_REQUESTED = False
+
+
+@contextlib.contextmanager
+def keep_interrupted():
+    """Within this block a Ctrl-C stops HiGHS and :func:`solve_highs` returns what it has
+    (status ``interrupted``, with its incumbent, bound and gap); elsewhere it raises
+    KeyboardInterrupt once the solver has stopped."""
+    global _KEEP_INTERRUPTED, _INTERRUPT_REQUESTED
+    if not _KEEP_INTERRUPTED:
+        _INTERRUPT_REQUESTED = False
+    _KEEP_INTERRUPTED += 1
+    try:
+        yield
+    finally:
+        _KEEP_INTERRUPTED -= 1
+        if not _KEEP_INTERRUPTED:
+            _INTERRUPT_REQUESTED = False
+
+
+def _run_interruptible(h) -> bool:
+    """Run HiGHS in its own thread and wait in this one, so that Ctrl-C reaches Python at once;
+    on Ctrl-C ask the solver to stop (its interrupt callbacks, polled within a fraction of a
+    second) and wait for it.  Returns whether it was interrupted."""
+    import threading
+
+    if threading.current_thread() is not threading.main_thread() or not hasattr(h, "startSolve"):
+        h.run()          # signals only reach the main thread: nothing to wait for elsewhere
+        return False
+    h.HandleUserInterrupt = True
+    h.startSolve()
+    interrupted = False
+    while True:
+        # wait on highspy's own lock: an interrupted Thread.join can leave a live thread
+        # marked as finished
+        try:
+            while not h.wait(0.05)[0]:
+                pass
+            break
+        except KeyboardInterrupt:
+            interrupted = True
+            h.cancelSolve()       # a second Ctrl-C while it stops is the same request
+            # presolve polls no interrupt callback but does read the time limit: end it too
+            h.setOptionValue("time_limit", 1e-6)
+    h.HandleUserInterrupt = False
+    return interrupted
+
+
 def solve_highs(model: LinearModel, *, time_limit_s: float | None = None, mip_gap: float = 1e-4,
                 start: dict | None = None, verbose: bool = False) -> HighsResult:
     """Solve with HiGHS.
@@ -225,6 +279,10 @@ def solve_highs(model: LinearModel, *, time_limit_s: float | None = None, mip_ga
     import time as _time
 
     import highspy
+    global _INTERRUPT_REQUESTED
+    if _KEEP_INTERRUPTED and _INTERRUPT_REQUESTED:
+        return HighsResult(status="interrupted", x=None, objective=float("nan"), bound=None, gap=None,
+                           seconds=0.0, detail="not started: interrupted")
     with _quiet_stdout(not verbose):
         h = highspy.Highs()
     h.setOptionValue("output_flag", bool(verbose))
@@ -247,14 +305,19 @@ def solve_highs(model: LinearModel, *, time_limit_s: float | None = None, mip_ga
             if idx:
                 h.setSolution(int(sum(i.size for i in idx)), np.concatenate(idx).astype(np.int32),
                               np.concatenate(val))
-        h.run()
+        interrupted = _run_interruptible(h)
     seconds = _time.perf_counter() - t0
     text = h.modelStatusToString(h.getModelStatus())
-    status = map_highs_status(text)
+    status = "interrupted" if interrupted else map_highs_status(text)
+    if interrupted and not _KEEP_INTERRUPTED:
+        raise KeyboardInterrupt
+    _INTERRUPT_REQUESTED = _INTERRUPT_REQUESTED or interrupted
     info = h.getInfo()
     sol = h.getSolution()
     # a time-limited LP has no plan to stand behind; a MIP has its incumbent (2 = feasible)
     has_x = bool(sol.value_valid) and (status == "optimal" or (is_mip and int(info.primal_solution_status) == 2))
+    if status == "interrupted" and not is_mip:
+        has_x = False      # an interrupted simplex holds no plan to stand behind
     x = np.asarray(sol.col_value, float) if has_x else None
     obj = float(info.objective_function_value) if has_x else float("nan")
     if is_mip:
@@ -262,6 +325,8 @@ def solve_highs(model: LinearModel, *, time_limit_s: float | None = None, mip_ga
         gap = float(info.mip_gap) if has_x and np.isfinite(info.mip_gap) else None
     else:
         bound, gap = (obj, 0.0) if status == "optimal" else (None, None)
+    if status == "interrupted" and bound is not None and (not has_x or bound < obj - 1e-9 * max(1.0, abs(obj))):
+        bound, gap = None, None     # stopped before the search had a bound (HiGHS reports 0)
     return HighsResult(status=status, x=x, objective=obj, bound=bound, gap=gap, seconds=seconds, detail=text)
 
 

@@ -64,11 +64,12 @@ def test_loss_draws_have_their_probability():
 def test_montecarlo_plans_json_and_figure(tmp_path, capsys):
     png = tmp_path / "loss.png"
     args = ["montecarlo", str(RAX4), "--pass-loss", "0.3", "--plans", "milp,robust", "--robust-passes", "1",
-            "--runs", "20", "--seed", "3", "--json", "--plot", str(png)]
+            "--runs", "20", "--seed", "3", "--perpetual", "cyclic", "--json", "--plot", str(png)]
     assert swarmsched.cli.main(args) == 0
     out = json.loads(capsys.readouterr().out)
     nom, rob = out["plans"]["milp"], out["plans"]["robust"]
     assert out["runs"] == 20 and out["budget"] == 1 and png.stat().st_size > 10_000
+    assert out["perpetual"] == nom["perpetual"] == rob["perpetual"] == "cyclic"
     for r in (nom, rob):
         assert r["p5_bits"] <= r["p50_bits"] <= r["guaranteed"]["nominal_bits"] + 1.0
         assert 0.0 < r["lowest_soc"] <= 1.0
@@ -77,6 +78,7 @@ def test_montecarlo_plans_json_and_figure(tmp_path, capsys):
 
 
 @pytest.mark.parametrize("args, option", [(["--plans", "milp,warp"], "--plans"), (["--pass-loss", "1.5"], "--pass-loss"),
+                                          (["--plans", "milp", "--perpetual", "forever"], "--perpetual"),
                                           (["--plans", "milp", "--availability", "/nonexistent.csv"], "--availability")])
 def test_bad_pass_loss_options_exit_2(args, option, capsys):
     code = swarmsched.cli.main(["montecarlo", str(RAX4), *args])

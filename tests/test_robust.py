@@ -8,8 +8,10 @@ import pytest
 from swarmsched.judge.simulate import simulate
 from swarmsched.problem.problem import ScheduleProblem
 from swarmsched.solvers.methods import solve
-from swarmsched.solvers.robust import counting_segments, station_passes
+from swarmsched.solvers.robust import counting_segments, guaranteed_utility, station_passes
 from swarmsched.uncertainty.passloss import (
+    _replanner,
+    fly,
     guaranteed,
     lost_schedule,
     pass_loss_probability,
@@ -45,6 +47,45 @@ def test_guaranteed_data_of_a_spread_plan_is_hand_solved():
         assert g["nominal_bits"] == pytest.approx(200e3, rel=1e-6)
     nominal = guaranteed(p, solve(p, "lp", perpetual="from-start"), 2)
     assert nominal["guaranteed_bits"] <= 200e3 / 3 + 1.0
+
+
+@pytest.mark.parametrize("G, guarantee", [(1, 180e3), (2, 60e3)])
+def test_robust_plan_sends_what_its_guarantee_leaves_free(G, guarantee):
+    # 400 kbit on board, passes of 60, 120 and 240 kbit: G = 1 guarantees the two smallest
+    # (60 + 120), G = 2 the smallest (60); the largest pass is then free to carry the rest,
+    # 400 - 180 = 220 kbit (G = 2: 400 - 60 in the two larger passes), so every robust plan
+    # also sends all 400 kbit, though sending costs energy (2 W, 800 J of the 1000 J margin)
+    vis = np.zeros(T)
+    vis[[1, 4, 5, 8, 9, 10, 11]] = 1.0
+    p = ScheduleProblem.tiny(np.full(T, 5.0), vis, rate_bps=1000.0, downlink_initial_bits=400e3,
+                             fix_initial_buffers=True, idle_load_w=5.0, capacity_j=2000.0, min_j=1000.0,
+                             initial_j=2000.0)
+    for method in ("lp", "milp"):
+        plan = solve(p, method, perpetual="off", robust_passes=G)
+        g = guaranteed(p, plan, G)
+        assert g["exhaustive"] and g["guaranteed_bits"] == pytest.approx(guarantee, rel=1e-6)
+        assert guaranteed_utility(p, plan, G) == pytest.approx(guarantee, rel=1e-6)
+        assert g["nominal_bits"] == pytest.approx(400e3, rel=1e-6)
+
+
+def test_replanned_windows_keep_the_sustain_end_energy():
+    # idle balances the array but for 120 J of surplus in the last two steps; a downlink
+    # step costs 120 J, so the steady state starts at least 120 J above the 1000 J floor and
+    # a plan from 1500 J must end above the floor.  Re-planned after a lost pass, the window
+    # has that pass's data still on board and must not spend below that end energy to send it
+    solar = np.full(T, 5.0)
+    solar[-2:] = 6.0
+    p = ScheduleProblem.tiny(solar, VIS, rate_bps=1000.0, downlink_initial_bits=0.0,
+                             collect_bps=np.full((1, T), 1000.0), mode_collects=np.array([[True, False]]),
+                             collect_to_downlink=True, fix_initial_buffers=True, capacity_j=2000.0, min_j=1000.0,
+                             initial_j=1500.0, idle_load_w=5.0)
+    plan = solve(p, "milp", robust_passes=1)
+    end_j = plan.end_energy_j[0]
+    assert plan.perpetual == "sustain" and 1120.0 - 1e-6 <= end_j <= 1500.0
+    for lost in ([True, False, False], [False, True, False]):
+        flown = fly(p, plan, np.array(lost), _replanner(solve, "milp", 1))
+        assert flown["violations"] == 0
+        assert flown["trace"].final_energy_j[0] >= end_j - 1e-6
 
 
 def test_buffer_room_for_lost_data_is_hand_solved():
@@ -104,16 +145,35 @@ def test_bad_budget_is_refused():
         solve(p, "lp", robust_passes=-1)
 
 
-@pytest.mark.slow
-def test_rax_day_robust_plan_beats_nominal_p5_and_keeps_its_mean():
+@pytest.fixture(scope="module")
+def rax_day():
     from swarmsched.problem.build import build_problem
     from swarmsched.scenario import load_scenario
 
-    p = build_problem(load_scenario("instances/rax-1day-fdr4.yaml"))
-    out = pass_loss_study(p, ["milp", "robust"], pass_loss_probability(p, 0.2), budget=2, runs=200, seed=0)
+    return build_problem(load_scenario("instances/rax-1day-fdr4.yaml"))
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("rule", ["cyclic", "sustain"])
+def test_rax_day_robust_plan_against_nominal(rule, rax_day, request):
+    if "slow" not in (request.config.option.markexpr or ""):
+        pytest.skip("slow: run with pytest -m slow")
+    p = rax_day
+    out = pass_loss_study(p, ["milp", "robust"], pass_loss_probability(p, 0.2), budget=2, runs=200, seed=0,
+                          perpetual=rule)
     nom, rob = out["plans"]["milp"], out["plans"]["robust"]
-    assert rob["p5_bits"] > nom["p5_bits"]
+    assert out["perpetual"] == rule and nom["perpetual"] == rob["perpetual"] == rule
     assert rob["mean_bits"] >= 0.9 * nom["mean_bits"]
     assert rob["fraction_clean"] == 1.0 and rob["guaranteed"]["violating_patterns"] == 0
-    # mean over runs of a fixed plan: each pass delivers with probability 0.8
-    assert rob["mean_bits"] == pytest.approx(0.8 * rob["guaranteed"]["nominal_bits"], rel=0.05)
+    assert rob["guaranteed"]["exhaustive"] and nom["guaranteed"]["exhaustive"]
+    assert rob["guaranteed"]["guaranteed_bits"] > nom["guaranteed"]["guaranteed_bits"]
+    for r in (nom, rob):
+        # mean over runs of a fixed plan: each pass delivers with probability 0.8
+        assert r["mean_bits"] == pytest.approx(0.8 * r["guaranteed"]["nominal_bits"], rel=0.05)
+    if rule == "cyclic":
+        # the steady state starts with a backlog: four S-band passes carry data, any two of
+        # them lost leave two, and the robust plan lifts P5.  (From the scenario's empty
+        # start the first S-band pass has nothing to send: three passes carry the day, any
+        # two lost leave the smallest, and P5, in the runs that lose two of the three, is
+        # not lifted; see the user guide.)
+        assert rob["p5_bits"] > nom["p5_bits"]

@@ -63,6 +63,8 @@ def pass_loss_table(result: dict) -> str:
     lost = result["losses"]
     lines.append(f"{result['runs']} runs, seed {result['seed']}; passes lost per run: mean {lost['mean']:.2f}, "
                  f"P95 {lost['p95']:.0f}; guaranteed: the least any pattern of {result['budget']} lost passes delivers")
+    if result.get("perpetual"):
+        lines.append(f"every plan made to the perpetuity rule {result['perpetual']} ({result['perpetual_label']})")
     for name, pr in result.get("price", {}).items():
         lines.append(f"price of robustness ({name} vs {pr['against']}): nominal {pr['nominal_mbit_given_up']:+.1f} Mbit "
                      f"given up, mean kept {100 * pr['mean_kept']:.1f} %, P5 {pr['p5_mbit_gained']:+.1f} Mbit gained")

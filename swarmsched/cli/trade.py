@@ -215,12 +215,13 @@ def montecarlo(
     plans: Optional[str] = typer.Option(None, "--plans", help="fly these plans through the same drawn pass losses, comma-separated: milp, lp, greedy, ..., robust (the MILP with --robust-passes)"),
     robust_passes: int = typer.Option(2, "--robust-passes", help="pass-loss budget G of the robust plans [count]", min=0),
     availability: Optional[str] = typer.Option(None, "--availability", help="with --plans: CSV of per-pass availability (station, utc inside the pass, availability); other passes keep their station's"),
+    perpetual: str = typer.Option("sustain", "--perpetual", help="the perpetuity rule every plan is made to: sustain (default: from the scenario's state, end with at least the lower of the start energy and the steady-state level) | cyclic (the steady state) | from-start | off"),
 ) -> None:
     """Replay a plan under random link efficiency (or lost passes, --plans); distribution of data, min SoC, perpetuity."""
     from swarmsched.judge.simulate import simulate
     from swarmsched.problem.build import build_problem as build
     from swarmsched.scenario import load_scenario
-    from swarmsched.solvers.methods import solve
+    from swarmsched.solvers.methods import PERPETUAL, solve
     from swarmsched.uncertainty.efficiency import solve_unknown_level
     from swarmsched.uncertainty.montecarlo import (
         pass_efficiency_builder,
@@ -229,9 +230,11 @@ def montecarlo(
     )
 
     run_generators(seed, runs)  # checks --runs / --seed before any work
+    if perpetual not in PERPETUAL:
+        raise InputError.one("--perpetual", "perpetuity rule", perpetual, "one of " + ", ".join(PERPETUAL))
     if plans is not None or pass_loss is not None or availability is not None:
         _pass_loss_montecarlo(instance, plans or "milp,robust", pass_loss, robust_passes, availability, runs, seed,
-                              replan, as_json, plot)
+                              replan, as_json, plot, perpetual)
         return
     if plot is not None and Path(plot).suffix.lower() not in (".png", ".pdf", ".svg"):
         raise InputError.one("--plot", "", plot, "a .png, .pdf or .svg file name")
@@ -249,7 +252,7 @@ def montecarlo(
         if path is not None:
             check_output_path(option, path)
     journals = _montecarlo_journals(instance, out, means, restart, dict(
-        seed=seed, method=method.value, replan=replan, mean_efficiency=means, levels=known_levels,
+        seed=seed, method=method.value, perpetual=perpetual, replan=replan, mean_efficiency=means, levels=known_levels,
         probabilities=known_probs, intervals=intervals, base_efficiency=base_efficiency, traces=plot is not None))
     nominal = build(scenario)
     if intervals is not None and not 0 < intervals <= nominal.n_steps:
@@ -259,34 +262,23 @@ def montecarlo(
     # The fixed plan is made for the link as built (at the actualized fidelity: the base
     # efficiency, no sampled failures); replayed, a sampled efficiency cuts the data it
     # delivers, not the energy it spends (seed 002 Sec. V-B-4).  --replan re-plans knowing the sample.
-    plan = None if replan else solve(planned, method.value, fidelity="actualized")
+    plan = None if replan else solve(planned, method.value, fidelity="actualized", perpetual=perpetual)
     results = []
     for mean, distribution, journal in zip(means, distributions, journals):
         result = run_montecarlo(pass_efficiency_builder(nominal, distribution, base_eta=base, intervals=intervals),
                                 plan, _replay_metrics(simulate, traces=plot is not None),
                                 runs=runs, seed=seed, replan=replan,
-                                solve=lambda p: solve(p, method.value, fidelity="actualized"), journal=journal)
+                                solve=lambda p: solve(p, method.value, fidelity="actualized", perpetual=perpetual),
+                                journal=journal)
         result.summary["method"] = method.value
+        result.summary["perpetual"] = perpetual
         result.summary["mean_efficiency"] = mean
         result.summary["efficiency"] = {"levels": list(distribution.levels),
                                         "probabilities": list(distribution.probabilities)}
         result.summary["intervals"] = intervals if intervals is not None else "pass"
         result.summary["base_efficiency"] = base_efficiency
         results.append(result)
-    first_mean = results[0].summary["downlinked_bits"]["mean"]
-    rows = []
-    for r in results:
-        d = r.summary["downlinked_bits"]
-        rows.append({"mean_efficiency": r.summary["mean_efficiency"],
-                     "levels": " ".join(f"{x:.4g}" for x in r.summary["efficiency"]["levels"]),
-                     "probabilities": " ".join(f"{x:.4g}" for x in r.summary["efficiency"]["probabilities"]),
-                     "method": r.summary["method"], "replan": r.summary["replan"], "runs": r.summary["runs"],
-                     "seed": r.summary["seed"], "downlinked_mbit_mean": d["mean"] / 1e6,
-                     "downlinked_mbit_p5": d["p5"] / 1e6, "downlinked_mbit_p50": d["p50"] / 1e6,
-                     "downlinked_mbit_p95": d["p95"] / 1e6,
-                     "ratio_to_first": d["mean"] / first_mean if first_mean > 0 else float("nan"),
-                     "min_soc_mean": r.summary["min_soc"]["mean"], "final_soc_mean": r.summary["final_soc"]["mean"],
-                     "fraction_perpetual": r.summary["fraction_perpetual"]})
+    rows = _montecarlo_rows(results)
     if out is not None:
         _write_csv(rows, out)
         for journal in journals:
@@ -318,8 +310,27 @@ def montecarlo(
         _plot_montecarlo(results[0] if len(results) == 1 else results, str(_hist_path(plot)))
 
 
+def _montecarlo_rows(results) -> list[dict]:
+    """The table of ``montecarlo``: one row per mean efficiency."""
+    first_mean = results[0].summary["downlinked_bits"]["mean"]
+    rows = []
+    for r in results:
+        d = r.summary["downlinked_bits"]
+        rows.append({"mean_efficiency": r.summary["mean_efficiency"],
+                     "levels": " ".join(f"{x:.4g}" for x in r.summary["efficiency"]["levels"]),
+                     "probabilities": " ".join(f"{x:.4g}" for x in r.summary["efficiency"]["probabilities"]),
+                     "method": r.summary["method"], "replan": r.summary["replan"], "runs": r.summary["runs"],
+                     "seed": r.summary["seed"], "downlinked_mbit_mean": d["mean"] / 1e6,
+                     "downlinked_mbit_p5": d["p5"] / 1e6, "downlinked_mbit_p50": d["p50"] / 1e6,
+                     "downlinked_mbit_p95": d["p95"] / 1e6,
+                     "ratio_to_first": d["mean"] / first_mean if first_mean > 0 else float("nan"),
+                     "min_soc_mean": r.summary["min_soc"]["mean"], "final_soc_mean": r.summary["final_soc"]["mean"],
+                     "fraction_perpetual": r.summary["fraction_perpetual"]})
+    return rows
+
+
 def _pass_loss_montecarlo(instance, plans, pass_loss, robust_passes, availability, runs, seed, replan, as_json,
-                          plot) -> None:
+                          plot, perpetual="sustain") -> None:
     """``montecarlo --plans``: plans flown through the same drawn pass losses."""
     from swarmsched.problem.build import build
     from swarmsched.scenario import load_scenario
@@ -342,14 +353,15 @@ def _pass_loss_montecarlo(instance, plans, pass_loss, robust_passes, availabilit
     avail = pass_availability(built, availability) if pass_loss is None else None
     probability = pass_loss_probability(built.problem, pass_loss, avail)
     result = pass_loss_study(built.problem, names, probability, budget=robust_passes, runs=runs, seed=seed,
-                             replan=replan)
+                             replan=replan, perpetual=perpetual)
     result["instance"] = instance
     result["pass_loss"] = pass_loss if pass_loss is not None else "availability"
     per_run = result.pop("per_run")
     if plot is not None:
         pass_loss_figure({**result, "per_run": per_run}, plot, title=(
             f"{Path(instance).stem}: each pass lost with p = {result['pass_loss_mean']:.2g}, {runs} runs, seed {seed}"
-            f"{', re-planned after each loss' if replan else ', fixed plans'}; robust G = {robust_passes}"))
+            f"{', re-planned after each loss' if replan else ', fixed plans'}; robust G = {robust_passes}\n"
+            f"perpetuity rule {perpetual}: {result['perpetual_label']}"))
     if as_json:
         from swarmsched.jsonout import dumps
         print(dumps(result, indent=2, sort_keys=True))

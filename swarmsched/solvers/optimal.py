@@ -33,6 +33,7 @@ from swarmsched.solvers.model import (
     write_model,
 )
 from swarmsched.solvers.program import KJ, MBIT, PERPETUAL, Index, build_program
+from swarmsched.solvers.robust import guaranteed_utility
 
 __all__ = ["solve_optimal", "OPTIMAL_METHODS", "CONIC_ATTEMPTS", "export_model", "PERPETUAL", "perpetual_rule",
            "steady_state_energy_j", "sustain_end_energy_j"]
@@ -199,7 +200,8 @@ def solve_optimal(problem: ScheduleProblem, method: str = "milp", *, fidelity: s
         sched.info["robust_passes"] = robust_passes
     if method == "milp" and res.status == "time_limit" and fallback is not None and fallback.has_plan \
             and sched.method == method and sched.info.get("plan_from") is None:
-        if simulate(problem, fallback).utility > simulate(problem, sched).utility:
+        # a robust plan is worth what it guarantees, not its nominal data
+        if _worth(problem, fallback, robust_passes) > _worth(problem, sched, robust_passes):
             bound = sched.bound_bits
             sched = fallback.copy_as(method, "time_limit", reason=(
                 f"time limit: the MILP's incumbent is below its start plan ({fallback.method}, perpetuity "
@@ -207,7 +209,7 @@ def solve_optimal(problem: ScheduleProblem, method: str = "milp", *, fidelity: s
                 build_seconds=build_s, solve_seconds=res.seconds)
             sched.bound_bits = bound
     if method == "milp" and res.status == "time_limit":
-        sched.mip_gap = _gap(problem, sched)
+        sched.mip_gap = _gap(problem, sched, robust_passes)
         if sched.info.get("cut_at_step") is not None and not np.any(sched.bits):
             return _out_of_time(sched, method, fidelity, time.perf_counter() - t0, "the solver found nothing better")
     return sched
@@ -218,6 +220,12 @@ def _budget(robust_passes) -> int:
     if isinstance(robust_passes, bool) or not isinstance(robust_passes, (int, np.integer)) or robust_passes < 0:
         raise ValueError(f"robust_passes: got {robust_passes!r}; expected a whole number of passes >= 0")
     return int(robust_passes)
+
+
+def _worth(problem: ScheduleProblem, plan: Schedule, robust_passes: int) -> float:
+    """The figure a plan is compared by: its replayed utility, or with a pass-loss budget
+    the utility it guarantees (:func:`swarmsched.solvers.robust.guaranteed_utility`)."""
+    return guaranteed_utility(problem, plan, robust_passes) if robust_passes else simulate(problem, plan).utility
 
 
 def _bound_words(bound_bits) -> str:
@@ -237,12 +245,13 @@ def _keeps(problem: ScheduleProblem, plan: Schedule, perpetual: str, end_energy_
     return not tr.violations and bool(np.all(tr.final_energy_j >= need - tol))
 
 
-def _gap(problem: ScheduleProblem, plan: Schedule) -> float | None:
+def _gap(problem: ScheduleProblem, plan: Schedule, robust_passes: int = 0) -> float | None:
     """Relative gap of a time-limited plan: (bound - replayed bits) / bound, where the bound is
-    in downlinked bits (:func:`_bound_bits`)."""
+    in downlinked bits (:func:`_bound_bits`); with a pass-loss budget the bound and the
+    replay are of the guaranteed data."""
     if plan.bound_bits is None or plan.bound_bits <= 0:
         return None
-    got = simulate(problem, plan).downlinked_bits
+    got = guaranteed_utility(problem, plan, robust_passes) if robust_passes else simulate(problem, plan).downlinked_bits
     return float(max(plan.bound_bits - got, 0.0) / plan.bound_bits)
 
 

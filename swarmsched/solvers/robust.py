@@ -8,7 +8,8 @@ station answers), so the energy law and the battery floor are the nominal ones i
 loss pattern.  The data a lost pass should have carried stays in the downlink buffer,
 so the buffer must have room for it.
 
-With ``B_p`` the value-weighted Mbit the plan sends in pass ``p``, the data guaranteed
+With ``B_p`` the Mbit the plan sends in pass ``p`` times the utility a lost Mbit costs
+(its downlink value less the ``onboard_value`` it keeps in the buffer), the data guaranteed
 under a budget of ``G`` losses is (Bertsimas & Sim, "The price of robustness", Oper.
 Res. 52(1), 2004, Sec. 2, with the budget over which passes fail)
 
@@ -18,6 +19,15 @@ The inner maximum is an LP whose dual is ``min G lam + sum_p pi_p`` subject to
 ``pi_p + lam >= B_p``, ``lam, pi >= 0`` (LP duality; the polytope has integral vertices,
 so the fractional ``u`` lose exactly ``G`` whole passes).  Maximising the nominal utility
 minus ``G lam + sum pi`` over the plan and the duals together keeps the program linear.
+
+The guaranteed data alone does not value the bits of the passes the worst pattern loses:
+once a pass is among the ``G`` largest, more data in it changes nothing, and the solver
+may leave it out (a day with three data passes and ``G = 2`` guarantees the smallest
+one; the other two are free to be anything above it).  A tie-breaker of
+:data:`NOMINAL_WEIGHT` per nominal Mbit picks, among the plans with the best guarantee,
+one that sends the most: a Mbit of guarantee is given up only for 1 / NOMINAL_WEIGHT
+nominal Mbit.  The objective is never below the guaranteed utility, so the solver's
+bound stays a bound on it.
 
 The buffer: in loss pattern ``L`` the downlink buffer at the end of step ``t`` is the
 nominal ``D_t`` plus the bits of the lost passes sent up to ``t``.  While a lost pass is
@@ -37,11 +47,17 @@ from dataclasses import dataclass
 import numpy as np
 import scipy.sparse as sp
 
+from swarmsched.judge.simulate import simulate
+from swarmsched.problem.fidelity import at_fidelity
 from swarmsched.problem.problem import ScheduleProblem, find_passes
 
-__all__ = ["station_passes", "pass_bits_matrix", "add_pass_loss_budget", "RobustRows", "counting_segments"]
+__all__ = ["station_passes", "pass_bits_matrix", "add_pass_loss_budget", "RobustRows", "counting_segments",
+           "NOMINAL_WEIGHT", "guaranteed_utility", "loss_value"]
 
 MBIT = 1e6
+#: Weight of the nominal value-weighted Mbit beside the guaranteed ones (the tie-breaker
+#: among plans with the same guarantee; see the module docstring).
+NOMINAL_WEIGHT = 1e-3
 
 
 def _csr(rows, cols, vals, shape):
@@ -52,6 +68,26 @@ def _csr(rows, cols, vals, shape):
 def station_passes(p: ScheduleProblem):
     """The passes a loss pattern draws from: visibility runs per (satellite, station)."""
     return find_passes(p.visible)
+
+
+def loss_value(p: ScheduleProblem) -> np.ndarray:
+    """(S,) utility a lost Mbit costs: its downlink value less the ``onboard_value`` it
+    still earns in the downlink buffer, where a lost pass leaves it."""
+    return np.maximum(np.asarray(p.downlink_value, float) - np.asarray(p.onboard_value, float), 0.0)
+
+
+def guaranteed_utility(problem: ScheduleProblem, schedule, budget: int) -> float:
+    """The utility [bit] of ``schedule``'s replay less its ``budget`` most valuable passes (the
+    bits they bring down times :func:`loss_value`): what the budget's objective guarantees, the
+    figure a robust plan is compared by."""
+    tr = simulate(problem, schedule)
+    p = at_fidelity(problem, schedule.fidelity)
+    passes = station_passes(p)
+    per = tr.bits.sum(axis=3) * loss_value(p)[:, None, None]
+    worth = np.array([per[s, a:b, g].sum() for s, g, a, b in
+                      zip(passes.satellite, passes.station, passes.start, passes.stop)])
+    g = min(max(int(budget), 0), worth.size)
+    return float(tr.utility - (np.sort(worth)[::-1][:g].sum() if g else 0.0))
 
 
 def _pass_of(passes, s, t, g) -> np.ndarray:
@@ -68,14 +104,14 @@ class RobustRows:
     n_segments: int
 
 
-def pass_bits_matrix(m, ix, weighted: bool = True) -> tuple[object, sp.csr_matrix, object]:
-    """``(block, A (P, block.size), passes)``: Mbit of each pass as ``A @ block``
-    (``weighted``: times the satellite's downlink value)."""
+def pass_bits_matrix(m, ix, value=None) -> tuple[object, sp.csr_matrix, object]:
+    """``(block, A (P, block.size), passes)``: Mbit of each pass as ``A @ block``, times
+    ``value`` (S,) per satellite where given."""
     p = ix.p
     passes = station_passes(p)
     P = len(passes)
     pid = _pass_of(passes, ix.o_s, ix.o_t, ix.o_g)
-    value = p.downlink_value[ix.o_s] if weighted else np.ones(ix.o_s.size)
+    value = np.ones(ix.o_s.size) if value is None else np.asarray(value, float)[ix.o_s]
     if "b" in m.blocks:
         block, coef = m.blocks["b"], value
     else:
@@ -124,7 +160,7 @@ def add_pass_loss_budget(m, ix, budget: int) -> RobustRows:
     """The objective's guaranteed data and the buffer's room under ``budget`` lost passes."""
     if "w" not in m.blocks or budget <= 0:
         return RobustRows(0, int(budget), 0)
-    block, A, passes = pass_bits_matrix(m, ix)
+    block, A, passes = pass_bits_matrix(m, ix, loss_value(ix.p))
     P = len(passes)
     G = float(budget)
     lam = m.add_var("robust_lam", 1, 0.0, np.inf)
@@ -133,7 +169,9 @@ def add_pass_loss_budget(m, ix, budget: int) -> RobustRows:
                                     (block, -A)], lo=0.0)
     m.add_cost(lam, np.array([-G]))
     m.add_cost(pi, -np.ones(P))
-    n_seg = _add_buffer_room(m, ix, block, pass_bits_matrix(m, ix, weighted=False)[1], passes, G)
+    nominal = pass_bits_matrix(m, ix, ix.p.downlink_value)[1]
+    m.add_cost(block, NOMINAL_WEIGHT * np.asarray(nominal.sum(axis=0)).ravel())
+    n_seg = _add_buffer_room(m, ix, block, pass_bits_matrix(m, ix)[1], passes, G)
     return RobustRows(P, int(budget), n_seg)
 
 

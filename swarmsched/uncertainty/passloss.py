@@ -28,11 +28,12 @@ from swarmsched.judge.simulate import simulate
 from swarmsched.problem.fidelity import at_fidelity
 from swarmsched.problem.problem import ScheduleProblem
 from swarmsched.problem.schedule import Schedule
+from swarmsched.solvers.program import PERPETUAL, PERPETUAL_LABELS
 from swarmsched.solvers.robust import station_passes
 from swarmsched.uncertainty.montecarlo import distribution_summary, run_generators
 
 __all__ = ["lost_schedule", "guaranteed", "pass_loss_probability", "draw_losses", "fly",
-           "run_pass_loss", "pass_loss_study", "ROBUST_PLANS", "MAX_PATTERNS", "PLAN_METRICS"]
+           "run_pass_loss", "pass_loss_study", "window_ends", "ROBUST_PLANS", "MAX_PATTERNS", "PLAN_METRICS"]
 
 #: Loss patterns replayed one by one by :func:`guaranteed` before it keeps to the worst few.
 MAX_PATTERNS = 5000
@@ -158,9 +159,7 @@ def _replan_from(problem, flown: Schedule, b: int, replan, n_lost: int, lost) ->
                          raw_initial_bits=tr.raw_bits[:, b].copy(),
                          downlink_initial_bits=tr.downlink_buffer_bits[:, b].copy(),
                          fix_initial_energy=True, fix_initial_buffers=True)
-    new = replan(sub, n_lost, end_energy_j=E0 if flown.perpetual in ("cyclic", "from-start") else None,
-                 end_raw_bits=R0 if flown.perpetual == "cyclic" else None,
-                 end_downlink_bits=D0 if flown.perpetual == "cyclic" else None)
+    new = replan(sub, n_lost, **window_ends(flown, E0, R0, D0))
     if new is None or not new.has_plan:
         return flown
     out = replace(flown, duty=flown.duty.copy(), tx_time=flown.tx_time.copy(), bits=flown.bits.copy(),
@@ -177,6 +176,22 @@ def _replan_from(problem, flown: Schedule, b: int, replan, n_lost: int, lost) ->
     out.processed_bits = out.mode_processed_bits.sum(axis=2)
     out.collected_bits = out.mode_collected_bits.sum(axis=2)
     return out
+
+
+def window_ends(plan: Schedule, E0, R0, D0) -> dict:
+    """The end conditions of a window re-planned to the horizon's end: the plan's
+    perpetuity rule, held against the state the whole plan started from (``E0``, ``R0``,
+    ``D0`` (S,) [J, bit]).  ``cyclic`` ends with at least its start energy and buffers,
+    ``from-start`` with its start energy, ``sustain`` with the end energy the plan was
+    made to (the lower of its start energy and the steady-state level); ``off`` with none."""
+    rule = plan.perpetual
+    if rule == "sustain":
+        end = plan.end_energy_j if plan.end_energy_j is not None else E0
+    else:
+        end = E0 if rule in ("cyclic", "from-start") else None
+    cyclic = rule == "cyclic"
+    return {"end_energy_j": None if end is None else np.asarray(end, float).copy(),
+            "end_raw_bits": R0 if cyclic else None, "end_downlink_bits": D0 if cyclic else None}
 
 
 def run_pass_loss(problem: ScheduleProblem, plans: Mapping[str, Schedule], probability: np.ndarray, *,
@@ -211,27 +226,33 @@ ROBUST_PLANS = {"robust": "milp", "robust-lp": "lp"}
 
 
 def pass_loss_study(problem: ScheduleProblem, plans, probability: np.ndarray, *, budget: int, runs: int, seed: int,
-                    replan: bool = False, solve: Callable | None = None) -> dict:
-    """Make each plan of ``plans`` (names: a ``solve`` method or ``robust``), then fly
-    them through the same drawn loss patterns (:func:`run_pass_loss`).
+                    replan: bool = False, solve: Callable | None = None, perpetual: str = "sustain") -> dict:
+    """Make each plan of ``plans`` (names: a ``solve`` method or ``robust``) under the one
+    perpetuity rule ``perpetual`` (:data:`swarmsched.solvers.program.PERPETUAL`), then
+    fly them through the same drawn loss patterns (:func:`run_pass_loss`).
 
     ``solve(problem, method, **options) -> Schedule`` (default
     :func:`swarmsched.solvers.methods.solve`).  With ``replan`` the rest of the horizon
     is planned again after each loss, a robust plan with the budget less the losses
-    seen.  Adds per plan its ``guaranteed`` figures (:func:`guaranteed`) and ``nominal``
-    replay; ``price`` compares each robust plan with the first nominal plan."""
+    seen, each window ending by its plan's rule (:func:`window_ends`).  Adds per plan
+    its ``perpetual`` rule, ``guaranteed`` figures (:func:`guaranteed`) and ``nominal``
+    replay; ``price`` compares each robust plan with the first nominal plan; the result
+    names the rule (``perpetual``, ``perpetual_label``)."""
     if solve is None:
         from swarmsched.solvers.methods import solve
+    if perpetual not in PERPETUAL:
+        raise ValueError(f"perpetual: got {perpetual!r}; expected one of {', '.join(PERPETUAL)}")
     made, again = {}, {}
     for name in plans:
         method = ROBUST_PLANS.get(name, name)
         g = int(budget) if name in ROBUST_PLANS else 0
-        made[name] = solve(problem, method, **({"robust_passes": g} if g else {}))
+        made[name] = solve(problem, method, perpetual=perpetual, **({"robust_passes": g} if g else {}))
         if replan:
             again[name] = _replanner(solve, method if method != "rolling" else "milp", g)
     out = run_pass_loss(problem, made, probability, runs=runs, seed=seed, replan=again if replan else None)
     for name, sched in made.items():
         out["plans"][name]["status"] = sched.status
+        out["plans"][name]["perpetual"] = sched.perpetual
         out["plans"][name]["guaranteed"] = guaranteed(problem, sched, budget) if sched.has_plan else None
     nominal = next((n for n in plans if n not in ROBUST_PLANS), None)
     out["price"] = {}
@@ -248,7 +269,8 @@ def pass_loss_study(problem: ScheduleProblem, plans, probability: np.ndarray, *,
                     "mean_mbit_given_up": round((base["mean_bits"] - r["mean_bits"]) / 1e6, 6) + 0.0,
                     "p5_mbit_gained": round((r["p5_bits"] - base["p5_bits"]) / 1e6, 6) + 0.0,
                     "mean_kept": round(r["mean_bits"] / base["mean_bits"], 6) if base["mean_bits"] > 0 else 1.0}
-    out.update(budget=int(budget), replan=bool(replan), pass_loss_mean=float(np.mean(probability)) if len(probability) else 0.0)
+    out.update(budget=int(budget), replan=bool(replan), perpetual=perpetual, perpetual_label=PERPETUAL_LABELS[perpetual],
+               pass_loss_mean=float(np.mean(probability)) if len(probability) else 0.0)
     return out
 
 

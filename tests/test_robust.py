@@ -6,7 +6,9 @@ import numpy as np
 import pytest
 
 from swarmsched.judge.simulate import simulate
+from swarmsched.problem.build import build_problem
 from swarmsched.problem.problem import ScheduleProblem
+from swarmsched.scenario import load_scenario
 from swarmsched.solvers.methods import solve
 from swarmsched.solvers.robust import counting_segments, guaranteed_utility, station_passes
 from swarmsched.uncertainty.passloss import (
@@ -145,20 +147,10 @@ def test_bad_budget_is_refused():
         solve(p, "lp", robust_passes=-1)
 
 
-@pytest.fixture(scope="module")
-def rax_day():
-    from swarmsched.problem.build import build_problem
-    from swarmsched.scenario import load_scenario
-
-    return build_problem(load_scenario("instances/rax-1day-fdr4.yaml"))
-
-
 @pytest.mark.slow
 @pytest.mark.parametrize("rule", ["cyclic", "sustain"])
-def test_rax_day_robust_plan_against_nominal(rule, rax_day, request):
-    if "slow" not in (request.config.option.markexpr or ""):
-        pytest.skip("slow: run with pytest -m slow")
-    p = rax_day
+def test_rax_day_robust_plan_against_nominal(rule):
+    p = build_problem(load_scenario("instances/rax-1day-fdr4.yaml"))
     out = pass_loss_study(p, ["milp", "robust"], pass_loss_probability(p, 0.2), budget=2, runs=200, seed=0,
                           perpetual=rule)
     nom, rob = out["plans"]["milp"], out["plans"]["robust"]

@@ -1,7 +1,9 @@
 """The typer application every command module registers on, and the options they share."""
 from __future__ import annotations
 
+import inspect
 import os
+import re
 import sys
 
 import click
@@ -25,6 +27,7 @@ _EXIT = _both("Exit")
 _ABORT = _both("Abort")
 
 from swarmsched import __version__
+from swarmsched.scenario.orbit_spec import ALLOW_STALE_ENV, ELEMENT_SET_MAX_AGE_DAYS
 
 #: ``-h`` as well as ``--help``, on the app and (inherited by their contexts) every command.
 CONTEXT_SETTINGS = {"help_option_names": ["-h", "--help"]}
@@ -41,14 +44,31 @@ def _print_version(ctx, _param, value: bool) -> None:
 
 def _allow_stale(ctx, _param, value: bool) -> None:
     """``--allow-stale``: lift the element-set age limit for this run (and its Dask workers)."""
-    from swarmsched.scenario.orbit_spec import ALLOW_STALE_ENV
-
     if not value or ctx.resilient_parsing:
         return
     before = os.environ.get(ALLOW_STALE_ENV)
     os.environ[ALLOW_STALE_ENV] = "1"
     ctx.call_on_close(lambda: os.environ.__setitem__(ALLOW_STALE_ENV, before) if before is not None
                       else os.environ.pop(ALLOW_STALE_ENV, None))
+
+
+def _reflow(text):
+    """Help text as the terminal should wrap it: each paragraph of a docstring on one line
+    (typer keeps a docstring's line breaks, which would cut sentences mid-way), list items
+    (``* ``, ``- ``, ``1. ``) and indented lines on lines of their own."""
+    if not text:
+        return text
+    paragraphs = []
+    for para in inspect.cleandoc(text).split("\n\n"):
+        lines: list[str] = []
+        for line in para.split("\n"):
+            item = re.match(r"([*-]|\d+[.)])\s", line.strip()) or line.startswith(" ")
+            if lines and not item and not para.startswith("\b"):
+                lines[-1] += " " + line.strip()
+            else:
+                lines.append(line.rstrip())
+        paragraphs.append("\n".join(lines))
+    return re.sub(r"(?<=\S)  +(?=\S)", " ", "\n\n".join(paragraphs))
 
 
 def _escape(text):
@@ -60,8 +80,6 @@ def _escape(text):
 
 def _common_options() -> dict:
     """``--allow-stale`` and ``--version`` as typer builds them, ``{name: param}``, to add to commands."""
-    from swarmsched.scenario.orbit_spec import ELEMENT_SET_MAX_AGE_DAYS
-
     holder = typer.Typer()
 
     @holder.command()
@@ -82,9 +100,9 @@ def _common_options() -> dict:
 
 
 def _finish_command(command, common: dict) -> None:
-    """Escape the help of a command and its parameters; add ``--version`` and, where the
-    command loads a scenario, ``--allow-stale``."""
-    command.help = _escape(command.help)
+    """Reflow and escape the help of a command and its parameters; add ``--version`` and,
+    where the command loads a scenario, ``--allow-stale``."""
+    command.help = _escape(_reflow(command.help))
     command.short_help = _escape(command.short_help)
     for param in command.params:
         if getattr(param, "help", None):

@@ -55,9 +55,14 @@ from pathlib import Path
 import numpy as np
 
 from swarmsched.errors import InputError
+from swarmsched.files import _sha256
 from swarmsched.geometry.access import EVENT_TOL_S
+from swarmsched.geometry.timegrid import as_utc, iso_utc
+from swarmsched.judge.fine import MAX_FINE_SAMPLES, fine_work_samples
 from swarmsched.power.battery import replay_energy, slice_changes_j
+from swarmsched.problem.build import build
 from swarmsched.problem.fidelity import at_fidelity, is_exclusive
+from swarmsched.scenario import load_scenario
 
 __all__ = ["check_plan", "check_commands", "check_built_plan", "verdict_text", "read_commands", "parse_commands", "CheckResult", "RULES", "TIME_TOL_S",
            "RATE_REL_TOL", "CHECK_STEP_S"]
@@ -234,7 +239,6 @@ def _scenario_path(plan_dir: Path, summ: dict, scenario: str | None) -> Path:
     else:
         raise InputError.one(str(plan_dir / "summary.json"), "instance", summ["instance"],
                              "a scenario file that exists (run from the folder `solve` ran in, or give --scenario)")
-    from swarmsched.files import _sha256
     recorded_sha = (summ.get("identity") or {}).get("instance", {}).get(summ["instance"])
     if recorded_sha is not None and _sha256(path) != recorded_sha:
         raise InputError.one(str(path), "SHA-256", _sha256(path)[:12],
@@ -255,7 +259,6 @@ class _Fine:
 
 
 def _fine_satellites(scenario, horizon_s: float, fidelity: str, f_dr) -> dict:
-    from swarmsched.problem.build import build
     out = {}
     for s, sc in enumerate(scenario.spacecraft):
         one = scenario.model_copy(update={"spacecraft": [sc]})
@@ -480,7 +483,6 @@ def _processing_j(p, x: np.ndarray, raw0: float, planned_bits=None) -> np.ndarra
 def _battery(cmds: list[Command], p, starts: dict, e0_j: float, start_utc,
              planned_bits=None) -> tuple[list, dict]:
     """battery_below_min of one satellite: its commands' energy replayed at 1 s."""
-    from swarmsched.geometry.timegrid import iso_utc
     n = p.n_steps
     x = _shares(cmds, p, n)
     slices = np.zeros((n, p.n_modes + 1))
@@ -494,9 +496,9 @@ def _battery(cmds: list[Command], p, starts: dict, e0_j: float, start_utc,
         j = min(int(math.floor(t)), n - 1)
         slices[j, -1] -= float(p.setup_energy_j[0, k])
     ec, ed = float(p.charge_efficiency[0]), float(p.discharge_efficiency[0])
-    draw, gain = slice_changes_j(slices, ec, ed)
+    draw, gain = slice_changes_j(slices, charge_efficiency=ec, discharge_efficiency=ed)
     cap, floor = float(p.battery_capacity_j[0]), float(p.battery_min_j[0])
-    rep = replay_energy(e0_j, draw, gain, cap, 0.0, ed, ec)
+    rep = replay_energy(e0_j, draw, gain, cap, 0.0, charge_efficiency=ec, discharge_efficiency=ed)
     energy, lowest = np.ravel(rep.energy_j), np.ravel(rep.lowest_j)
     low = np.minimum(lowest, energy[1:])
     below = floor - low
@@ -597,8 +599,6 @@ def check_plan(plan_dir: str | Path, *, scenario: str | None = None, loader=None
     ``loader(path, start_utc=, horizon_s=, element_file=)`` builds the scenario as the plan saw
     it (its ``--start`` and ``--tle-file`` options, recorded in ``summary.json``); default
     :func:`swarmsched.scenario.load_scenario`, which knows neither."""
-    from swarmsched.scenario import load_scenario
-
     folder = Path(plan_dir)
     if not folder.is_dir():
         raise InputError.one(str(folder), "", str(folder), "a plan folder written by `swarmsched solve --out`")
@@ -610,7 +610,6 @@ def check_plan(plan_dir: str | Path, *, scenario: str | None = None, loader=None
     ident = summ.get("identity") or {}
     options = ident.get("options") or {}
     if loader is not None and (options.get("start") or options.get("tle_file")):
-        from swarmsched.geometry.timegrid import as_utc
         sc = loader(str(scen_path), start_utc=as_utc(options["start"]) if options.get("start") else None,
                     horizon_s=ident.get("horizon_s"), element_file=options.get("tle_file"))
     else:
@@ -618,7 +617,6 @@ def check_plan(plan_dir: str | Path, *, scenario: str | None = None, loader=None
     horizon_s = float(ident.get("horizon_s") or sc.duration_s)
     fidelity = str(summ.get("fidelity") or "topological")
     f_dr = options.get("f_dr")
-    from swarmsched.geometry.timegrid import as_utc
     start = as_utc(sc.start_utc)
     commands = read_commands(path, start)
     soc = {n: v.get("initial_soc") for n, v in (summ.get("per_satellite") or {}).items()
@@ -648,7 +646,6 @@ def check_built_plan(built, schedule, trace, command_csv: str) -> CheckResult | 
     and processing from the plan's replay); None when the 1 s work is above the fine replay's
     limit (:data:`~swarmsched.judge.fine.MAX_FINE_SAMPLES`) or the 1 s geometry above the
     build's memory or time limit."""
-    from swarmsched.judge.fine import MAX_FINE_SAMPLES, fine_work_samples
     if fine_work_samples(built, CHECK_STEP_S) > MAX_FINE_SAMPLES:
         return None
     p = built.problem

@@ -9,8 +9,18 @@ from dataclasses import dataclass
 from pathlib import Path
 
 from swarmsched.errors import InputError
-from swarmsched.ops.keep import Frozen, frozen_span, load_previous, plan_kept, start_from_previous
+from swarmsched.geometry.timegrid import iso_utc
+from swarmsched.ops.inputs import load_plan_scenario
+from swarmsched.ops.keep import (
+    Frozen,
+    frozen_span,
+    load_previous,
+    plan_kept,
+    start_from_previous,
+)
 from swarmsched.ops.state import STATE_MAX_AGE_S, StartState, apply_state, start_state
+from swarmsched.problem.build import build
+from swarmsched.solvers.compare import plan
 
 __all__ = ["DayInputs", "prepare_day", "plan_day", "identity_inputs"]
 
@@ -45,8 +55,6 @@ def prepare_day(instance: str, *, fidelity: str = "topological", horizon_s: floa
     link_confidence : X/Ka-band links close with this probability (ITU-R P.618 rain fade,
         :func:`swarmsched.problem.build.build`); None: no rain margin
     """
-    from swarmsched.ops.inputs import load_plan_scenario
-    from swarmsched.problem.build import build
     if (keep is None) != (freeze_s is None):
         raise InputError.one("--keep" if keep is None else "--freeze", "kept plan", keep or freeze_s,
                              "--keep PREV_DIR and --freeze DURATION together")
@@ -70,7 +78,6 @@ def prepare_day(instance: str, *, fidelity: str = "topological", horizon_s: floa
 def plan_day(day: DayInputs, method: str, **options):
     """``(schedule, trace)``: :func:`swarmsched.solvers.compare.plan`, or with a kept plan
     :func:`swarmsched.ops.keep.plan_kept`."""
-    from swarmsched.solvers.compare import plan
     if day.frozen is None:
         return plan(day.built.problem, method, **options)
     options.pop("start", None)
@@ -84,7 +91,6 @@ def _sha(path) -> str:
 def identity_inputs(day: DayInputs) -> dict:
     """The day's inputs for the run's identity: start, element-set, state and kept-plan files
     (SHA-256 of their bytes)."""
-    from swarmsched.geometry.timegrid import iso_utc
     out = {"start_utc": iso_utc(day.start_utc)}
     if day.element_file is not None:
         out["element_file"] = {str(day.element_file): _sha(day.element_file)}

@@ -102,7 +102,8 @@ def solve_optimal(problem: ScheduleProblem, method: str = "milp", *, fidelity: s
           perpetual: str = "sustain", end_energy_j=None, time_limit_s: float | None = None,
           mip_gap: float = 1e-4, one_mode_per_step: bool = False, start: Schedule | None = None,
           station_price=None, backend: str = "highs", verbose: bool = False,
-          robust_passes: int = 0, end_raw_bits=None, end_downlink_bits=None) -> Schedule:
+          robust_passes: int = 0, end_raw_bits=None, end_downlink_bits=None,
+          exclusivity: str = "step") -> Schedule:
     """The optimal plan of ``problem`` by ``method`` (lp | milp | conic).
 
     Parameters
@@ -125,6 +126,8 @@ def solve_optimal(problem: ScheduleProblem, method: str = "milp", *, fidelity: s
         the utility guaranteed if any G passes are lost, with buffer room for their data
         (0: the nominal plan)
     end_raw_bits, end_downlink_bits : (S,) or scalar [bit], the least each buffer ends with
+    exclusivity : step | contact: how station exclusivity is written
+        (:data:`swarmsched.solvers.program.EXCLUSIVITY`)
 
     Returns a :class:`Schedule`; infeasible problems come back with
     ``status == "infeasible"`` and a ``reason``, never an exception.
@@ -181,7 +184,8 @@ def solve_optimal(problem: ScheduleProblem, method: str = "milp", *, fidelity: s
     model, ix = build_program(p, method, exclusive=is_exclusive(fidelity), perpetual=perpetual,
                               end_energy_j=end_energy_j, one_mode_per_step=one_mode_per_step,
                               station_price=station_price, robust_passes=robust_passes,
-                              end_raw_bits=end_raw_bits, end_downlink_bits=end_downlink_bits)
+                              end_raw_bits=end_raw_bits, end_downlink_bits=end_downlink_bits,
+                              exclusivity=exclusivity)
     build_s = time.perf_counter() - t0
     if budget is not None and fallback is not None and build_s >= budget:
         return _out_of_time(fallback, method, fidelity, build_s, "the program's build took the budget")
@@ -373,6 +377,14 @@ def _mip_start(model: LinearModel, ix: Index, start: Schedule | None) -> dict | 
         chosen = np.array([(rates[k][j] if rates[k] else np.nan) for k, j in zip(y_k, y_j)])
         match = np.where(np.isnan(chosen), True, np.isclose(rate_of, chosen, rtol=1e-6))
         out["y"] = (used & match).astype(float)
+    if ix.u_piece is not None:
+        ct = ix.contacts
+        cells = ct.index(ix.p.n_steps, ix.p.n_stations)
+        used_piece = np.zeros(len(ct), bool)
+        s_, t_, g_ = np.nonzero(tx.sum(axis=-1) > 1e-9)
+        pc = cells[s_, t_, g_]
+        used_piece[pc[pc >= 0]] = True
+        out["u"] = used_piece[ix.u_piece].astype(float)
     if ix.v_vars is not None:
         v_s, v_t, v_g = ix.v_vars.satellite, ix.v_vars.step, ix.v_vars.station
         out["v"] = (tx[v_s, v_t, v_g, :].sum(axis=-1) > 1e-9).astype(float)
@@ -417,6 +429,13 @@ def _decode(p: ScheduleProblem, model: LinearModel, ix: Index, xv: np.ndarray) -
         on = model.value(xv, "y") > 0.5
         on &= ~yv.paid              # a pass set up before the horizon is not set up again
         used[yv.satellite[on], yv.first_step[on], yv.station[on], yv.radio[on]] = True
+    if "z" in model.blocks:
+        # a re-acquisition mid-pass: the set-up of each radio that transmits in the piece
+        ct, zp = ix.contacts, ix.z_piece
+        for j in np.flatnonzero(model.value(xv, "z") > 0.5):
+            i = zp[j]
+            s_, g_, a, b = ct.satellite[i], ct.station[i], ct.start[i], ct.stop[i]
+            used[s_, a, g_, :] |= tx[s_, a:b, g_, :].sum(axis=0) > 1e-9
     mode_proc = np.zeros(S * T * M)
     mode_col = np.zeros(S * T * M)
     if "pm" in model.blocks:

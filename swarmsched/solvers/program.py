@@ -36,10 +36,12 @@ import numpy as np
 import scipy.sparse as sp
 
 from swarmsched.problem.problem import ScheduleProblem, link_support
+from swarmsched.problem.contacts import Contacts, find_contacts
 from swarmsched.solvers.model import ExpCone, LinearModel
 from swarmsched.solvers.robust import RobustRows, add_pass_loss_budget
 
-__all__ = ["build_program", "Index", "PassVars", "OwnerVars", "PERPETUAL", "PERPETUAL_LABELS", "END_ENERGY_WEIGHT", "MBIT", "KJ", "useful_modes"]
+__all__ = ["build_program", "Index", "PassVars", "OwnerVars", "PERPETUAL", "PERPETUAL_LABELS", "EXCLUSIVITY",
+           "END_ENERGY_WEIGHT", "MBIT", "KJ", "useful_modes"]
 
 MBIT = 1e6
 KJ = 1e3
@@ -57,6 +59,12 @@ PERPETUAL = ("sustain", "cyclic", "from-start", "off")
 #: What each rule is called in tables and reports.
 PERPETUAL_LABELS = {"sustain": "from the spacecraft's state, ends sustainably", "cyclic": "steady state",
                     "from-start": "from the spacecraft's state, ends with its start energy", "off": "no end condition"}
+#: How station exclusivity is written.  ``step``: one row per shared (step, station) and,
+#: in the MILP, an owner binary per satellite in each (hand-over at any step end);
+#: ``contact``: one use binary per piece of a contact and one row per clique of
+#: overlapping pieces (:mod:`swarmsched.problem.contacts`; hand-over where a pass starts
+#: or stops, with the radio's set-up at a re-acquisition).
+EXCLUSIVITY = ("step", "contact")
 
 
 def _csr(rows, cols, vals, shape):
@@ -129,6 +137,10 @@ class Index:
     v_vars: OwnerVars | None = None  # the station owners (add_passes)
     exclusive: bool = False
     bits_ub_mbit: float = 1.0
+    contacts: Contacts | None = None    # contact exclusivity: the pieces of this problem's satellites
+    u_piece: np.ndarray | None = None   # per u: its piece (index into ``contacts``)
+    z_piece: np.ndarray | None = None   # per z: the piece whose re-acquisition it marks
+    extra_draws: list | None = None     # [(block, (ST, block.size) kJ drawn per unit)] beyond the slices
 
     @property
     def S(self):
@@ -468,6 +480,66 @@ def add_setup_keyed(m: LinearModel, ix: Index) -> None:
                                (m.blocks["x"], -_csr(x_rows, x_cols, 1.0, (n, ix.ax.size)))], hi=0.0)
 
 
+def add_contacts(m: LinearModel, ix: Index, binary: bool, cliques: bool = True) -> None:
+    """Contact exclusivity (:mod:`swarmsched.problem.contacts`): ``u`` the use of each
+    piece of a shared contact (binary in the MILP), ``w <= visible * u`` on its steps, one
+    row ``sum u <= 1`` per clique of overlapping pieces (``cliques``; a decomposition
+    prices them instead); ``z >= u - u_prev`` a re-acquisition after an unused piece of the
+    same pass, which carries the radio's set-up energy and time."""
+    w = m.blocks.get("w")
+    ct = ix.contacts
+    if w is None or ct is None or not len(ct):
+        return
+    p = ix.p
+    T = p.n_steps
+    shared = np.flatnonzero(ct.shared)
+    if not shared.size:
+        return
+    piece_of = ct.index(T, p.n_stations)[ix.o_s, ix.o_t, ix.o_g]
+    local = np.full(len(ct), -1)
+    local[shared] = np.arange(shared.size)
+    o_u = np.where(piece_of >= 0, local[np.maximum(piece_of, 0)], -1)
+    sel = np.flatnonzero(o_u >= 0)
+    u = m.add_var("u", shared.size, 0.0, 1.0, integer=binary)
+    ix.u_piece = shared
+    m.add_rows("contact_use", [(w, _csr(np.arange(sel.size), sel, 1.0, (sel.size, w.size))),
+                               (u, -_csr(np.arange(sel.size), o_u[sel], ix.o_vis[sel], (sel.size, u.size)))], hi=0.0)
+    if cliques:
+        cl, pc = ct.clique_members()
+        keys, cinv = np.unique(cl, return_inverse=True)
+        m.add_rows("contact_clique", [(u, _csr(cinv, local[pc], 1.0, (keys.size, u.size)))], hi=1.0)
+    s_u = ct.satellite[shared]
+    setup_e = p.setup_energy_j.sum(axis=1)[s_u]
+    setup_t = p.setup_time_s[s_u]                                            # (nu, K)
+    later = np.flatnonzero(~ct.first[shared] & ((setup_e > 0) | (setup_t > 0).any(axis=1)))
+    if not later.size:
+        return
+    # the piece before each later piece is the one of the same contact ending at its start
+    prev = {(int(c), int(b)): j for j, (c, b) in enumerate(zip(ct.contact[shared], ct.stop[shared]))}
+    before = np.array([prev[(int(ct.contact[shared[j]]), int(ct.start[shared[j]]))] for j in later])
+    z = m.add_var("z", later.size, 0.0, 1.0)
+    ix.z_piece = shared[later]
+    n = later.size
+    m.add_rows("contact_reacquire", [(z, _eye(n)), (u, -_csr(np.arange(n), later, 1.0, (n, u.size))
+                                                   + _csr(np.arange(n), before, 1.0, (n, u.size)))], lo=0.0)
+    draw = setup_e[later] / KJ / p.discharge_efficiency[s_u[later]]
+    zs, zt = s_u[later], ct.start[shared[later]]
+    ix.extra_draws = (ix.extra_draws or []) + [(z, _csr(zs * T + zt, np.arange(n), draw, (ix.ST, n)))]
+    for k in range(p.n_radios):
+        frac = setup_t[later, k] / p.step_s
+        rows = np.flatnonzero(frac > 0)
+        if not rows.size:
+            continue
+        # the transmit time of radio k in the piece leaves room for a re-acquisition
+        row_of = np.full(u.size, -1)
+        row_of[later[rows]] = np.arange(rows.size)
+        pick = sel[(ix.o_k[sel] == k) & (row_of[o_u[sel]] >= 0)]
+        span = (ct.stop - ct.start)[shared[later[rows]]].astype(float)
+        m.add_rows(f"contact_setup_time_{k}",
+                   [(w, _csr(row_of[o_u[pick]], pick, 1.0, (rows.size, w.size))),
+                    (z, _csr(np.arange(rows.size), rows, frac[rows], (rows.size, n)))], hi=span)
+
+
 def add_shannon(m: LinearModel, ix: Index) -> None:
     """Conic: Mbit ``b <= eta B dt/ln2 * w ln(1 + kappa en / w)`` (Shannon, an
     exponential cone) and ``b <= eta * max rate * dt * w``; transmit energy ``en``."""
@@ -546,6 +618,8 @@ def add_energy(m: LinearModel, ix: Index, perpetual: str, end_energy_j=None) -> 
         setup = np.where(yv.paid, 0.0, p.setup_energy_j[yv.satellite, yv.radio] / KJ / p.discharge_efficiency[yv.satellite])
         extra.append((m.blocks["y"], _csr(yv.satellite * T + yv.first_step, np.arange(m.blocks["y"].size), -setup,
                                           (ST, m.blocks["y"].size))))
+    for blk, mat in ix.extra_draws or []:
+        extra.append((blk, -mat))
     if "en" in m.blocks:
         en = m.blocks["en"]
         extra.append((en, _csr(ix.o_st, np.arange(en.size), -1.0 / p.discharge_efficiency[ix.o_s], (ST, en.size))))
@@ -672,33 +746,43 @@ def add_end_buffers(m: LinearModel, ix: Index, end_raw_bits=None, end_downlink_b
 
 def build_program(p: ScheduleProblem, method: str, *, exclusive: bool, perpetual: str = "cyclic",
                   end_energy_j=None, one_mode_per_step: bool = False, station_price=None,
-                  robust_passes: int = 0, end_raw_bits=None, end_downlink_bits=None):
+                  robust_passes: int = 0, end_raw_bits=None, end_downlink_bits=None,
+                  exclusivity: str = "step", contacts: Contacts | None = None, cliques: bool = True):
     """``(LinearModel, Index)`` of the program for ``method`` in {lp, milp, conic} on ``p``.
 
     ``p`` is already at its fidelity; ``exclusive`` adds station exclusivity;
     ``perpetual`` one of :data:`PERPETUAL`; ``end_energy_j`` (S,) energy each battery
     must end with (None: none beyond the perpetuity rule); ``robust_passes`` the
     pass-loss budget G (0: the nominal plan); ``end_raw_bits``, ``end_downlink_bits`` (S,)
-    [bit] the least each buffer ends with (None: the perpetuity rule's).
+    [bit] the least each buffer ends with (None: the perpetuity rule's); ``exclusivity`` one
+    of :data:`EXCLUSIVITY`; ``contacts`` the pieces of ``p``'s satellites (default: found on
+    ``p``; a decomposition passes the fleet's, selected); ``cliques=False`` leaves the
+    clique rows out (the pieces' ``u`` are kept, to be priced).
     """
+    if exclusivity not in EXCLUSIVITY:
+        raise ValueError(f"exclusivity: got {exclusivity!r}; expected one of {', '.join(EXCLUSIVITY)}")
     if perpetual not in PERPETUAL:
         raise ValueError(f"perpetual: got {perpetual!r}; expected one of {', '.join(PERPETUAL)}")
     if perpetual == "sustain":   # the solvers give the end energy; the program sees no rule beyond it
         perpetual = "off"
     milp = method == "milp"
     ix = build_index(p, method)
-    ix.exclusive = bool(exclusive)
+    by_contact = exclusivity == "contact" and (exclusive or contacts is not None)
+    ix.exclusive = bool(exclusive) and not by_contact
     m = LinearModel()
     add_duty(m, ix, binary=milp and one_mode_per_step)
     add_links(m, ix)
     add_station_radios(m, ix)
-    if exclusive:
+    if exclusive and not by_contact:
         add_exclusivity(m, ix)
     add_processing(m, ix)
     add_collection(m, ix)
     if milp:
         ix.y_vars, ix.v_vars = add_passes(m, ix)
         add_setup_keyed(m, ix)
+    if by_contact:
+        ix.contacts = contacts if contacts is not None else find_contacts(ix.support.any(axis=3))
+        add_contacts(m, ix, binary=milp, cliques=cliques and exclusive)
     if method == "conic":
         add_shannon(m, ix)
     add_energy(m, ix, perpetual, end_energy_j)

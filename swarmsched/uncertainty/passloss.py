@@ -28,6 +28,7 @@ from swarmsched.judge.simulate import simulate
 from swarmsched.problem.fidelity import at_fidelity
 from swarmsched.problem.problem import ScheduleProblem
 from swarmsched.problem.schedule import Schedule
+from swarmsched.solvers.methods import solve as solve_method
 from swarmsched.solvers.program import PERPETUAL, PERPETUAL_LABELS
 from swarmsched.solvers.robust import station_passes
 from swarmsched.uncertainty.montecarlo import distribution_summary, run_generators
@@ -238,8 +239,7 @@ def pass_loss_study(problem: ScheduleProblem, plans, probability: np.ndarray, *,
     its ``perpetual`` rule, ``guaranteed`` figures (:func:`guaranteed`) and ``nominal``
     replay; ``price`` compares each robust plan with the first nominal plan; the result
     names the rule (``perpetual``, ``perpetual_label``)."""
-    if solve is None:
-        from swarmsched.solvers.methods import solve
+    solve = solve_method if solve is None else solve
     if perpetual not in PERPETUAL:
         raise ValueError(f"perpetual: got {perpetual!r}; expected one of {', '.join(PERPETUAL)}")
     made, again = {}, {}

@@ -73,6 +73,7 @@ docs/architecture.md Sec. 6):
 """
 from __future__ import annotations
 
+import math
 import time
 from dataclasses import dataclass, field
 from datetime import datetime, timedelta
@@ -88,8 +89,9 @@ from swarmsched.comms.rainfade import (
     rain_fade_curve_db,
 )
 from swarmsched.constants import EARTH_MU_KM3_S2, J_PER_WH
-from swarmsched.errors import InputError
+from swarmsched.errors import NO_VALUE, InputError, Problem
 from swarmsched.geometry import compute_geometry
+from swarmsched.geometry.precompute import propagation_failures
 from swarmsched.power.generation import mode_power_w
 from swarmsched.power.loads import mode_loads
 from swarmsched.problem.problem import ScheduleProblem
@@ -515,9 +517,27 @@ def _nominal_modes(load_w, mode_radio, mode_names) -> tuple[list, np.ndarray]:
     return nominal, p_op
 
 
+def _truncated(scenario, file: str):
+    """The scenario cut to the last step before the first failed sample of any satellite, and its note."""
+    failures = propagation_failures(scenario)
+    if not failures:
+        return scenario, []
+    first = min(failures, key=lambda f: f.t_s)
+    step = float(scenario.step_s)
+    steps = math.ceil(first.t_s / step - 1e-9) - 1
+    if steps < 1:
+        raise InputError(Problem(
+            file, f"spacecraft[{first.satellite}].orbit", NO_VALUE,
+            f"{first.satellite} cannot be propagated from {first.utc} ({first.reason}): no good step to plan on"))
+    note = (f"horizon truncated to {steps * step:g} s (of {float(scenario.duration_s):g} s): {first.satellite} "
+            f"cannot be propagated from {first.utc} ({first.reason})")
+    return scenario.model_copy(update={"duration_s": steps * step}), [note]
+
+
 def build(scenario, geometry=None, *, fidelity: str = "topological", horizon_s: float | None = None,
           step_s: float | None = None, f_dr: float | None = None, eol: bool = False,
-          progress: bool = False, link_confidence: float | None = None) -> BuiltProblem:
+          progress: bool = False, link_confidence: float | None = None,
+          truncate_at_decay: bool = False) -> BuiltProblem:
     """Build the :class:`ScheduleProblem` of a loaded scenario (see the module docstring).
 
     Parameters
@@ -530,12 +550,14 @@ def build(scenario, geometry=None, *, fidelity: str = "topological", horizon_s: 
     eol : end-of-life array and battery at the entries' ``mission_year``
     link_confidence : X/Ka-band links close with this probability (ITU-R P.618 rain fade
         held as a loss, :mod:`swarmsched.comms.rainfade`); None: no rain margin
+    truncate_at_decay : plan to the last step sgp4 carries every satellite (in ``notes``), not refuse
     """
     t0 = time.perf_counter()
     if f_dr is not None and not (np.isfinite(f_dr) and f_dr > 0):
         raise InputError.one("--f-dr", "data-rate factor", f_dr, "a factor > 0")
     scenario = _with_horizon(scenario, horizon_s, step_s)
     file = str(scenario.path or scenario.name)
+    scenario, truncation = _truncated(scenario, file) if truncate_at_decay and geometry is None else (scenario, [])
     if geometry is None:
         geometry = compute_geometry(scenario, progress=progress)
     grid = geometry.grid
@@ -551,7 +573,7 @@ def build(scenario, geometry=None, *, fidelity: str = "topological", horizon_s: 
     load_w = loads.load_w + radios.keying_extra_w
     if np.any(load_w < -1e-9):
         raise InputError.one(file, "modes", "negative load", "mode loads >= 0 after the data-rate factor")
-    notes = [f"{sc.name}: {', '.join(loads.processor[s])} ({loads.processor_w[s]:g} W) drawn per bit processed "
+    notes = truncation + [f"{sc.name}: {', '.join(loads.processor[s])} ({loads.processor_w[s]:g} W) drawn per bit processed "
              f"(K_pr = {data.j_per_bit[s]:.6g} J/bit), not in the processing modes' loads"
              for s, sc in enumerate(sats) if loads.processor[s]]
 

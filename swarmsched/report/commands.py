@@ -32,7 +32,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from swarmsched.geometry.timegrid import iso_utc_ms
-from swarmsched.report.tables import _seen
+from swarmsched.report.tables import _seen, clean_rate, listed_rates, whole_bits
 
 __all__ = ["Slice", "order_step", "command_rows", "commands_outside_view", "COMMAND_COLUMNS"]
 
@@ -212,6 +212,7 @@ def command_rows(built, schedule, trace) -> list[dict]:
     [bit/s], and bits sent (from the replay).
     """
     p = _seen(built, schedule)
+    listed = listed_rates(p)
     tx = np.minimum(np.clip(schedule.tx_time, 0, None), p.visible[..., None])
     start = built.times_utc[0]
     rows = []
@@ -243,8 +244,8 @@ def command_rows(built, schedule, trace) -> list[dict]:
                 "radios": "+".join(p.radio_names[k] for k in np.flatnonzero(p.mode_radio[s, c["mode"]])),
                 "stations": "+".join(p.station_names[g] for g in sorted(c["stations"])),
                 "tx_s": round(c["tx_s"], 3),
-                "rate_bps": c["bits"] / c["tx_s"] if c["tx_s"] > 0 else 0.0,
-                "bits": c["bits"]})
+                "rate_bps": clean_rate(c["bits"] / c["tx_s"], listed) if c["tx_s"] > 0 else 0.0,
+                "bits": whole_bits(c["bits"])})
     return rows
 
 

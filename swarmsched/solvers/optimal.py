@@ -202,21 +202,25 @@ def solve_optimal(problem: ScheduleProblem, method: str = "milp", *, fidelity: s
         sched.end_energy_j = np.asarray(end_energy_j, float).copy()
     if robust_passes:
         sched.info["robust_passes"] = robust_passes
-    if method == "milp" and res.status == "time_limit" and fallback is not None and fallback.has_plan \
+    if method == "milp" and res.status in _STOPPED and fallback is not None and fallback.has_plan \
             and sched.method == method and sched.info.get("plan_from") is None:
         # a robust plan is worth what it guarantees, not its nominal data
         if _worth(problem, fallback, robust_passes) > _worth(problem, sched, robust_passes):
             bound = sched.bound_bits
-            sched = fallback.copy_as(method, "time_limit", reason=(
-                f"time limit: the MILP's incumbent is below its start plan ({fallback.method}, perpetuity "
+            sched = fallback.copy_as(method, res.status, reason=(
+                f"{_STOPPED[res.status]}: the MILP's incumbent is below its start plan ({fallback.method}, perpetuity "
                 f"{perpetual}): the start plan, {_bound_words(sched.bound_bits)}"), fidelity=fidelity,
                 build_seconds=build_s, solve_seconds=res.seconds)
             sched.bound_bits = bound
-    if method == "milp" and res.status == "time_limit":
+    if method == "milp" and res.status in _STOPPED:
         sched.mip_gap = _gap(problem, sched, robust_passes)
         if sched.info.get("cut_at_step") is not None and not np.any(sched.bits):
             return _out_of_time(sched, method, fidelity, time.perf_counter() - t0, "the solver found nothing better")
     return sched
+
+
+#: Statuses of a solve stopped before it proved its plan optimal, and how a reason says so.
+_STOPPED = {"time_limit": "time limit", "interrupted": "interrupted (Ctrl-C)"}
 
 
 def _budget(robust_passes) -> int:
@@ -472,10 +476,10 @@ def _schedule_from(p, model, ix, res: HighsResult, method, fidelity, perpetual, 
                   perpetual=perpetual)
     bound_bits = _bound_bits(res, model, ix)
     if res.x is None:
-        if res.status == "time_limit" and start is not None and start.has_plan:
+        if res.status in _STOPPED and start is not None and start.has_plan:
             keep = {k: v for k, v in common.items() if k != "perpetual"}   # the start keeps the rule
-            kept = start.copy_as(method, "time_limit", reason=(
-                f"time limit before the MILP improved on its start ({start.method}, perpetuity "
+            kept = start.copy_as(method, res.status, reason=(
+                f"{_STOPPED[res.status]} before the MILP improved on its start ({start.method}, perpetuity "
                 f"{start.perpetual}): the start plan, {_bound_words(bound_bits)}"), **keep)
             kept.bound_bits = bound_bits
             return kept
@@ -484,14 +488,17 @@ def _schedule_from(p, model, ix, res: HighsResult, method, fidelity, perpetual, 
             reason = (infeasibility_reason(p, None, perpetual=perpetual) or
                       "the solver reports infeasible but the energy budget check finds no cause "
                       "(numerical trouble?)")
-        if res.status == "time_limit":
-            reason = "time limit before a feasible plan; returning the do-nothing plan"
+        if res.status in _STOPPED:
+            reason = f"{_STOPPED[res.status]} before a feasible plan; returning the do-nothing plan"
         sched = Schedule.idle(p, method, res.status, reason=reason, **common)
         sched.bound_bits = bound_bits
         return sched
     d = _decode(p, model, ix, res.x)
     objective_bits = float(d["bits"].sum())
     gap = res.gap if method == "milp" else 0.0
+    if res.status == "interrupted":
+        common["reason"] = ("interrupted (Ctrl-C): the best plan found so far"
+                            + (f", MIP gap {gap:.2e}" if gap is not None else ""))
     return Schedule(method=method, status=res.status, link="shannon" if method == "conic" else "linear",
                     objective_bits=objective_bits, bound_bits=bound_bits if bound_bits is not None else objective_bits,
                     mip_gap=gap, **d, **common)

@@ -31,6 +31,8 @@ PROPAGATION_SPAN_DAYS = ELEMENT_SET_MAX_AGE_DAYS
 
 #: What each perpetuity rule asks of the plan's end.
 PERPETUITY_MEANING = {
+    "sustain": "starts as given; ends with at least the lower of its start energy and the steady-state level "
+               "(the start energy of the cyclic optimum)",
     "cyclic": "the start energy and buffers are chosen unless the start is given (scenario, telemetry or a kept "
               "plan); the horizon ends with at least them",
     "from-start": "starts as given; ends with at least the start energy",

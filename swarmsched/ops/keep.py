@@ -37,7 +37,9 @@ from swarmsched.judge.simulate import Trace, simulate
 from swarmsched.judge.verdict import judge
 from swarmsched.problem.problem import ScheduleProblem, find_passes
 from swarmsched.problem.schedule import Schedule
+from swarmsched.problem.fidelity import at_fidelity
 from swarmsched.solvers.methods import FLEET_METHODS, OPTIMAL_METHODS, solve
+from swarmsched.solvers.optimal import steady_state_energy_j, sustain_end_energy_j
 
 __all__ = ["PreviousPlan", "Frozen", "load_previous", "frozen_span", "start_from_previous", "plan_kept",
            "PLAN_FILES"]
@@ -212,9 +214,14 @@ def plan_kept(problem: ScheduleProblem, frozen: Frozen, method: str, *, fidelity
                             fix_initial_energy=np.ones(problem.n_sat, bool),
                             fix_initial_buffers=np.ones(problem.n_sat, bool), setup_paid=paid)
     optimal = method in OPTIMAL_METHODS + FLEET_METHODS
-    ends = perpetual in ("cyclic", "from-start")
+    ends = perpetual in ("sustain", "cyclic", "from-start")
     kw = dict(options)
-    if optimal and ends:   # the whole plan's rule: end with at least the energy of its start
+    if optimal and perpetual == "sustain":
+        # the whole plan's rule: end with at least the lower of its start energy and the steady state
+        steady = steady_state_energy_j(problem, method if method in OPTIMAL_METHODS else "milp", fidelity=fidelity,
+                                       mip_gap=options.get("mip_gap", 1e-4))
+        kw["end_energy_j"] = sustain_end_energy_j(at_fidelity(problem, fidelity), steady)
+    elif optimal and ends:   # the whole plan's rule: end with at least the energy of its start
         kw["end_energy_j"] = np.minimum(problem.battery_initial_j, problem.battery_capacity_j)
     rest = solve(p_rest, method, fidelity=fidelity, perpetual="off" if optimal else perpetual, **kw)
     status, reason = rest.status, rest.reason
@@ -227,5 +234,6 @@ def plan_kept(problem: ScheduleProblem, frozen: Frozen, method: str, *, fidelity
     sched = Schedule(**joined, method=rest.method, status=status, reason=reason, link=rest.link, fidelity=fidelity,
                      perpetual=perpetual if (optimal and ends) else rest.perpetual, bound_bits=bound,
                      mip_gap=rest.mip_gap, objective_bits=rest.objective_bits, build_seconds=rest.build_seconds,
-                     solve_seconds=rest.solve_seconds, info=info)
+                     solve_seconds=rest.solve_seconds, info=info,
+                     end_energy_j=kw.get("end_energy_j") if optimal and ends else rest.end_energy_j)
     return sched, judge(problem, sched)

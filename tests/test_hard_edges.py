@@ -504,7 +504,7 @@ def test_two_concurrent_solves_into_one_out_never_both_succeed(tmp_path):
     import sys
     out = tmp_path / "run"
     cmd = [sys.executable, "-m", "swarmsched", "solve", str(ROOT / "instances/swarmex-sci.yaml"), "--method",
-           "greedy", "--horizon", "2d", "--out", str(out)]
+           "greedy", "--horizon", "1d", "--judge", "step", "--out", str(out)]
     procs = [subprocess.Popen(cmd, cwd=ROOT, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True)
              for _ in range(2)]
     results = [(p.wait(timeout=600), p.stderr.read()) for p in procs]

@@ -89,7 +89,8 @@ def test_cli_decompose_plan_has_its_bound_and_no_violations(capsys):
     assert summ["bound_bits"] >= summ["downlinked_bits"] * (1 - 1e-9)
 
 
-def test_cli_decompose_unreachable_scheduler_is_one_line_exit_2(capsys):
+def test_cli_decompose_unreachable_scheduler_is_one_line_exit_2(capsys, monkeypatch):
+    monkeypatch.setattr("swarmsched.cluster.CONNECT_TIMEOUT_S", 1)
     code, out, err = _cli(capsys, "solve", str(ROOT / "instances" / "qb50-1day.yaml"), "--method", "decompose",
                           "--fidelity", "actualized", "--horizon", "1h", "--perpetual", "off",
                           "--scheduler", "tcp://127.0.0.1:9")

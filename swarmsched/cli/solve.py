@@ -443,7 +443,8 @@ def compare(
         rows = compare_plans(built.problem, fidelity, time_limit_s=time_limit, mip_gap=mip_gap, orbits=orbits)
     with phase("replays and summaries"):
         doc = _compare_json(instance, built, rows, judge)
-        doc["assumptions"] = _assumed({"judge": judge}, day, "per row")["assumptions"]
+        used = "fine" if any("fine" in sm for sm in doc["rows"]) else "step"
+        doc["assumptions"] = _assumed({"judge": used}, day, "per row")["assumptions"]
     if as_json:
         print(dumps(doc, allow_nan=False))
         return

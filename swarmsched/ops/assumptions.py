@@ -37,6 +37,7 @@ PERPETUITY_MEANING = {
               "plan); the horizon ends with at least them",
     "from-start": "starts as given; ends with at least the start energy",
     "off": "no condition on the end state",
+    "per row": "each row's own rule, stated beside it",
 }
 
 

@@ -13,6 +13,7 @@ from pathlib import Path
 
 import pytest
 
+from swarmsched.problem import ScheduleProblem
 from swarmsched.problem.build import build
 from swarmsched.scenario import load_scenario
 
@@ -29,3 +30,16 @@ def shipped(name: str):
 def rax_day():
     """``instances/rax-1day.yaml`` built (seed 002's RAX day, f_dr = 1)."""
     return shipped("rax-1day.yaml")
+
+
+@pytest.fixture
+def two_satellites_one_station():
+    """Two satellites see one station in both steps of a 60 s-step, two-step horizon:
+    satellite 0 sends 1000 bit/s, satellite 1 2000 bit/s, with energy to spare.
+
+    By hand: the station can serve one satellite at a time, so the optimum (LP and
+    MILP alike) gives both steps to satellite 1: 2 x 60 s x 2000 bit/s = 240 kbit.
+    """
+    sats = [ScheduleProblem.tiny([5.0, 5.0], [1.0, 1.0], rate_bps=r, satellite_names=[f"sat{i}"])
+            for i, r in enumerate((1000.0, 2000.0))]
+    return ScheduleProblem.concat(sats)

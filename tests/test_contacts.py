@@ -8,23 +8,11 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from swarmsched import ScheduleProblem, simulate, solve
+from swarmsched import simulate, solve
 from swarmsched.cli import main
 from swarmsched.problem.contacts import find_contacts
 
 ROOT = Path(__file__).resolve().parents[1]
-
-
-def _two_satellites_one_station():
-    """Two satellites see one station in both steps of a 60 s-step, two-step horizon:
-    satellite 0 sends 1000 bit/s, satellite 1 2000 bit/s, with energy to spare.
-
-    By hand: the station can serve one satellite at a time, so the optimum (LP and
-    MILP alike) gives both steps to satellite 1: 2 x 60 s x 2000 bit/s = 240 kbit.
-    """
-    sats = [ScheduleProblem.tiny([5.0, 5.0], [1.0, 1.0], rate_bps=r, satellite_names=[f"sat{i}"])
-            for i, r in enumerate((1000.0, 2000.0))]
-    return ScheduleProblem.concat(sats)
 
 
 def _cli(capsys, *args):
@@ -54,10 +42,10 @@ def test_contacts_by_hand():
     assert one.n_sat == 1 and one.satellite.tolist() == [0, 0] and one.clique.tolist() == [0, -1]
 
 
-def test_contact_milp_is_the_step_milp_without_mid_piece_hand_overs():
+def test_contact_milp_is_the_step_milp_without_mid_piece_hand_overs(two_satellites_one_station):
     """The two-satellite case by hand: one piece each over the same two steps, so the
     contact and step models are the same program (240 kbit, satellite 1 alone)."""
-    p = _two_satellites_one_station()
+    p = two_satellites_one_station
     hand_bits = 2 * 60.0 * 2000.0
     for method in ("lp", "milp"):
         c = solve(p, method, fidelity="actualized", perpetual="off", exclusivity="contact")

@@ -15,6 +15,7 @@ import json
 import math
 import operator
 import os
+import sys
 import time
 from datetime import datetime
 from pathlib import Path
@@ -28,6 +29,9 @@ from swarmsched.errors import InputError
 from swarmsched.files import check_output_dir, check_output_path, clean_stale, run_folder, write_atomic
 from swarmsched.scenario.load import validate_file
 from swarmsched.workload import check_workload, estimate_workload
+
+sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "benchmarks"))
+from hostile import wait_for_highs  # noqa: E402  (the benchmark's Ctrl-C case waits the same way)
 from swarmsched.scenario.yamlio import ALIAS_EXPANSION_LIMIT, read_yaml
 
 ROOT = Path(__file__).resolve().parent.parent
@@ -607,27 +611,6 @@ def test_after_ctrl_c_the_next_solve_of_the_same_plan_does_not_start():
     assert third.status != "interrupted" and third.x is not None
 
 
-def _wait_for_highs(pid: int, timeout_s: float = 300.0) -> bool:
-    """Wait until process ``pid`` runs HiGHS: its solve runs in threads of their own, so the
-    process gains threads (counted in /proc) over those it had once imported."""
-    def threads() -> int:
-        try:
-            return len(os.listdir(f"/proc/{pid}/task"))
-        except FileNotFoundError:
-            return 0
-    time.sleep(1.5)
-    base = threads()
-    t0 = time.perf_counter()
-    while time.perf_counter() - t0 < timeout_s:
-        n = threads()
-        if n == 0:
-            return False
-        if n > base:
-            return True
-        time.sleep(0.1)
-    return False
-
-
 def _ctrl_c_solve(tmp_path, horizon: list[str], delay_s: float):
     import signal
     import subprocess
@@ -636,7 +619,7 @@ def _ctrl_c_solve(tmp_path, horizon: list[str], delay_s: float):
     proc = subprocess.Popen([sys.executable, "-m", "swarmsched", "solve", str(ROOT / "instances/swarmex-sci.yaml"),
                              "--method", "milp", "--fidelity", "actualized", "--mip-gap", "0", *horizon,
                              "--out", str(out)], cwd=ROOT, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
-    assert _wait_for_highs(proc.pid)
+    assert wait_for_highs(proc.pid)
     time.sleep(delay_s)                        # HiGHS at work
     sent = time.perf_counter()
     proc.send_signal(signal.SIGINT)

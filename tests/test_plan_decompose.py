@@ -7,25 +7,13 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from swarmsched import ScheduleProblem, simulate, solve
+from swarmsched import simulate, solve
 
 ROOT = Path(__file__).resolve().parents[1]
 
 
-def _two_satellites_one_station():
-    """Two satellites see one station in both steps of a 60 s-step, two-step horizon:
-    satellite 0 sends 1000 bit/s, satellite 1 2000 bit/s, with energy to spare.
-
-    By hand: the station can serve one satellite at a time, so the optimum (LP and
-    MILP alike) gives both steps to satellite 1: 2 x 60 s x 2000 bit/s = 240 kbit.
-    """
-    sats = [ScheduleProblem.tiny([5.0, 5.0], [1.0, 1.0], rate_bps=r, satellite_names=[f"sat{i}"])
-            for i, r in enumerate((1000.0, 2000.0))]
-    return ScheduleProblem.concat(sats)
-
-
-def test_two_satellites_dual_bound_is_the_lp_optimum_and_the_plan_the_milp_optimum():
-    p = _two_satellites_one_station()
+def test_two_satellites_dual_bound_is_the_lp_optimum_and_the_plan_the_milp_optimum(two_satellites_one_station):
+    p = two_satellites_one_station
     hand_bits = 2 * 60.0 * 2000.0
     lp = solve(p, "lp", fidelity="actualized", perpetual="off")
     milp = solve(p, "milp", fidelity="actualized", perpetual="off")

@@ -330,7 +330,7 @@ def solve(
     """Plan an instance and replay the plan; every figure comes from the replay."""
     from swarmsched.ops.day import plan_day
     from swarmsched.report.tables import summary
-    horizon_s = _check_options(method, fidelity, horizon, step, f_dr, time_limit, mip_gap, perpetual, judge)
+    _check_options(method, fidelity, horizon, step, f_dr, time_limit, mip_gap, perpetual, judge)
     if plot and out is None:
         raise InputError.one("--plot", "output directory", None, "--out DIR (the figures go there)")
     if out is not None:
@@ -430,7 +430,7 @@ def compare(
     from rich.markup import escape
 
     from swarmsched.solvers.compare import compare_plans
-    horizon_s = _check_options(None, fidelity, horizon, step, f_dr, time_limit, mip_gap, judge=judge)
+    _check_options(None, fidelity, horizon, step, f_dr, time_limit, mip_gap, judge=judge)
     if csv_out is not None:
         if Path(csv_out).suffix.lower() != ".csv":
             raise InputError.one("--csv", "", csv_out, "a .csv file name")

@@ -87,7 +87,6 @@ def downlink_energy_ahead_j(p: ScheduleProblem, support: np.ndarray) -> np.ndarr
             if not row.any():
                 continue
             ce = np.concatenate([[0.0], np.cumsum(e_step[s, :, g])])
-            starts = np.flatnonzero(row & ~np.r_[False, row[:-1]])
             stops = np.flatnonzero(row & ~np.r_[row[1:], False]) + 1
             # from t+1 to the end of the pass in progress or, if none, of the next pass
             j = np.searchsorted(stops, steps + 1, side="right")

@@ -33,7 +33,7 @@ def rolling_horizon(problem: ScheduleProblem, *, fidelity: str = "topological", 
     """Re-plan the next ``orbits`` orbits every orbit and fly the first (see the module docstring)."""
     t0 = time.perf_counter()
     p = at_fidelity(problem, fidelity)
-    S, T, M, G, K = p.n_sat, p.n_steps, p.n_modes, p.n_stations, p.n_radios
+    S, T, M = p.n_sat, p.n_steps, p.n_modes
     period = float(np.median(p.orbit_period_s)) if p.orbit_period_s is not None else DEFAULT_ORBIT_S
     fly = max(1, int(round(period / p.step_s)))
     span = max(fly, int(round(orbits * period / p.step_s)))

@@ -53,6 +53,7 @@ import time
 from dataclasses import dataclass, field
 
 import numpy as np
+import scipy.sparse as sp
 
 from swarmsched.conops.drag import mode_area_m2, orbit_b_m2_kg
 from swarmsched.conops.realorbit import (
@@ -64,8 +65,11 @@ from swarmsched.conops.realorbit import (
 )
 from swarmsched.errors import InputError
 from swarmsched.judge import simulate
+from swarmsched.judge.status import SOLUTION_STATUSES
 from swarmsched.ops.state import apply_state
 from swarmsched.power.battery import stored_change_j
+from swarmsched.solvers.model import LinearModel, solve_highs
+from swarmsched.solvers.program import KJ, MBIT
 
 __all__ = ["TimelineConstants", "timeline_constants", "plan_milp", "plan_greedy", "plan_fixed",
            "PlanResult", "evaluate", "check_rules", "swarm_window", "real_budget", "METHODS"]
@@ -73,10 +77,9 @@ __all__ = ["TimelineConstants", "timeline_constants", "plan_milp", "plan_greedy"
 METHODS = ("milp", "greedy", "fixed")
 #: Planning floor above the battery floor [fraction of capacity]: 0.5 % of 77 Wh is 1.4 Wh.
 SOC_MARGIN = 0.005
-#: Value-bits per value-Mbit and J per kJ: the MILP's rows are scaled to value-Mbit and kJ
-#: (HiGHS misjudges optimality on rows mixing 1e8-bit and 1e5-J coefficients with binaries).
-MBIT = 1e-6
-KJ = 1e-3
+# The MILP's rows are in value-Mbit and kJ, the scheduling program's units (program.MBIT,
+# program.KJ): HiGHS misjudges optimality on rows mixing 1e8-bit and 1e5-J coefficients with
+# binaries.
 #: Relative MIP gap at which HiGHS stops (0.5 %, the gap the scheduler's MILP is held to).
 MIP_REL_GAP = 0.005
 #: Objective weight of the start energy [value-Mbit per kJ]: 277 kJ (77 Wh) is worth 0.003,
@@ -189,64 +192,79 @@ def _no_timeline(cp, tc, s: int, o: int) -> str:
             f"flies it within the battery ({'; '.join(why) or 'every timeline drains below the floor'})")
 
 
-class _Vars:
-    """Column bookkeeping for the MILP: z[s,o,l] (allowed only) then E[s,o]."""
+class _Columns:
+    """Where each decision sits in its variable block of the :class:`LinearModel`:
+    ``z[s,o,l]`` (the allowed timelines whose drawdown fits the battery), ``E[s,o]`` the
+    energy at orbit ``o``'s node [kJ] (``o = 0..O``), ``y[s,o]`` the value brought down in
+    orbit ``o`` and ``b[s,o]`` the value on board at its node [value-Mbit]; each maps a key
+    to its index in the block."""
 
     def __init__(self, tc: TimelineConstants, cp: ConopsProblem):
         self.z = {}
-        n = 0
         for s, ok in enumerate(tc.ok):
-            cap = float(cp.problem.battery_capacity_j[s] - cp.problem.battery_min_j[s])
-            for o, l in zip(*np.nonzero(ok & (tc.drawdown_j[s] <= cap + 1e-9))):
-                self.z[s, int(o), int(l)] = n
-                n += 1
-        self.nz = n
-        self.e, self.y = {}, {}
-        for s in range(len(tc.ok)):
-            for o in range(len(cp.orbits[s]) + 1):
-                self.e[s, o] = n
-                n += 1
-        for s in range(len(tc.ok)):
-            for o in range(len(cp.orbits[s])):
-                self.y[s, o] = n
-                n += 1
-        self.b = {}
-        for s in range(len(tc.ok)):
-            for o in range(len(cp.orbits[s]) + 1):
-                self.b[s, o] = n
-                n += 1
-        self.n = n
+            room_j = float(cp.problem.battery_capacity_j[s] - cp.problem.battery_min_j[s])
+            for o, l in zip(*np.nonzero(ok & (tc.drawdown_j[s] <= room_j + 1e-9))):
+                self.z[s, int(o), int(l)] = len(self.z)
+        n_orbits = [len(cp.orbits[s]) for s in range(len(tc.ok))]
+        self.e = {key: i for i, key in enumerate((s, o) for s, n in enumerate(n_orbits) for o in range(n + 1))}
+        self.y = {key: i for i, key in enumerate((s, o) for s, n in enumerate(n_orbits) for o in range(n))}
+        self.b = dict(self.e)
+
+    def of_orbit(self, s: int, o: int) -> dict:
+        """``{l: index of z[s,o,l]}`` of the timelines orbit ``o`` of satellite ``s`` offers."""
+        return {l: c for (ss, oo, l), c in self.z.items() if ss == s and oo == o}
 
 
 class _Rows:
-    def __init__(self):
-        self.r, self.c, self.v, self.lo, self.hi = [], [], [], [], []
+    """One named family of rows ``lo <= sum coef * column <= hi``, written row by row as
+    ``{index: coef}`` per variable block, added to the model as one row block on exit."""
 
-    def add(self, coefs: dict, lo: float, hi: float):
+    def __init__(self, model: LinearModel, name: str):
+        self.model, self.name = model, name
+        self.terms: dict = {}
+        self.lo, self.hi = [], []
+
+    def add(self, lo: float, hi: float, **blocks: dict) -> None:
         k = len(self.lo)
-        for col, val in coefs.items():
-            self.r.append(k); self.c.append(col); self.v.append(val)
+        for block, coefs in blocks.items():
+            r, c, v = self.terms.setdefault(block, ([], [], []))
+            for col, val in coefs.items():
+                r.append(k); c.append(col); v.append(val)
         self.lo.append(lo); self.hi.append(hi)
 
+    def __enter__(self):
+        return self
 
-def _energy_rows(rows, V, tc, cp, margin):
-    """Battery rows of the module docstring; energies in kJ (E variables too)."""
+    def __exit__(self, *exc):
+        if exc[0] is None and self.lo:
+            m = len(self.lo)
+            terms = [(self.model.blocks[b], sp.csr_matrix((v, (r, c)), shape=(m, self.model.blocks[b].size)))
+                     for b, (r, c, v) in self.terms.items()]
+            self.model.add_rows(self.name, terms, self.lo, self.hi)
+        return False
+
+
+def _energy_rows(m: LinearModel, C: _Columns, tc, cp, margin: float) -> None:
+    """Battery rows of the module docstring, energies in kJ: one timeline per orbit, the end
+    energy within the gain and within the capacity after the peak, the lowest energy above
+    the floor, and cyclic perpetuity."""
     p = cp.problem
-    k = KJ
-    for s in range(p.n_sat):
-        C = float(p.battery_capacity_j[s]) * k
-        F = float(p.battery_min_j[s]) * k + margin * C
-        for o in range(len(cp.orbits[s])):
-            zs = {l: V.z[s, o, l] for l in range(len(tc.names)) if (s, o, l) in V.z}
-            if not zs:
-                raise _Infeasible(_no_timeline(cp, tc, s, o))
-            rows.add({c: 1.0 for c in zs.values()}, 1.0, 1.0)
-            e0, e1 = V.e[s, o], V.e[s, o + 1]
-            rows.add({e1: 1.0, e0: -1.0, **{c: -k * tc.g_end_j[s][o, l] for l, c in zs.items()}}, -np.inf, 0.0)
-            rows.add({e1: 1.0, **{c: -k * (tc.g_end_j[s][o, l] - tc.g_max_j[s][o, l]) for l, c in zs.items()}},
-                     -np.inf, C)
-            rows.add({e0: 1.0, **{c: k * tc.g_min_j[s][o, l] for l, c in zs.items()}}, F, np.inf)
-        rows.add({V.e[s, len(cp.orbits[s])]: 1.0, V.e[s, 0]: -1.0}, 0.0, np.inf)   # cyclic
+    with (_Rows(m, "one_timeline") as one, _Rows(m, "energy_gain") as gain, _Rows(m, "energy_capacity") as full,
+          _Rows(m, "energy_floor") as floor, _Rows(m, "energy_cyclic") as cyclic):
+        for s in range(p.n_sat):
+            cap_kj = float(p.battery_capacity_j[s]) / KJ
+            floor_kj = float(p.battery_min_j[s]) / KJ + margin * cap_kj
+            for o in range(len(cp.orbits[s])):
+                zs = C.of_orbit(s, o)
+                if not zs:
+                    raise _Infeasible(_no_timeline(cp, tc, s, o))
+                e0, e1 = C.e[s, o], C.e[s, o + 1]
+                one.add(1.0, 1.0, z={c: 1.0 for c in zs.values()})
+                gain.add(-np.inf, 0.0, E={e1: 1.0, e0: -1.0}, z={c: -tc.g_end_j[s][o, l] / KJ for l, c in zs.items()})
+                full.add(-np.inf, cap_kj, E={e1: 1.0},
+                         z={c: -(tc.g_end_j[s][o, l] - tc.g_max_j[s][o, l]) / KJ for l, c in zs.items()})
+                floor.add(floor_kj, np.inf, E={e0: 1.0}, z={c: tc.g_min_j[s][o, l] / KJ for l, c in zs.items()})
+            cyclic.add(0.0, np.inf, E={C.e[s, len(cp.orbits[s])]: 1.0, C.e[s, 0]: -1.0})
 
 
 def _value_density(tc, s: int) -> float:
@@ -258,33 +276,39 @@ def _value_density(tc, s: int) -> float:
     return float((tc.value[s][ok] / tc.science_bits[s][ok]).max())
 
 
-def _data_rows(rows, V, tc, cp):
+def _data_rows(m: LinearModel, C: _Columns, tc, cp) -> None:
     """Delivered value y[s,o]: within the chosen pass's capacity (at the highest orbit-average
-    value per bit, :func:`_value_density`) and within the value on board, ``b[s,o+1] = b[s,o] + value measured in o - y[s,o] >= 0``
-    (``b[s,0] = 0``; the orbit's own science counts before its pass).  y and b in value-Mbit."""
-    for s in range(cp.problem.n_sat):
-        rho = _value_density(tc, s)
-        for o in range(len(cp.orbits[s])):
-            zs = {l: c for (ss, oo, l), c in V.z.items() if ss == s and oo == o}
-            y, b0, b1 = V.y[s, o], V.b[s, o], V.b[s, o + 1]
-            rows.add({y: 1.0, **{c: -rho * tc.downlink_cap_bits[s][o, l] * MBIT for l, c in zs.items()}}, -np.inf, 0.0)
-            rows.add({b1: 1.0, b0: -1.0, y: 1.0, **{c: -tc.value[s][o, l] * MBIT for l, c in zs.items()}}, 0.0, 0.0)
+    value per bit, :func:`_value_density`) and within the value on board,
+    ``b[s,o+1] = b[s,o] + value measured in o - y[s,o] >= 0`` (``b[s,0] = 0``; the orbit's own
+    science counts before its pass).  y and b in value-Mbit."""
+    with _Rows(m, "downlink_capacity") as down, _Rows(m, "value_on_board") as board:
+        for s in range(cp.problem.n_sat):
+            rho = _value_density(tc, s)
+            for o in range(len(cp.orbits[s])):
+                zs = C.of_orbit(s, o)
+                down.add(-np.inf, 0.0, y={C.y[s, o]: 1.0},
+                         z={c: -rho * tc.downlink_cap_bits[s][o, l] / MBIT for l, c in zs.items()})
+                board.add(0.0, 0.0, b={C.b[s, o + 1]: 1.0, C.b[s, o]: -1.0}, y={C.y[s, o]: 1.0},
+                          z={c: -tc.value[s][o, l] / MBIT for l, c in zs.items()})
 
 
-def _exclusive_rows(rows, V, tc):
+def _exclusive_rows(m: LinearModel, C: _Columns, tc) -> None:
+    """Station exclusivity: at every (station, step) two or more satellites could transmit
+    at, at most one chosen timeline transmitting (one row per distinct set of users)."""
     users: dict = {}
-    for (s, o, l), c in V.z.items():
+    for (s, o, l), c in C.z.items():
         for g, t in tc.tx_steps[s].get((o, l), []):
             users.setdefault((g, t), set()).add((s, c))
     seen = set()
-    for members in users.values():
-        if len({s for s, _ in members}) < 2:
-            continue
-        key = frozenset(c for _, c in members)
-        if key in seen:
-            continue
-        seen.add(key)
-        rows.add({c: 1.0 for c in key}, -np.inf, 1.0)
+    with _Rows(m, "station_exclusive") as rows:
+        for members in users.values():
+            if len({s for s, _ in members}) < 2:
+                continue
+            key = frozenset(c for _, c in members)
+            if key in seen:
+                continue
+            seen.add(key)
+            rows.add(-np.inf, 1.0, z={c: 1.0 for c in key})
 
 
 def _orbit_days(cp, s):
@@ -293,31 +317,33 @@ def _orbit_days(cp, s):
     return days, cp.problem.horizon_s / 86400.0
 
 
-def _rule_rows(rows, V, tc, cp, rules):
+def _rule_rows(m: LinearModel, C: _Columns, tc, cp, rules) -> None:
+    """The model's mission rules (module docstring): ``min_share``, ``max_run``, ``swarm_pairs``."""
     if rules is None:
         return
     rules, groups = rules
     S = cp.problem.n_sat
-    for r in rules.min_share:
-        for s in range(S):
-            days, horizon_d = _orbit_days(cp, s)
-            for d in range(int(np.ceil(horizon_d))):
-                need = np.floor(r.min_per_day * min(1.0, horizon_d - d) + 1e-9)
-                cols = {V.z[s, o, l]: 1.0 for o in np.flatnonzero(days == d) for l in groups[r.group] if (s, o, l) in V.z}
-                if need > 0:
-                    rows.add(cols, need, np.inf)
-    for r in rules.max_run:
-        for s in range(S):
-            O = len(cp.orbits[s])
-            for o0 in range(O - r.max_consecutive):
-                cols = {V.z[s, o, l]: 1.0 for o in range(o0, o0 + r.max_consecutive + 1)
-                        for l in groups[r.group] if (s, o, l) in V.z}
-                if cols:
-                    rows.add(cols, -np.inf, float(r.max_consecutive))
-    for r in rules.swarm_pairs:
-        for o, highs in swarm_window(cp, tc, r, groups).items():
-            rows.add({V.z[s, o, l]: 1.0 for s in range(S) for l in groups[r.low] if (s, o, l) in V.z}, 1.0, np.inf)
-            rows.add({V.z[s, o, l]: 1.0 for s in range(S) for l in highs if (s, o, l) in V.z}, 1.0, np.inf)
+    with _Rows(m, "min_share") as share, _Rows(m, "max_run") as run, _Rows(m, "swarm_pairs") as pairs:
+        for r in rules.min_share:
+            for s in range(S):
+                days, horizon_d = _orbit_days(cp, s)
+                for d in range(int(np.ceil(horizon_d))):
+                    need = np.floor(r.min_per_day * min(1.0, horizon_d - d) + 1e-9)
+                    cols = {C.z[s, o, l]: 1.0 for o in np.flatnonzero(days == d) for l in groups[r.group]
+                            if (s, o, l) in C.z}
+                    if need > 0:
+                        share.add(need, np.inf, z=cols)
+        for r in rules.max_run:
+            for s in range(S):
+                for o0 in range(len(cp.orbits[s]) - r.max_consecutive):
+                    cols = {C.z[s, o, l]: 1.0 for o in range(o0, o0 + r.max_consecutive + 1)
+                            for l in groups[r.group] if (s, o, l) in C.z}
+                    if cols:
+                        run.add(-np.inf, float(r.max_consecutive), z=cols)
+        for r in rules.swarm_pairs:
+            for o, highs in swarm_window(cp, tc, r, groups).items():
+                pairs.add(1.0, np.inf, z={C.z[s, o, l]: 1.0 for s in range(S) for l in groups[r.low] if (s, o, l) in C.z})
+                pairs.add(1.0, np.inf, z={C.z[s, o, l]: 1.0 for s in range(S) for l in highs if (s, o, l) in C.z})
 
 
 def swarm_window(cp, tc, pair, groups) -> dict:
@@ -371,70 +397,65 @@ class PlanResult:
     figures: dict = field(default_factory=dict)
 
 
+def _build_milp(cp: ConopsProblem, tc: TimelineConstants, rules, soc_margin: float) -> tuple[LinearModel, _Columns]:
+    """The MILP of the module docstring as a :class:`LinearModel` (value-Mbit and kJ, the
+    scheduler's program units :data:`~swarmsched.solvers.program.MBIT`, ``KJ``); raises
+    :class:`_Infeasible` when an orbit offers no timeline."""
+    p = cp.problem
+    C = _Columns(tc, cp)
+    m = LinearModel()
+    z = m.add_var("z", len(C.z), 0.0, 1.0, integer=True)
+    e_lo, e_hi = np.zeros(len(C.e)), np.zeros(len(C.e))
+    for (s, o), i in C.e.items():
+        e_lo[i] = (p.battery_min_j[s] + soc_margin * p.battery_capacity_j[s]) / KJ
+        e_hi[i] = p.battery_capacity_j[s] / KJ
+        if o == 0 and (cp.fixed_start or p.fix_initial_energy[s]):   # a given start is not a decision
+            e_lo[i] = e_hi[i] = p.battery_initial_j[s] / KJ
+    E = m.add_var("E", len(C.e), e_lo, e_hi)
+    y = m.add_var("y", len(C.y), 0.0, np.inf)
+    m.add_var("b", len(C.b), 0.0, np.array([0.0 if o == 0 else np.inf for (_, o) in C.b]))
+    _energy_rows(m, C, tc, cp, soc_margin)
+    _data_rows(m, C, tc, cp)
+    _exclusive_rows(m, C, tc)
+    _rule_rows(m, C, tc, cp, rules)
+    m.add_cost(y, 1.0)
+    # tie-breaks: of equal-utility plans, the one starting fuller, and the one measuring more
+    # (what it measures after the last pass goes down in the next cycle)
+    m.add_cost(E, [START_ENERGY_WEIGHT if o == 0 else 0.0 for (_, o) in C.e])
+    m.add_cost(z, [MEASURED_WEIGHT * tc.value[s][o, l] / MBIT for (s, o, l) in C.z])
+    return m, C
+
+
 def plan_milp(cp: ConopsProblem, tc: TimelineConstants, rules=None, *, time_limit_s: float = 120.0,
               mip_rel_gap: float = MIP_REL_GAP, soc_margin: float = SOC_MARGIN) -> PlanResult:
-    """The MILP of the module docstring (HiGHS through scipy.optimize.milp).
+    """The MILP of the module docstring, solved by HiGHS (:func:`~swarmsched.solvers.model.solve_highs`).
 
     ``soc_margin`` [fraction of capacity] raises the floor the MILP plans to, so that the
-    per-step battery approximation cannot put the replay below the real floor.
+    per-step battery approximation cannot put the replay below the real floor.  The status is
+    the solver's (:func:`~swarmsched.judge.status.map_highs_status`); a solve that ends
+    without a plan is ``infeasible``, ``unbounded`` or ``error`` with HiGHS's reason.
     """
-    import scipy.sparse as sp
-    from scipy.optimize import Bounds, LinearConstraint, milp
-
-    from swarmsched.solvers.model import (
-        _quiet_stdout,  # with scipy and highspy: on a solve only
-    )
-
     t0 = time.perf_counter()
     p = cp.problem
-    V = _Vars(tc, cp)
-    rows = _Rows()
     try:
-        _energy_rows(rows, V, tc, cp, soc_margin)
+        m, C = _build_milp(cp, tc, rules, soc_margin)
     except _Infeasible as why:
         return PlanResult("milp", "infeasible", [], reason=str(why), build_seconds=time.perf_counter() - t0)
-    _data_rows(rows, V, tc, cp)
-    _exclusive_rows(rows, V, tc)
-    _rule_rows(rows, V, tc, cp, rules)
-    scale = 1.0                                    # y is in value-Mbit already
-    c = np.zeros(V.n)
-    for col in V.y.values():
-        c[col] = -scale
-    for s in range(p.n_sat):   # tie-break: of equal-utility plans, the one starting fuller
-        c[V.e[s, 0]] = -START_ENERGY_WEIGHT
-    for (s, o, l), col in V.z.items():   # and the one measuring more (brought down next cycle)
-        c[col] = -MEASURED_WEIGHT * tc.value[s][o, l] * MBIT
-    lo, hi = np.zeros(V.n), np.ones(V.n)
-    for (s, o), col in V.e.items():
-        lo[col] = KJ * (p.battery_min_j[s] + soc_margin * p.battery_capacity_j[s])
-        hi[col] = KJ * p.battery_capacity_j[s]
-        if o == 0 and (cp.fixed_start or p.fix_initial_energy[s]):   # a given start is not a decision
-            lo[col] = hi[col] = KJ * p.battery_initial_j[s]
-    for col in V.y.values():
-        hi[col] = np.inf
-    for (s, o), col in V.b.items():
-        hi[col] = 0.0 if o == 0 else np.inf
-    integrality = np.r_[np.ones(V.nz), np.zeros(V.n - V.nz)]
-    A = sp.csr_matrix((rows.v, (rows.r, rows.c)), shape=(len(rows.lo), V.n))
     build_s = time.perf_counter() - t0
-    t1 = time.perf_counter()
-    with _quiet_stdout(True):
-        res = milp(c, constraints=LinearConstraint(A, rows.lo, rows.hi), integrality=integrality,
-                   bounds=Bounds(lo, hi), options={"time_limit": time_limit_s, "mip_rel_gap": mip_rel_gap})
-    solve_s = time.perf_counter() - t1
+    res = solve_highs(m, time_limit_s=time_limit_s, mip_gap=mip_rel_gap)
     if res.x is None:
-        return PlanResult("milp", "infeasible", [], reason=f"HiGHS: {res.message}",
-                          build_seconds=build_s, solve_seconds=solve_s)
+        status = "error" if res.status in SOLUTION_STATUSES else res.status
+        return PlanResult("milp", status, [], reason=f"HiGHS: {res.detail}; no plan found",
+                          build_seconds=build_s, solve_seconds=res.seconds)
+    zv, e = m.value(res.x, "z"), m.value(res.x, "E")
     plan = [[None] * len(cp.orbits[s]) for s in range(p.n_sat)]
-    for (s, o, l), col in V.z.items():
-        if res.x[col] > 0.5:
+    for (s, o, l), i in C.z.items():
+        if zv[i] > 0.5:
             plan[s][o] = tc.names[l]
-    e0 = np.array([min(res.x[V.e[s, 0]] / KJ, p.battery_capacity_j[s]) for s in range(p.n_sat)])
-    bound = getattr(res, "mip_dual_bound", None)
-    gap = getattr(res, "mip_gap", None)
-    return PlanResult("milp", "optimal" if res.status == 0 else "time_limit", plan, problem=p.copy(battery_initial_j=e0),
-                      build_seconds=build_s, solve_seconds=solve_s, objective=float(res.x[list(V.y.values())].sum() / MBIT),
-                      bound=None if bound is None else -bound / MBIT, mip_gap=gap)
+    e0 = np.array([min(e[C.e[s, 0]] * KJ, p.battery_capacity_j[s]) for s in range(p.n_sat)])
+    return PlanResult("milp", res.status, plan, problem=p.copy(battery_initial_j=e0), build_seconds=build_s,
+                      solve_seconds=res.seconds, objective=float(m.value(res.x, "y").sum() * MBIT),
+                      bound=None if res.bound is None else res.bound * MBIT, mip_gap=res.gap)
 
 
 # ----------------------------------------------------------------------------- greedy
@@ -574,7 +595,7 @@ def plan_fixed(cp: ConopsProblem, sequence: list[str]) -> PlanResult:
 # ----------------------------------------------------------------------------- the judge
 def evaluate(cp: ConopsProblem, result: PlanResult) -> PlanResult:
     """Replay the plan with ``simulate`` and fill ``result.figures`` (module docstring)."""
-    if not result.plan or result.status == "infeasible":
+    if not result.plan or result.status not in SOLUTION_STATUSES:
         return result
     problem = result.problem or cp.problem
     sched = fixed_schedule(cp, result.plan, method=result.method)
@@ -596,7 +617,7 @@ def evaluate(cp: ConopsProblem, result: PlanResult) -> PlanResult:
         "violations": len(trace.violations),
         "violation_kinds": sorted({v.kind for v in trace.violations}),
     }
-    if trace.violations and result.status in ("optimal", "heuristic", "time_limit"):
+    if trace.violations and result.status in SOLUTION_STATUSES:
         result.status = "violates"
         counts = {}
         for v in trace.violations:

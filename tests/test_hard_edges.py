@@ -669,7 +669,7 @@ def test_compare_fits_a_100_column_pseudo_terminal(tmp_path):
 
 
 def test_compare_csv_carries_every_column_and_piped_output_honours_columns(tmp_path, capsys, monkeypatch):
-    from swarmsched.cli.tables import COMPARE_COLUMNS
+    from swarmsched.report.console import COMPARE_COLUMNS
     monkeypatch.setenv("COLUMNS", "100")
     csv_path = tmp_path / "c.csv"
     code, out, _ = run_cli(["compare", ROOT / "instances/rax-1day.yaml", "--horizon", "3h", "--csv", csv_path], capsys)
@@ -690,7 +690,7 @@ def test_flags_show_no_value_in_help(capsys):
 
 
 def test_no_negative_zero_and_rates_at_their_listed_value():
-    from swarmsched.cli.display import fixed
+    from swarmsched.report.console import fixed
     from swarmsched.report.tables import clean_rate, whole_bits
     assert fixed(-0.0001) == "0.000" and fixed(-1e-9, 1, sign=True) == "+0.0" and fixed(-0.0006) == "-0.001"
     assert clean_rate(219e6 / 109.5, [2e6]) == 2e6 and clean_rate(9600 * 7 / 7.0) == 9600.0

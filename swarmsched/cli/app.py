@@ -1,6 +1,8 @@
-"""The typer application every command module registers on, and the options they share."""
+"""The typer application every command module registers on, the options they share, and
+the console they print to (its width, a spinner for a long phase)."""
 from __future__ import annotations
 
+import contextlib
 import inspect
 import os
 import re
@@ -168,3 +170,30 @@ def fail(message: str) -> "typer.Exit":
     """Print one line to stderr and return the exit-2 exception to raise."""
     print(f"error: {message}", file=sys.stderr)
     return typer.Exit(code=2)
+
+
+@contextlib.contextmanager
+def phase(label: str):
+    """A spinner with the phase's name on stderr (a terminal only), so that a phase that
+    takes more than a moment shows it is working; stdout (tables, ``--json``) is untouched."""
+    if not sys.stderr.isatty():
+        yield
+        return
+    from rich.console import Console
+    with Console(stderr=True).status(f"{label} ...", spinner="dots") as status:
+        yield status
+
+
+#: Width of piped or captured output when ``COLUMNS`` does not say.
+PIPE_WIDTH = 220
+
+
+def console(piped_width: int = PIPE_WIDTH):
+    """A rich console as wide as ``COLUMNS`` (piped or not), else the terminal, else ``piped_width``."""
+    from rich.console import Console
+
+    columns = os.environ.get("COLUMNS", "")
+    if columns.isdigit() and int(columns) > 0:
+        return Console(width=int(columns))
+    con = Console()
+    return con if con.is_terminal else Console(width=piped_width)

@@ -1,6 +1,7 @@
 """``swarmsched drag`` (seed 000 Sec. VI) and ``swarmsched conops`` (the timeline planner).
 
-Thin layer over :mod:`swarmsched.conops`.
+Thin layer over :mod:`swarmsched.conops`; the exit code is the status's
+(:data:`swarmsched.judge.status.EXIT_CODES`).
 """
 from __future__ import annotations
 
@@ -13,10 +14,11 @@ from swarmsched.cli.budget import _load_instance, _pick, _timelines_of
 from swarmsched.cli.solve import parse_duration
 from swarmsched.errors import InputError
 from swarmsched.files import check_output_dir, run_folder, write_atomic
-from swarmsched.jsonout import SCHEMA_VERSION, dumps
+from swarmsched.jsonout import dumps
 from swarmsched.ops.assumptions import assumption_lines, plan_assumptions
 from swarmsched.ops.inputs import load_plan_scenario, parse_utc
 from swarmsched.ops.state import STATE_MAX_AGE_S, start_state
+from swarmsched.report.console import conops_lines, drag_table
 
 
 @app.command()
@@ -40,21 +42,7 @@ def drag(
         print(dumps({"spacecraft": craft.name,
                           "rows": [dict(r.as_dict(), table8_pct=TABLE8_PCT.get(r.beta_deg)) for r in rows]}, indent=2))
         return
-    print(f"{craft.name}: low drag {rows[0].low!r}, high drag {rows[0].high!r}")
-    print("| beta [deg] | A_LD [m^2] | A_HD [m^2] | B_LD [m^2/kg] | B_HD [m^2/kg] | dB_avg [%] | dB of avg B [%] | Table 8 [%] | >= 200 % |")
-    print("|---:|---:|---:|---:|---:|---:|---:|---:|:---:|")
-    for r in rows:
-        ref = TABLE8_PCT.get(r.beta_deg)
-        print(f"| {r.beta_deg:g} | {r.low_area_m2:.4f} | {r.high_area_m2:.4f} | {r.low_b_m2_kg:.5f} | {r.high_b_m2_kg:.5f} "
-              f"| {r.delta_b_avg_pct:.1f} | {r.delta_b_of_avg_pct:.1f} | {'' if ref is None else f'{ref:g}'} "
-              f"| {'yes' if r.meets_requirement else 'no'} |")
-
-
-def _plan_json(cp, result, rows, totals) -> dict:
-    return {"schema_version": SCHEMA_VERSION, "method": result.method, "status": result.status, "reason": result.reason,
-            "build_seconds": result.build_seconds, "solve_seconds": result.solve_seconds,
-            "objective": result.objective, "bound": result.bound, "mip_gap": result.mip_gap,
-            "figures": result.figures, "orbits": rows, "totals": totals}
+    print("\n".join(drag_table(craft.name, rows, TABLE8_PCT)))
 
 
 @app.command("conops")
@@ -76,7 +64,8 @@ def conops_cmd(
     """Choose one orbital timeline per orbit per satellite for mission utility; replay; tabulate."""
     from pathlib import Path
 
-    from swarmsched.conops import conops, orbit_rows, summary_rows, to_csv, to_markdown
+    from swarmsched.conops import conops, orbit_rows, plan_document, summary_rows, to_csv, to_markdown
+    from swarmsched.judge.status import EXIT_CODES
     if out is not None:
         check_output_dir("--out", out, force)
     seq = [x.strip() for x in sequence.split(",") if x.strip()] if sequence else None
@@ -95,13 +84,12 @@ def conops_cmd(
     if not result.figures:
         print(dumps({"method": method, "status": result.status, "reason": result.reason})
               if json_out else f"{method}: {result.status}: {result.reason}")
-        raise typer.Exit(code=1)
+        raise typer.Exit(code=EXIT_CODES[result.status])
     rows = orbit_rows(cp, result)
     totals = summary_rows(rows)
-    md, data = to_markdown(rows, totals), _plan_json(cp, result, rows, totals)
-    data["assumptions"] = plan_assumptions(scenario, perpetual="from-start" if state0 is not None else "cyclic",
-                                           judge="step (actualized)", state=state0)
-    data["notes"] = list(cp.notes)
+    assumed = plan_assumptions(scenario, perpetual="from-start" if state0 is not None else "cyclic",
+                               judge="step (actualized)", state=state0)
+    md, data = to_markdown(rows, totals), plan_document(cp, result, rows, totals, assumed)
     if out is not None:
         with run_folder(Path(out), force) as tmp:
             write_atomic(tmp / "conops.md", md)
@@ -110,15 +98,7 @@ def conops_cmd(
     if json_out:
         print(dumps(data, indent=2, default=str))
     else:
-        f = result.figures
-        print(f"{method}: {result.status}; utility {f['utility'] / 1e6:.2f} value-Mbit, "
-              f"science {sum(f['science_bits']) / 1e6:.1f} Mbit, downlinked {sum(f['downlinked_bits']) / 1e6:.1f} Mbit, "
-              f"min SoC {100 * min(f['min_soc']):.1f} %, {f['violations']} replay violations "
-              f"(build {result.build_seconds:.1f} s, solve {result.solve_seconds:.1f} s)")
-        if result.reason:
-            print(f"reason: {result.reason}")
-        for line in list(cp.notes) + assumption_lines(data["assumptions"]):
-            print(f"assumed: {line}")
+        print("\n".join(conops_lines(result, list(cp.notes) + assumption_lines(assumed))))
         print(md)
-    if result.status == "violates":
-        raise typer.Exit(code=1)
+    if EXIT_CODES[result.status]:
+        raise typer.Exit(code=EXIT_CODES[result.status])

@@ -20,9 +20,7 @@ from typing import Optional
 import numpy as np
 import typer
 
-from swarmsched.cli.app import app, hold_output
-from swarmsched.cli.display import phase
-from swarmsched.cli.tables import compare_csv, compare_table
+from swarmsched.cli.app import app, hold_output, phase
 from swarmsched.comms.rainfade import CONFIDENCE_RANGE
 from swarmsched.errors import InputError, Interrupted
 from swarmsched.files import check_output_dir, check_output_path, run_folder, run_identity, write_atomic
@@ -31,6 +29,7 @@ from swarmsched.ops.assumptions import assumption_lines, plan_assumptions
 from swarmsched.ops.inputs import parse_utc
 from swarmsched.ops.state import STATE_MAX_AGE_S
 from swarmsched.problem import FIDELITIES
+from swarmsched.report.console import compare_csv, compare_table
 from swarmsched.scenario import load_scenario
 
 _DURATION = re.compile(r"^\s*([0-9]*\.?[0-9]+(?:[eE][+-]?[0-9]+)?)\s*([smhd]?)\s*$")
@@ -153,20 +152,19 @@ def _fine(built, schedule, judge: str):
 
 
 def _console():
-    from swarmsched.cli.display import console
+    from swarmsched.cli.app import console
     return console()
 
 
 def _pct(x) -> str:
-    from swarmsched.cli.display import fixed
+    from swarmsched.report.console import fixed
     return fixed(None if x is None else 100.0 * x, 2)
 
 
 def _print_summary(summ: dict, schedule, trace, built, out_dir=None, written=None) -> None:
     from rich.markup import escape
 
-    from swarmsched.cli.display import fixed
-    from swarmsched.cli.tables import fitted_table
+    from swarmsched.report.console import fitted_table, fixed
     from swarmsched.report.tables import pass_rows
     con = _console()
     kind = " (relaxation: a bound, not a plan to fly)" if summ.get("relaxation") else ""

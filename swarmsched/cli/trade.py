@@ -11,7 +11,6 @@ from typing import List, Optional
 import typer
 
 from swarmsched.cli.app import app, hold_output
-from swarmsched.cli.display import console_frame, console_label
 from swarmsched.errors import InputError
 from swarmsched.files import (
     check_output_path,
@@ -22,6 +21,7 @@ from swarmsched.files import (
 )
 from swarmsched.jsonout import dumps
 from swarmsched.problem import FIDELITIES
+from swarmsched.report.console import console_frame, console_label
 from swarmsched.scenario import load_scenario
 from swarmsched.uncertainty.efficiency import solve_unknown_level
 from swarmsched.uncertainty.figures import (
@@ -376,7 +376,7 @@ def _pass_loss_montecarlo(instance, plans, pass_loss, robust_passes, availabilit
         from swarmsched.jsonout import dumps
         print(dumps(result, indent=2, sort_keys=True))
         return
-    from swarmsched.cli.display import pass_loss_table
+    from swarmsched.report.console import pass_loss_table
     print(pass_loss_table(result))
     if plot is not None:
         print(f"figure of the distributions: {plot}")

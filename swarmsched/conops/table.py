@@ -14,8 +14,9 @@ import io
 import numpy as np
 
 from swarmsched.constants import J_PER_WH
+from swarmsched.jsonout import SCHEMA_VERSION
 
-__all__ = ["orbit_rows", "summary_rows", "to_markdown", "to_csv", "COLUMNS"]
+__all__ = ["orbit_rows", "summary_rows", "to_markdown", "to_csv", "plan_document", "COLUMNS"]
 
 COLUMNS = ["orbit", "satellite", "node_utc", "timeline", "eclipse_min", "passes", "generated_wh", "used_wh",
            "min_soc_pct", "end_soc_pct", "science_mbit", "downlinked_mbit", "utility"]
@@ -123,3 +124,14 @@ def to_csv(rows: list[dict], totals: list[dict]) -> str:
     for r in rows + totals:
         w.writerow([_cell(c, r[c]) if c == "passes" else r[c] for c in COLUMNS])
     return buf.getvalue()
+
+
+def plan_document(cp, result, rows: list[dict], totals: list[dict], assumptions: dict) -> dict:
+    """The JSON of a replayed plan (``conops --json``, ``conops.json``): method, status and
+    reason, seconds, the MILP's objective and bound [value-bits] and gap, the replay's
+    figures, the orbit and total rows, what it assumed and the notes of the build."""
+    return {"schema_version": SCHEMA_VERSION, "method": result.method, "status": result.status, "reason": result.reason,
+            "build_seconds": result.build_seconds, "solve_seconds": result.solve_seconds,
+            "objective": result.objective, "bound": result.bound, "mip_gap": result.mip_gap,
+            "figures": result.figures, "orbits": rows, "totals": totals, "assumptions": assumptions,
+            "notes": list(cp.notes)}

@@ -168,3 +168,22 @@ def test_a_dayside_timeline_is_refused_where_every_pass_is_in_eclipse(one_sat_da
             lit_pass += 1
             assert pl.ok
     assert shadow_only and lit_pass
+
+
+def test_milp_model_solves_to_scipys_optimum(one_sat_day):
+    # the ConOps MILP as the project's LinearModel, solved by solve_highs (highspy), against the
+    # same matrix handed to scipy.optimize.milp (scipy's own HiGHS build), both to a zero gap
+    from scipy.optimize import Bounds, LinearConstraint, milp
+
+    from swarmsched.conops.planner import SOC_MARGIN, _build_milp
+    from swarmsched.solvers.model import solve_highs
+
+    model, cp, tc = one_sat_day
+    m, _ = _build_milp(cp, tc, _rules(model, tc.names), SOC_MARGIN)
+    ours = solve_highs(m, mip_gap=0.0)
+    A, lo, hi = m.matrix()
+    lb, ub = m.bounds()
+    ref = milp(-m.objective(), constraints=LinearConstraint(A, lo, hi), integrality=m.integrality().astype(float),
+               bounds=Bounds(lb, ub), options={"mip_rel_gap": 0.0})
+    assert ours.status == "optimal" and ref.status == 0
+    assert ours.objective == pytest.approx(-ref.fun, rel=1e-9)

@@ -39,6 +39,7 @@ _LAZY = {
     "Schedule": "swarmsched.problem",
     "Trace": "swarmsched.judge",
     "solve": "swarmsched.solvers",
+    "SolveOptions": "swarmsched.solvers",
     "simulate": "swarmsched.judge",
     "cmax_bits": "swarmsched.solvers",
     "implied_net_power_w": "swarmsched.solvers",

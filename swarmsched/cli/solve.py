@@ -14,6 +14,7 @@ import math
 import re
 import sys
 import time
+from dataclasses import replace
 from pathlib import Path
 from typing import Optional
 
@@ -30,7 +31,6 @@ from swarmsched.jsonout import dumps
 from swarmsched.ops.assumptions import assumption_lines, plan_assumptions
 from swarmsched.ops.inputs import parse_utc
 from swarmsched.ops.state import STATE_MAX_AGE_S
-from swarmsched.problem import FIDELITIES
 from swarmsched.scenario import load_scenario
 
 _DURATION = re.compile(r"^\s*([0-9]*\.?[0-9]+(?:[eE][+-]?[0-9]+)?)\s*([smhd]?)\s*$")
@@ -62,14 +62,11 @@ def parse_duration(text: str, option: str = "--horizon") -> float:
     return value
 
 
-def _check_options(method, fidelity, horizon, step, f_dr, time_limit, mip_gap, perpetual="sustain", judge="auto"):
-    from swarmsched.solvers import METHODS, PERPETUAL
-    if method is not None and method not in METHODS:
-        raise InputError.one("--method", "method", method, "one of " + ", ".join(METHODS))
-    if fidelity not in FIDELITIES:
-        raise InputError.one("--fidelity", "fidelity", fidelity, "one of " + ", ".join(FIDELITIES))
-    if perpetual not in PERPETUAL:
-        raise InputError.one("--perpetual", "perpetuity rule", perpetual, "one of " + ", ".join(PERPETUAL))
+def _check_options(method, options, horizon, step, f_dr, judge="auto"):
+    """The solve options (:func:`swarmsched.solvers.reductions.check_options`, the rule the
+    method plans to filled in) and the horizon [s] (None: the scenario's), or InputError."""
+    from swarmsched.solvers.reductions import check_options
+    options = check_options(method, options)
     if judge not in JUDGES:
         raise InputError.one("--judge", "judge", judge, "one of " + ", ".join(JUDGES))
     horizon_s = parse_duration(horizon) if horizon is not None else None
@@ -79,11 +76,15 @@ def _check_options(method, fidelity, horizon, step, f_dr, time_limit, mip_gap, p
         raise InputError.one("--step", "step", step, f"seconds in (0, horizon = {horizon_s:g} s]")
     if f_dr is not None and not (math.isfinite(f_dr) and f_dr > 0):
         raise InputError.one("--f-dr", "data-rate factor", f_dr, "a factor > 0")
-    if time_limit is not None and not (time_limit > 0 and math.isfinite(time_limit)):
-        raise InputError.one("--time-limit", "time limit", time_limit, "seconds > 0")
-    if mip_gap is not None and not (0 <= mip_gap < 1):
-        raise InputError.one("--mip-gap", "MIP gap", mip_gap, "a fraction in [0, 1)")
-    return horizon_s
+    return options, horizon_s
+
+
+def _options(fidelity, time_limit, mip_gap, **fields):
+    """:class:`~swarmsched.solvers.reductions.SolveOptions` from the command line's values
+    (an unset ``--mip-gap`` keeps the default)."""
+    from swarmsched.solvers.reductions import SolveOptions
+    return SolveOptions.of(fidelity=fidelity, time_limit_s=time_limit, **fields,
+                           **({"mip_gap": mip_gap} if mip_gap is not None else {}))
 
 
 #: Which replay judges the plan and gives the headline figures: ``auto`` (the fine replay
@@ -305,7 +306,7 @@ def solve(
     f_dr: Optional[float] = typer.Option(None, "--f-dr", help="data-rate factor for every radio [ratio] (replaces the scenario's)"),
     time_limit: Optional[float] = typer.Option(None, "--time-limit", help="wall-clock budget of the program's build, the solve and the replay [s]"),
     mip_gap: Optional[float] = typer.Option(None, "--mip-gap", help="relative MIP gap [fraction], in [0, 1) (default 1e-4)"),
-    perpetual: str = typer.Option("sustain", "--perpetual", help="sustain (default: start from the scenario's state, end with at least the lower of the start energy and the steady-state level) | cyclic (the steady state: start chosen, end >= start) | from-start | off"),
+    perpetual: Optional[str] = typer.Option(None, "--perpetual", help="sustain (default of the optimal and fleet methods: start from the scenario's state, end with at least the lower of the start energy and the steady-state level) | cyclic (the steady state: start chosen, end >= start) | from-start | off (default of the heuristics, the only rule they plan to)"),
     one_mode_per_step: bool = typer.Option(False, "--one-mode-per-step", help="milp: one mode per step (binary duty cycles; for short horizons)"),
     exclusivity: str = typer.Option("step", "--exclusivity", help="lp | milp: station sharing per step (hand-over at any step end) or per contact (hand-over where a pass starts or stops); decompose always uses contacts"),
     orbits: int = typer.Option(2, "--orbits", help="rolling: orbits planned ahead [count]", min=1),
@@ -330,44 +331,31 @@ def solve(
     """Plan an instance and replay the plan; every figure comes from the replay."""
     from swarmsched.ops.day import plan_day
     from swarmsched.report.tables import summary
-    _check_options(method, fidelity, horizon, step, f_dr, time_limit, mip_gap, perpetual, judge)
+    options, _ = _check_options(method, _options(
+        fidelity, time_limit, mip_gap, perpetual=perpetual, one_mode_per_step=one_mode_per_step,
+        exclusivity=exclusivity, orbits=orbits, robust_passes=robust_passes, scheduler_address=scheduler,
+        workers=workers, export_path=export), horizon, step, f_dr, judge)
     if plot and out is None:
         raise InputError.one("--plot", "output directory", None, "--out DIR (the figures go there)")
     if out is not None:
         hold_output("--out", out)        # one run at a time into one folder, from the check to the end
         check_output_dir("--out", out, force)
-    if exclusivity not in ("step", "contact"):
-        raise InputError.one("--exclusivity", "", exclusivity, "step or contact")
-    if exclusivity != "step" and method not in ("lp", "milp"):
-        raise InputError.one("--exclusivity", "method", method, "--method lp or milp (decompose always uses contacts)")
-    if robust_passes and method not in ("lp", "milp"):
-        raise InputError.one("--robust-passes", "method", method, "--method lp or milp (the budget is a linear program's rows)")
     if link_confidence is not None and not CONFIDENCE_RANGE[0] <= link_confidence <= CONFIDENCE_RANGE[1]:
         raise InputError.one("--link-confidence", "", link_confidence,
                              "a probability in [0.95, 0.99999] (ITU-R P.618 exceedances 0.001-5 %), e.g. 0.99")
-    if one_mode_per_step and method != "milp":
-        raise InputError.one("--one-mode-per-step", "method", method, "--method milp (binary duty cycles are a MILP)")
-    if export is not None and (method not in ("lp", "milp") or Path(export).suffix.lower() not in (".mps", ".lp")):
-        raise InputError.one("--export", "model file", export, "FILE.mps or FILE.lp with --method lp or milp")
     with phase("geometry, power and the problem's arrays"):
         day = _load_day(instance, horizon, step, f_dr, fidelity, start, state, state_max_age, tle_file, keep, freeze,
                         link_confidence, truncate_at_decay)
         built = day.built
-    if export is not None:
-        from swarmsched.solvers import export_model
-        export_model(built.problem, export, method, fidelity=fidelity, perpetual=perpetual,
-                     one_mode_per_step=one_mode_per_step, exclusivity=exclusivity)
     t0 = time.perf_counter()   # the time limit covers the program's build, the solve and the replay
     from swarmsched.solvers.model import keep_interrupted
     keep_plan = keep_interrupted() if method in ("lp", "milp") else contextlib.nullcontext()
     with phase(f"{method}: build, solve and replay"), keep_plan:   # Ctrl-C in HiGHS: the plan so far
-        schedule, trace = plan_day(day, method, fidelity=fidelity, perpetual=perpetual,
-                               time_limit_s=_remaining(time_limit, t0), one_mode_per_step=one_mode_per_step,
-                               **({"orbits": orbits} if method == "rolling" else {}),
-                               **({"exclusivity": exclusivity} if method in ("lp", "milp") else {}),
-                               **({"scheduler_address": scheduler, "workers": workers} if method == "decompose" else {}),
-                               **({"mip_gap": mip_gap} if mip_gap is not None else {}),
-                               **({"robust_passes": robust_passes} if robust_passes else {}))
+        # --export: the program solved, after every reduction, written by the solve itself
+        schedule, trace = plan_day(day, method, replace(options, time_limit_s=_remaining(time_limit, t0)))
+    if export is not None and not Path(export).is_file():
+        print(f"warning: --export: no program was built to write to {export} (the time limit ran out first)",
+              file=sys.stderr)
     with phase("the judge's replay"):
         fine = _fine(built, schedule, judge if schedule.status != "interrupted" else "step")
     summ = _assumed(summary(instance, built, schedule, trace, judge="fine" if fine else "step", fine=fine), day,
@@ -383,7 +371,7 @@ def solve(
         with phase("report: tables, products and figures"):
             written = _write_outputs(Path(out), built, schedule, trace, summ, plot, force,
                            dict(method=method, fidelity=fidelity, f_dr=f_dr, time_limit=time_limit, mip_gap=mip_gap,
-                                perpetual=perpetual, one_mode_per_step=one_mode_per_step, orbits=orbits, judge=judge,
+                                perpetual=options.perpetual, exclusivity=exclusivity, one_mode_per_step=one_mode_per_step, orbits=orbits, judge=judge,
                                 plot=plot, start=start, state_max_age=state_max_age, freeze=freeze, robust_passes=robust_passes,
                                 link_confidence=link_confidence, truncate_at_decay=truncate_at_decay), day)
     if as_json:
@@ -430,7 +418,7 @@ def compare(
     from rich.markup import escape
 
     from swarmsched.solvers.compare import compare_plans
-    _check_options(None, fidelity, horizon, step, f_dr, time_limit, mip_gap, judge=judge)
+    _check_options(None, _options(fidelity, time_limit, mip_gap), horizon, step, f_dr, judge)
     if csv_out is not None:
         if Path(csv_out).suffix.lower() != ".csv":
             raise InputError.one("--csv", "", csv_out, "a .csv file name")
@@ -471,7 +459,7 @@ def bound(
     as_json: bool = typer.Option(False, "--json", help='print {"radios": {NAME: {"cmax_bits"}}, "horizon_s"} (docs/json-schema/bound.json)'),
 ) -> None:
     """The seed 002 Eq. 16 capacity per radio: (eta_sol P_sol - P_op) T / (K_pr + 1/alpha)."""
-    horizon_s = _check_options(None, "topological", horizon, step, f_dr, None, None)
+    _, horizon_s = _check_options(None, _options("topological", None, None), horizon, step, f_dr)
     built = _load(instance, horizon_s, step, f_dr)
     from swarmsched.solvers.compare import bound_terms
     terms = bound_terms(built)

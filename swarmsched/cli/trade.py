@@ -227,12 +227,13 @@ def montecarlo(
     plans: Optional[str] = typer.Option(None, "--plans", help="fly these plans through the same drawn pass losses, comma-separated: milp, lp, greedy, ..., robust (the MILP with --robust-passes)"),
     robust_passes: int = typer.Option(2, "--robust-passes", help="pass-loss budget G of the robust plans [count]", min=0),
     availability: Optional[str] = typer.Option(None, "--availability", help="with --plans: CSV of per-pass availability (station, utc inside the pass, availability); other passes keep their station's"),
-    perpetual: str = typer.Option("sustain", "--perpetual", help="the perpetuity rule every plan is made to: sustain (default: from the scenario's state, end with at least the lower of the start energy and the steady-state level) | cyclic (the steady state) | from-start | off"),
+    perpetual: Optional[str] = typer.Option(None, "--perpetual", help="the perpetuity rule every optimal plan is made to: sustain (default: from the scenario's state, end with at least the lower of the start energy and the steady-state level) | cyclic (the steady state) | from-start | off; the heuristics plan to off"),
 ) -> None:
     """Replay a plan under random link efficiency (or lost passes, --plans); distribution of data, min SoC, perpetuity."""
     from swarmsched.judge.simulate import simulate
     from swarmsched.problem.build import build_problem as build
-    from swarmsched.solvers.methods import PERPETUAL, solve
+    from swarmsched.solvers.methods import solve
+    from swarmsched.solvers.reductions import SolveOptions, check_options
     from swarmsched.uncertainty.montecarlo import (
         pass_efficiency_builder,
         run_generators,
@@ -240,12 +241,13 @@ def montecarlo(
     )
 
     run_generators(seed, runs)  # checks --runs / --seed before any work
-    if perpetual not in PERPETUAL:
-        raise InputError.one("--perpetual", "perpetuity rule", perpetual, "one of " + ", ".join(PERPETUAL))
     if plans is not None or pass_loss is not None or availability is not None:
+        check_options(None, SolveOptions.of(perpetual=perpetual))
         _pass_loss_montecarlo(instance, plans or "milp,robust", pass_loss, robust_passes, availability, runs, seed,
-                              replan, as_json, plot, perpetual)
+                              replan, as_json, plot, perpetual or "sustain")
         return
+    options = check_options(method.value, SolveOptions.of(fidelity="actualized", perpetual=perpetual))
+    perpetual = options.perpetual
     if plot is not None and Path(plot).suffix.lower() not in (".png", ".pdf", ".svg"):
         raise InputError.one("--plot", "", plot, "a .png, .pdf or .svg file name")
     if out is not None and Path(out).suffix.lower() != ".csv":
@@ -272,13 +274,13 @@ def montecarlo(
     # The fixed plan is made for the link as built (at the actualized fidelity: the base
     # efficiency, no sampled failures); replayed, a sampled efficiency cuts the data it
     # delivers, not the energy it spends (seed 002 Sec. V-B-4).  --replan re-plans knowing the sample.
-    plan = None if replan else solve(planned, method.value, fidelity="actualized", perpetual=perpetual)
+    plan = None if replan else solve(planned, method.value, options)
     results = []
     for mean, distribution, journal in zip(means, distributions, journals):
         result = run_montecarlo(pass_efficiency_builder(nominal, distribution, base_eta=base, intervals=intervals),
                                 plan, _replay_metrics(simulate, traces=plot is not None),
                                 runs=runs, seed=seed, replan=replan,
-                                solve=lambda p: solve(p, method.value, fidelity="actualized", perpetual=perpetual),
+                                solve=lambda p: solve(p, method.value, options),
                                 journal=journal)
         result.summary["method"] = method.value
         result.summary["perpetual"] = perpetual

@@ -5,7 +5,7 @@ frozen span (:mod:`swarmsched.ops.inputs`, :mod:`~swarmsched.ops.state`,
 from __future__ import annotations
 
 import hashlib
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from pathlib import Path
 
 from swarmsched.errors import InputError
@@ -21,6 +21,7 @@ from swarmsched.ops.keep import (
 from swarmsched.ops.state import STATE_MAX_AGE_S, StartState, apply_state, start_state
 from swarmsched.problem.build import build
 from swarmsched.solvers.compare import plan
+from swarmsched.solvers.reductions import SolveOptions
 
 __all__ = ["DayInputs", "prepare_day", "plan_day", "identity_inputs"]
 
@@ -78,13 +79,13 @@ def prepare_day(instance: str, *, fidelity: str = "topological", horizon_s: floa
     return day
 
 
-def plan_day(day: DayInputs, method: str, **options):
+def plan_day(day: DayInputs, method: str, options: SolveOptions | None = None, **changes):
     """``(schedule, trace)``: :func:`swarmsched.solvers.compare.plan`, or with a kept plan
-    :func:`swarmsched.ops.keep.plan_kept`."""
+    :func:`swarmsched.ops.keep.plan_kept` (which starts from no plan of its own)."""
+    options = SolveOptions.of(options, **changes)
     if day.frozen is None:
-        return plan(day.built.problem, method, **options)
-    options.pop("start", None)
-    return plan_kept(day.built.problem, day.frozen, method, **options)
+        return plan(day.built.problem, method, options)
+    return plan_kept(day.built.problem, day.frozen, method, replace(options, start=None))
 
 
 def _sha(path) -> str:

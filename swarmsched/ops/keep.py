@@ -37,9 +37,9 @@ from swarmsched.judge.simulate import Trace, simulate
 from swarmsched.judge.verdict import judge
 from swarmsched.problem.problem import ScheduleProblem, find_passes
 from swarmsched.problem.schedule import Schedule
-from swarmsched.problem.fidelity import at_fidelity
 from swarmsched.solvers.methods import FLEET_METHODS, OPTIMAL_METHODS, solve
-from swarmsched.solvers.optimal import steady_state_energy_j, sustain_end_energy_j
+from swarmsched.solvers.optimal import solve_optimal
+from swarmsched.solvers.reductions import SolveOptions, Sustain, check_options
 
 __all__ = ["PreviousPlan", "Frozen", "load_previous", "frozen_span", "start_from_previous", "plan_kept",
            "PLAN_FILES"]
@@ -193,10 +193,13 @@ def _join(problem: ScheduleProblem, first: Schedule, p_first, rest: Schedule, p_
     return out
 
 
-def plan_kept(problem: ScheduleProblem, frozen: Frozen, method: str, *, fidelity: str = "topological",
-              perpetual: str = "cyclic", **options) -> tuple[Schedule, Trace]:
+def plan_kept(problem: ScheduleProblem, frozen: Frozen, method: str, options: SolveOptions | None = None,
+              **changes) -> tuple[Schedule, Trace]:
     """The plan of ``problem`` whose first ``frozen.steps`` steps are the kept plan's (module
-    docstring): ``(schedule, trace)``, judged on the whole horizon."""
+    docstring), the rest solved with ``options`` (and ``changes``): ``(schedule, trace)``,
+    judged on the whole horizon."""
+    o = check_options(method, SolveOptions.of(options, **changes))
+    fidelity, perpetual = o.fidelity, o.perpetual
     n, T = frozen.steps, problem.n_steps
     first = _frozen_schedule(frozen)
     if first.link == "shannon" and method != "conic" or first.link != "shannon" and method == "conic":
@@ -215,15 +218,17 @@ def plan_kept(problem: ScheduleProblem, frozen: Frozen, method: str, *, fidelity
                             fix_initial_buffers=np.ones(problem.n_sat, bool), setup_paid=paid)
     optimal = method in OPTIMAL_METHODS + FLEET_METHODS
     ends = perpetual in ("sustain", "cyclic", "from-start")
-    kw = dict(options)
+    rest_o, sustain, inverse = replace(o, start=None), Sustain(solve_optimal), None
     if optimal and perpetual == "sustain":
-        # the whole plan's rule: end with at least the lower of its start energy and the steady state
-        steady = steady_state_energy_j(problem, method if method in OPTIMAL_METHODS else "milp", fidelity=fidelity,
-                                       mip_gap=options.get("mip_gap", 1e-4))
-        kw["end_energy_j"] = sustain_end_energy_j(at_fidelity(problem, fidelity), steady)
-    elif optimal and ends:   # the whole plan's rule: end with at least the energy of its start
-        kw["end_energy_j"] = np.minimum(problem.battery_initial_j, problem.battery_capacity_j)
-    rest = solve(p_rest, method, fidelity=fidelity, perpetual="off" if optimal else perpetual, **kw)
+        # the whole plan's rule: end with at least the lower of its start energy and the steady
+        # state, the steady state of the whole problem with the same options (one program)
+        _, red, inverse = sustain.apply(problem, method if method in OPTIMAL_METHODS else "milp",
+                                        replace(rest_o, scheduler_address=None, workers=None))
+        rest_o = replace(rest_o, end_energy_j=red.end_energy_j, time_limit_s=red.time_limit_s)
+    if optimal and ends and inverse is None:   # the whole plan's rule: end with at least its start energy
+        need = np.minimum(problem.battery_initial_j, problem.battery_capacity_j)
+        rest_o = replace(rest_o, end_energy_j=need if o.end_energy_j is None else np.maximum(need, o.end_energy_j))
+    rest = solve(p_rest, method, replace(rest_o, perpetual="off" if optimal else perpetual))
     status, reason = rest.status, rest.reason
     if not rest.has_plan:
         reason = f"after the frozen span ({n} steps): {rest.reason}"
@@ -235,5 +240,6 @@ def plan_kept(problem: ScheduleProblem, frozen: Frozen, method: str, *, fidelity
                      perpetual=perpetual if (optimal and ends) else rest.perpetual, bound_bits=bound,
                      mip_gap=rest.mip_gap, objective_bits=rest.objective_bits, build_seconds=rest.build_seconds,
                      solve_seconds=rest.solve_seconds, info=info,
-                     end_energy_j=kw.get("end_energy_j") if optimal and ends else rest.end_energy_j)
+                     end_energy_j=rest_o.end_energy_j if optimal and ends else rest.end_energy_j)
+    sched = sustain.invert(sched, inverse)
     return sched, judge(problem, sched)

@@ -24,8 +24,8 @@ __all__ = ["SCHEMA_VERSION", "summary", "schedule_rows", "schedule_csv", "pass_r
            "rows_to_csv", "SUMMARY_KEYS"]
 
 #: Keys of a plan's summary (``solve --json``, ``summary.json``), in order.
-SUMMARY_KEYS = ("schema_version", "instance", "method", "fidelity", "perpetual", "perpetual_label", "status", "reason",
-                "relaxation", "judge",
+SUMMARY_KEYS = ("schema_version", "instance", "method", "fidelity", "perpetual", "perpetual_label", "exclusivity",
+                "status", "reason", "relaxation", "judge",
                 "downlinked_bits", "utility", "bound_bits", "mip_gap", "data", "per_satellite", "initial_soc",
                 "min_soc", "final_soc", "violations", "violation_list", "build_seconds", "solve_seconds", "notes")
 
@@ -56,6 +56,15 @@ def _num(x):
     return x if np.isfinite(x) else None
 
 
+def exclusivity_of(schedule) -> str:
+    """How the plan shared stations: ``none`` below the actualized fidelity (no station
+    exclusivity), else ``step`` or ``contact`` (:data:`swarmsched.solvers.program.EXCLUSIVITY`;
+    the fleet decomposition always shares per contact, the heuristics per step)."""
+    if schedule.fidelity != "actualized":
+        return "none"
+    return (schedule.info or {}).get("exclusivity") or ("contact" if schedule.method == "decompose" else "step")
+
+
 def summary(instance: str, built, schedule, trace, *, judge: str = "step", fine=None) -> dict:
     """The summary of a plan (keys :data:`SUMMARY_KEYS`; figures from the replay).
 
@@ -82,6 +91,7 @@ def summary(instance: str, built, schedule, trace, *, judge: str = "step", fine=
         "fidelity": schedule.fidelity,
         "perpetual": schedule.perpetual,
         "perpetual_label": PERPETUAL_LABELS.get(schedule.perpetual, schedule.perpetual),
+        "exclusivity": exclusivity_of(schedule),
         "status": schedule.status,
         "reason": schedule.reason,
         "relaxation": relaxation_of(schedule),

@@ -15,7 +15,7 @@
 from __future__ import annotations
 
 import time
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 
 import numpy as np
 
@@ -24,6 +24,7 @@ from swarmsched.judge.verdict import judge
 from swarmsched.problem.schedule import Schedule
 from swarmsched.problem.bound import eq16_cmax_bits
 from swarmsched.solvers.methods import HEURISTIC_METHODS, solve
+from swarmsched.solvers.reductions import SolveOptions
 
 __all__ = ["plan", "compare_plans", "PlanRow", "bound_terms", "ROW_ASSUMPTIONS"]
 
@@ -44,9 +45,10 @@ _KIND = {"greedy": "heuristic", "energy-aware": "heuristic", "rolling": "heurist
          "milp": "optimal", "lp_cyclic": "bound", "milp_cyclic": "optimal"}
 
 
-def plan(problem, method: str = "milp", **kw) -> tuple[Schedule, Trace]:
-    """Solve and judge: ``(schedule, trace)`` (status from the replay)."""
-    sched = solve(problem, method, **kw)
+def plan(problem, method: str = "milp", options: SolveOptions | None = None, **kw) -> tuple[Schedule, Trace]:
+    """Solve and judge: ``(schedule, trace)`` (status from the replay); ``options`` and ``kw``
+    as :func:`~swarmsched.solvers.methods.solve` takes them."""
+    sched = solve(problem, method, options, **kw)
     return sched, judge(problem, sched)
 
 
@@ -72,17 +74,18 @@ def compare_plans(problem, fidelity: str = "topological", *, time_limit_s=None, 
     unknown = [n for n in names if n not in ROW_ASSUMPTIONS]
     if unknown:
         raise ValueError(f"methods: got {unknown}; expected names among {', '.join(ROW_ASSUMPTIONS)}")
-    kw = {} if mip_gap is None else {"mip_gap": mip_gap}
+    base = SolveOptions.of(fidelity=fidelity, orbits=orbits, perpetual="off",
+                           **({} if mip_gap is None else {"mip_gap": mip_gap}))
     rows: list[PlanRow] = []
 
-    def add(name, method, **opts):
+    def add(name, method, **changes):
         t0 = time.perf_counter()
-        sched, trace = plan(problem, method, fidelity=fidelity, **opts)
+        sched, trace = plan(problem, method, replace(base, **changes))
         rows.append(PlanRow(name, _KIND[name], ROW_ASSUMPTIONS[name], sched, trace, time.perf_counter() - t0))
 
     for h in HEURISTIC_METHODS:
         if h in names or any(n.startswith(("lp", "milp")) for n in names):
-            add(h, h, perpetual="off", **({"orbits": orbits} if h == "rolling" else {}), **kw)
+            add(h, h)
     heur = [r for r in rows if r.kind == "heuristic" and r.schedule.has_plan]
     # the heuristics' end energy as the planners count it (the lowest power inside each step
     # where a mode consumes): the same energy model as the program's
@@ -95,7 +98,7 @@ def compare_plans(problem, fidelity: str = "topological", *, time_limit_s=None, 
             ("lp_cyclic", "lp", dict(perpetual="cyclic")),
             ("milp_cyclic", "milp", dict(perpetual="cyclic", start=best.schedule if best else None))):
         if name in names:
-            add(name, method, time_limit_s=time_limit_s, **opts, **kw)
+            add(name, method, time_limit_s=time_limit_s, **opts)
     rows = [r for r in rows if r.name in names]
     g = next((r.trace.downlinked_bits for r in rows if r.name == "greedy"), None)
     b = max((r.trace.downlinked_bits for r in rows if r.kind == "heuristic"), default=None)

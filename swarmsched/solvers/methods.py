@@ -4,6 +4,11 @@
 * heuristics: ``greedy`` (seed 002 Sec. IV-A), ``energy-aware``
   (:mod:`swarmsched.heuristics`), ``rolling`` (:mod:`swarmsched.solvers.rolling`);
 * fleet: ``decompose`` (:mod:`swarmsched.solvers.decompose`).
+
+The options travel as one :class:`~swarmsched.solvers.reductions.SolveOptions`, built from
+the keywords once, here, and checked against the method
+(:func:`~swarmsched.solvers.reductions.check_options`: what the command line refuses,
+``solve`` refuses, with the same message).
 """
 from __future__ import annotations
 
@@ -14,71 +19,57 @@ from swarmsched.problem.infeasibility import infeasibility_reason
 from swarmsched.problem.problem import ScheduleProblem
 from swarmsched.problem.schedule import Schedule
 from swarmsched.solvers.decompose import decompose
-from swarmsched.solvers.optimal import (
+from swarmsched.solvers.optimal import PERPETUAL, solve_optimal
+from swarmsched.solvers.reductions import (
+    FLEET_METHODS,
+    HEURISTIC_METHODS,
+    METHODS,
     OPTIMAL_METHODS,
-    PERPETUAL,
-    perpetual_rule,
-    solve_optimal,
+    SolveOptions,
+    check_options,
 )
 from swarmsched.solvers.rolling import rolling_horizon
 
-__all__ = ["solve", "METHODS", "OPTIMAL_METHODS", "HEURISTIC_METHODS", "FLEET_METHODS", "PERPETUAL"]
-
-HEURISTIC_METHODS = ("greedy", "energy-aware", "rolling")
-#: Options only the optimal methods take (the others ignore them).
-OPTIMAL_OPTIONS = ("one_mode_per_step", "start", "station_price", "backend", "verbose", "robust_passes",
-                   "end_raw_bits", "end_downlink_bits", "exclusivity")
-#: Methods that split the fleet (:mod:`swarmsched.solvers.decompose`).
-FLEET_METHODS = ("decompose",)
-METHODS = OPTIMAL_METHODS + HEURISTIC_METHODS + FLEET_METHODS
+__all__ = ["solve", "METHODS", "OPTIMAL_METHODS", "HEURISTIC_METHODS", "FLEET_METHODS", "PERPETUAL", "SolveOptions"]
 
 
-def solve(problem: ScheduleProblem, method: str = "milp", *, fidelity: str = "topological",
-          perpetual: str = "sustain", end_energy_j=None, time_limit_s: float | None = None,
-          mip_gap: float = 1e-4, orbits: int = 2, **options) -> Schedule:
+def solve(problem: ScheduleProblem, method: str = "milp", options: SolveOptions | None = None, **keywords) -> Schedule:
     """Plan ``problem`` with ``method`` (:data:`METHODS`).
 
     Parameters
     ----------
-    fidelity : maximum | topological | actualized (seed 002 Sec. III)
-    perpetual : sustain (start where the spacecraft is, end with at least the lower of
-        the start energy and the steady-state level) | cyclic (the steady state) |
-        from-start | off (seed 002 Eq. 12; :data:`swarmsched.solvers.program.PERPETUAL`)
-    end_energy_j : (S,) or scalar [J], energy each battery must end with, on top of
-        the perpetuity rule
-    time_limit_s : wall-clock budget [s]
-    mip_gap : relative MIP gap at which HiGHS stops
-    orbits : rolling only: the window, in orbits
-    options : of the optimal methods (``one_mode_per_step``, ``start``, ``station_price``, ``robust_passes``,
-        ``backend``, ``verbose``; :func:`~swarmsched.solvers.optimal.solve_optimal`) and of
-        ``decompose`` (``scheduler_address``, ``workers``, ``iterations``)
+    options : :class:`~swarmsched.solvers.reductions.SolveOptions` (default: the defaults)
+    keywords : fields of :class:`~swarmsched.solvers.reductions.SolveOptions` that change
+        ``options``: ``fidelity``, ``perpetual`` (default: ``sustain`` for the optimal
+        and fleet methods, ``off`` for the heuristics), ``end_energy_j``,
+        ``time_limit_s``, ``mip_gap``, ``robust_passes``, ``exclusivity``, ``orbits``, ...
 
+    Raises :class:`~swarmsched.errors.InputError` for an option the method cannot honour.
     Returns a :class:`Schedule`; infeasible problems come back with
     ``status == "infeasible"`` and a ``reason``, never an exception.
     """
     if method not in METHODS:
         raise ValueError(f"method: got {method!r}; expected one of {', '.join(METHODS)}")
-    perpetual = perpetual_rule(perpetual)
+    opts = check_options(method, SolveOptions.of(options, **keywords))
     if method == "greedy":
-        return Greedy(problem, fidelity).run()
+        return Greedy(problem, opts.fidelity).run()
     if method == "energy-aware":
-        return energy_aware(problem, fidelity=fidelity)
+        return energy_aware(problem, fidelity=opts.fidelity)
     if method == "rolling":
-        return rolling_horizon(problem, fidelity=fidelity, orbits=orbits, mip_gap=mip_gap)
+        return rolling_horizon(problem, opts)
     if method in FLEET_METHODS:
-        fleet = {k: v for k, v in options.items() if k not in OPTIMAL_OPTIONS}
-        return _decompose(problem, fidelity, perpetual, end_energy_j, time_limit_s, mip_gap, fleet)
-    return solve_optimal(problem, method, fidelity=fidelity, perpetual=perpetual, end_energy_j=end_energy_j,
-                         time_limit_s=time_limit_s, mip_gap=mip_gap, **options)
+        return _decompose(problem, opts)
+    return solve_optimal(problem, method, opts)
 
 
-def _decompose(problem, fidelity, perpetual, end_energy_j, time_limit_s, mip_gap, options) -> Schedule:
+def _decompose(problem: ScheduleProblem, o: SolveOptions) -> Schedule:
     """``decompose``: the energy budget check first, then :func:`swarmsched.solvers.decompose.decompose`."""
-    if perpetual == "sustain":   # per satellite the steady state is not known: end with the start energy
-        perpetual = "from-start"
-    p = at_fidelity(problem, fidelity)
-    reason = infeasibility_reason(p, end_energy_j, perpetual=perpetual)
+    # per satellite the steady state is not known: sustain ends with the start energy
+    perpetual = "from-start" if o.perpetual == "sustain" else o.perpetual
+    p = at_fidelity(problem, o.fidelity)
+    reason = infeasibility_reason(p, o.end_energy_j, perpetual=perpetual)
     if reason is not None:
-        return Schedule.idle(p, "decompose", "infeasible", reason=reason, fidelity=fidelity, perpetual=perpetual)
-    return decompose(problem, fidelity=fidelity, perpetual=perpetual, end_energy_j=end_energy_j,
-                     time_limit_s=time_limit_s, mip_gap=max(mip_gap, 1e-4), **options)
+        return Schedule.idle(p, "decompose", "infeasible", reason=reason, fidelity=o.fidelity, perpetual=perpetual)
+    return decompose(problem, fidelity=o.fidelity, perpetual=perpetual, end_energy_j=o.end_energy_j,
+                     time_limit_s=o.time_limit_s, mip_gap=max(o.mip_gap, 1e-4), iterations=o.iterations,
+                     scheduler_address=o.scheduler_address, workers=o.workers, verbose=o.verbose)

@@ -14,13 +14,14 @@ from __future__ import annotations
 
 import time
 import warnings
+from dataclasses import replace
 
 import numpy as np
 
 from swarmsched.heuristics.greedy import greedy_keeping
 from swarmsched.judge.simulate import simulate
 from swarmsched.judge.status import map_status
-from swarmsched.problem.fidelity import at_fidelity, is_exclusive
+from swarmsched.problem.fidelity import is_exclusive
 from swarmsched.problem.infeasibility import infeasibility_reason
 from swarmsched.problem.problem import ScheduleProblem
 from swarmsched.problem.schedule import Schedule
@@ -33,12 +34,18 @@ from swarmsched.solvers.model import (
     write_model,
 )
 from swarmsched.solvers.program import KJ, MBIT, PERPETUAL, Index, build_program
+from swarmsched.solvers.reductions import (
+    OPTIMAL_METHODS,
+    SolveOptions,
+    apply_chain,
+    check_options,
+    invert_chain,
+    steady_state,
+)
 from swarmsched.solvers.robust import guaranteed_utility
 
-__all__ = ["solve_optimal", "OPTIMAL_METHODS", "CONIC_ATTEMPTS", "export_model", "PERPETUAL", "perpetual_rule",
-           "steady_state_energy_j", "sustain_end_energy_j"]
-
-OPTIMAL_METHODS = ("lp", "milp", "conic")
+__all__ = ["solve_optimal", "OPTIMAL_METHODS", "CONIC_ATTEMPTS", "export_model", "PERPETUAL", "program_of",
+           "steady_state_energy_j"]
 
 #: The conic method's solver ladder (name, label, settings), tried in order until one
 #: returns an optimum.  Shorter interior-point steps (0.9 of the way to the cone
@@ -67,106 +74,78 @@ _SOLVER_SHARE = 0.3
 _REPLAY_SHARE = 0.05
 
 
-def perpetual_rule(perpetual) -> str:
-    """``perpetual`` checked against :data:`PERPETUAL`."""
-    if perpetual not in PERPETUAL:
-        raise ValueError(f"perpetual: got {perpetual!r}; expected one of {', '.join(PERPETUAL)}")
-    return perpetual
+def solve_optimal(problem: ScheduleProblem, method: str = "milp", options: SolveOptions | None = None,
+                  **changes) -> Schedule:
+    """The optimal plan of ``problem`` by ``method`` (lp | milp | conic) under ``options``
+    (:class:`~swarmsched.solvers.reductions.SolveOptions`, with ``changes`` applied).
 
-
-def steady_state_energy_j(problem: ScheduleProblem, method: str = "milp", *, fidelity: str = "topological",
-                          time_limit_s: float | None = None, mip_gap: float = 1e-4) -> np.ndarray | None:
-    """(S,) [J]: the steady-state level, the start energy of the ``cyclic`` optimum of
-    ``method`` with the start energy and buffers free (the plan that repeats, whatever the
-    state now; None when that optimum has no plan)."""
-    free = problem.copy(fix_initial_energy=np.zeros(problem.n_sat, bool), fix_initial_buffers=np.zeros(problem.n_sat, bool))
-    cyc = solve_optimal(free, method, fidelity=fidelity, perpetual="cyclic", time_limit_s=time_limit_s,
-                        mip_gap=mip_gap)
-    if not cyc.has_plan or cyc.initial_energy_j is None:
-        return None
-    return np.asarray(cyc.initial_energy_j, float)
-
-
-def sustain_end_energy_j(problem: ScheduleProblem, steady_j, end_energy_j=None) -> np.ndarray:
-    """(S,) [J] a ``sustain`` plan must end with: the lower of the start energy and the
-    steady-state level ``steady_j`` (the start energy where it is None), and at least
-    ``end_energy_j`` where given."""
-    start = np.asarray(problem.battery_initial_j, float)
-    need = start if steady_j is None else np.minimum(start, np.asarray(steady_j, float))
-    if end_energy_j is not None:
-        need = np.maximum(need, np.broadcast_to(np.asarray(end_energy_j, float), need.shape))
-    return np.minimum(need, problem.battery_capacity_j)
-
-
-def solve_optimal(problem: ScheduleProblem, method: str = "milp", *, fidelity: str = "topological",
-          perpetual: str = "sustain", end_energy_j=None, time_limit_s: float | None = None,
-          mip_gap: float = 1e-4, one_mode_per_step: bool = False, start: Schedule | None = None,
-          station_price=None, backend: str = "highs", verbose: bool = False,
-          robust_passes: int = 0, end_raw_bits=None, end_downlink_bits=None,
-          exclusivity: str = "step") -> Schedule:
-    """The optimal plan of ``problem`` by ``method`` (lp | milp | conic).
-
-    Parameters
-    ----------
-    fidelity : maximum | topological | actualized (seed 002 Sec. III)
-    perpetual : sustain | cyclic | from-start | off (seed 002 Eq. 12; see
-        :data:`swarmsched.solvers.program.PERPETUAL`); ``sustain`` solves the ``cyclic``
-        program first for the steady-state level
-    end_energy_j : (S,) or scalar [J], energy each battery must end with, on top of
-        the perpetuity rule (``compare`` passes greedy's replayed end energy)
-    time_limit_s : wall-clock budget [s] of the build and the solve
-    mip_gap : relative MIP gap at which HiGHS stops
-    one_mode_per_step : MILP only: binary duty (one mode per step)
-    start : MILP only: a plan to start from (its pass choices are a MIP start);
-        default the greedy plan
-    station_price : (T, G) [Mbit per unit of station time share] subtracted from the
-        objective (the multipliers of a Lagrangian decomposition)
-    backend : highs (LP/MILP straight to HiGHS) | cvxpy (the same model through cvxpy)
-    robust_passes : the pass-loss budget G (:mod:`swarmsched.solvers.robust`): maximise
-        the utility guaranteed if any G passes are lost, with buffer room for their data
-        (0: the nominal plan)
-    end_raw_bits, end_downlink_bits : (S,) or scalar [bit], the least each buffer ends with
-    exclusivity : step | contact: how station exclusivity is written
-        (:data:`swarmsched.solvers.program.EXCLUSIVITY`)
+    The reductions of :func:`~swarmsched.solvers.reductions.apply_chain` (``sustain``: the
+    steady state first, with the same options; the fidelity level) give the program that is
+    solved (and written to ``options.export_path``); the plan comes back through their
+    inverses.
 
     Returns a :class:`Schedule`; infeasible problems come back with
     ``status == "infeasible"`` and a ``reason``, never an exception.
     """
     if method not in OPTIMAL_METHODS:
         raise ValueError(f"method: got {method!r}; expected one of {', '.join(OPTIMAL_METHODS)}")
-    perpetual = perpetual_rule(perpetual)
-    robust_passes = _budget(robust_passes)
+    opts = check_options(method, SolveOptions.of(options, **changes))
+    p, final, inverse = apply_chain(problem, method, opts, solve_optimal)
+    sched = invert_chain(_solve_program(problem, p, method, final), inverse)
+    sched.info["exclusivity"] = opts.exclusivity
+    return sched
+
+
+def steady_state_energy_j(problem: ScheduleProblem, method: str = "milp", options: SolveOptions | None = None,
+                          **changes) -> np.ndarray | None:
+    """(S,) [J]: the steady-state level of ``method`` under ``options``
+    (:func:`swarmsched.solvers.reductions.steady_state`)."""
+    return steady_state(problem, method, SolveOptions.of(options, **changes), solve_optimal)
+
+
+def program_of(p: ScheduleProblem, method: str, options: SolveOptions):
+    """``(model, index)``: the program of the reduced problem ``p`` under the reduced
+    ``options`` (:func:`~swarmsched.solvers.reductions.apply_chain`)."""
+    o = options
+    return build_program(p, method, exclusive=is_exclusive(o.fidelity), perpetual=o.perpetual,
+                         end_energy_j=o.end_energy_j, one_mode_per_step=o.one_mode_per_step,
+                         station_price=o.station_price, robust_passes=o.robust_passes, end_raw_bits=o.end_raw_bits,
+                         end_downlink_bits=o.end_downlink_bits, exclusivity=o.exclusivity)
+
+
+def export_model(problem: ScheduleProblem, path: str, method: str = "milp", options: SolveOptions | None = None,
+                 **changes) -> LinearModel:
+    """Write the LP/MILP that :func:`solve_optimal` solves for ``problem`` under ``options``
+    (every reduction applied: under ``sustain`` the plan's program with its end bound, the
+    steady state solved for it) to ``path`` (``.mps`` or ``.lp``) with named rows and
+    columns (``<family>_<i>``, ``<block>_<i>``), for any other solver.
+
+    Returns the model (its blocks say which columns are which)."""
+    if method not in ("lp", "milp"):
+        raise ValueError(f"method: got {method!r}; expected lp or milp (the conic program is not linear)")
+    opts = check_options(method, SolveOptions.of(options, **changes))
+    p, final, _ = apply_chain(problem, method, replace(opts, export_path=None), solve_optimal)
+    model, _ = program_of(p, method, final)
+    write_model(model, path)
+    return model
+
+
+def _solve_program(problem: ScheduleProblem, p: ScheduleProblem, method: str, o: SolveOptions) -> Schedule:
+    """The plan of the reduced problem ``p`` under the reduced options ``o`` (never
+    ``sustain``); ``problem`` is the original, against which start plans are judged."""
     t0 = time.perf_counter()
-    if perpetual == "sustain" and fidelity == "maximum":
-        # the maximum model's battery is sized never to bind: its steady state is any start,
-        # and its perpetuity is Eq. 12's (end with the start energy)
-        perpetual = "from-start"
-    if perpetual == "sustain":
-        # the steady state takes at most half of a time limit; the plan from the state, the rest
-        steady = steady_state_energy_j(problem, method, fidelity=fidelity, mip_gap=mip_gap,
-                                       time_limit_s=None if time_limit_s is None else 0.5 * float(time_limit_s))
-        end_energy_j = sustain_end_energy_j(at_fidelity(problem, fidelity), steady, end_energy_j)
-        if time_limit_s is not None:
-            time_limit_s = max(float(time_limit_s) - (time.perf_counter() - t0), 1e-3)
-        sched = solve_optimal(problem, method, fidelity=fidelity, perpetual="off", end_energy_j=end_energy_j,
-                              time_limit_s=time_limit_s, mip_gap=mip_gap, one_mode_per_step=one_mode_per_step,
-                              start=start, station_price=station_price, backend=backend, verbose=verbose,
-                              robust_passes=robust_passes, end_raw_bits=end_raw_bits,
-                              end_downlink_bits=end_downlink_bits)
-        sched.perpetual = "sustain"
-        sched.info["steady_state_energy_j"] = None if steady is None else [float(v) for v in steady]
-        return sched
-    p = at_fidelity(problem, fidelity)
-    if end_energy_j is not None:
-        end_energy_j = np.minimum(np.broadcast_to(np.asarray(end_energy_j, float), (p.n_sat,)), p.battery_capacity_j)
+    fidelity, perpetual, end_energy_j, time_limit_s = o.fidelity, o.perpetual, o.end_energy_j, o.time_limit_s
+    start, robust_passes = o.start, o.robust_passes
     if method == "conic" and p.shannon_bandwidth_hz is None:
         raise ValueError("method 'conic' needs ScheduleProblem.shannon_bandwidth_hz (the Shannon link)")
     reason = infeasibility_reason(p, end_energy_j, perpetual=perpetual)
     if reason is not None:
+        if o.export_path is not None:
+            write_model(program_of(p, method, o)[0], o.export_path)
         return Schedule.idle(p, method, "infeasible", reason=reason, fidelity=fidelity, perpetual=perpetual,
                              build_seconds=time.perf_counter() - t0)
     fallback = None
-    if method == "milp" and station_price is None:
+    if method == "milp" and o.station_price is None:
         # the MIP start, and under a time limit the plan returned when the solver is stopped
         # before it does better: a heuristic that keeps the rule
         if start is None or (time_limit_s is not None and not _keeps(problem, start, perpetual, end_energy_j)):
@@ -181,21 +160,19 @@ def solve_optimal(problem: ScheduleProblem, method: str = "milp", *, fidelity: s
     if budget is not None and fallback is not None and time.perf_counter() - t0 >= budget - _SOLVER_SHARE * time_limit_s:
         return _out_of_time(fallback, method, fidelity, time.perf_counter() - t0,
                             "its start plan left too little of the budget for the solver")
-    model, ix = build_program(p, method, exclusive=is_exclusive(fidelity), perpetual=perpetual,
-                              end_energy_j=end_energy_j, one_mode_per_step=one_mode_per_step,
-                              station_price=station_price, robust_passes=robust_passes,
-                              end_raw_bits=end_raw_bits, end_downlink_bits=end_downlink_bits,
-                              exclusivity=exclusivity)
+    model, ix = program_of(p, method, o)
+    if o.export_path is not None:
+        write_model(model, o.export_path)
     build_s = time.perf_counter() - t0
     if budget is not None and fallback is not None and build_s >= budget:
         return _out_of_time(fallback, method, fidelity, build_s, "the program's build took the budget")
     left = None if budget is None else max(budget - build_s, 1e-3)
-    if method == "conic" or backend == "cvxpy":
-        res = _solve_cvxpy(model, method, left, mip_gap, verbose, ix.bits_ub_mbit)
+    if method == "conic" or o.backend == "cvxpy":
+        res = _solve_cvxpy(model, method, left, o.mip_gap, o.verbose, ix.bits_ub_mbit)
     else:
         # a MIP start is completed by HiGHS with an LP that its time limit does not stop: under
         # a time limit the start is kept aside instead and returned if the solver does worse
-        res = solve_highs(model, time_limit_s=left, mip_gap=mip_gap, verbose=verbose,
+        res = solve_highs(model, time_limit_s=left, mip_gap=o.mip_gap, verbose=o.verbose,
                           start=_mip_start(model, ix, start) if method == "milp" and left is None else None)
     sched = _schedule_from(p, model, ix, res, method, fidelity, perpetual, build_s, fallback)
     if end_energy_j is not None:
@@ -223,13 +200,6 @@ def solve_optimal(problem: ScheduleProblem, method: str = "milp", *, fidelity: s
 _STOPPED = {"time_limit": "time limit", "interrupted": "interrupted (Ctrl-C)"}
 
 
-def _budget(robust_passes) -> int:
-    """``robust_passes`` checked: a whole number of passes >= 0."""
-    if isinstance(robust_passes, bool) or not isinstance(robust_passes, (int, np.integer)) or robust_passes < 0:
-        raise ValueError(f"robust_passes: got {robust_passes!r}; expected a whole number of passes >= 0")
-    return int(robust_passes)
-
-
 def _worth(problem: ScheduleProblem, plan: Schedule, robust_passes: int) -> float:
     """The figure a plan is compared by: its replayed utility, or with a pass-loss budget
     the utility it guarantees (:func:`swarmsched.solvers.robust.guaranteed_utility`)."""
@@ -244,7 +214,6 @@ def _bound_words(bound_bits) -> str:
 def _keeps(problem: ScheduleProblem, plan: Schedule, perpetual: str, end_energy_j) -> bool:
     """``plan`` replays without a violation under the perpetuity rule ``perpetual`` and ends
     with at least ``end_energy_j``."""
-    from dataclasses import replace
     if not plan.has_plan:
         return False
     tr = simulate(problem, replace(plan, perpetual=perpetual))
@@ -277,20 +246,6 @@ def _out_of_time(start: Schedule, method: str, fidelity: str, seconds: float, wh
         f"time limit: {why} ({seconds:.1f} s); the start plan ({start.method}, perpetuity "
         f"{start.perpetual}), no bound"),
         fidelity=fidelity, build_seconds=seconds, solve_seconds=0.0, bound_bits=None, mip_gap=None)
-
-
-def export_model(problem: ScheduleProblem, path: str, method: str = "milp", *, fidelity: str = "topological",
-                 perpetual: str = "cyclic", **kw) -> LinearModel:
-    """Write the LP/MILP of ``problem`` to ``path`` (``.mps`` or ``.lp``) with named
-    rows and columns (``<family>_<i>``, ``<block>_<i>``), for any other solver.
-
-    Returns the model (its blocks say which columns are which)."""
-    if method not in ("lp", "milp"):
-        raise ValueError(f"method: got {method!r}; expected lp or milp (the conic program is not linear)")
-    p = at_fidelity(problem, fidelity)
-    model, _ = build_program(p, method, exclusive=is_exclusive(fidelity), perpetual=perpetual_rule(perpetual), **kw)
-    write_model(model, path)
-    return model
 
 
 # ---------------------------------------------------------------------- solving

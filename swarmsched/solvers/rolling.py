@@ -5,6 +5,7 @@ does with this tool day to day.  It is a baseline of :func:`swarmsched.solvers.c
 from __future__ import annotations
 
 import time
+from dataclasses import replace
 
 import numpy as np
 
@@ -15,6 +16,7 @@ from swarmsched.problem.infeasibility import idle_reserve_j
 from swarmsched.problem.problem import ScheduleProblem
 from swarmsched.problem.schedule import Schedule
 from swarmsched.solvers.optimal import solve_optimal
+from swarmsched.solvers.reductions import SolveOptions
 
 __all__ = ["rolling_horizon", "ROLLING_ONBOARD_VALUE", "ROLLING_RAW_VALUE", "DEFAULT_ORBIT_S"]
 
@@ -28,10 +30,13 @@ ROLLING_RAW_VALUE = 0.01
 DEFAULT_ORBIT_S = 5400.0
 
 
-def rolling_horizon(problem: ScheduleProblem, *, fidelity: str = "topological", orbits: int = 2,
-                    mip_gap: float = 1e-4) -> Schedule:
-    """Re-plan the next ``orbits`` orbits every orbit and fly the first (see the module docstring)."""
+def rolling_horizon(problem: ScheduleProblem, options: SolveOptions | None = None, **changes) -> Schedule:
+    """Re-plan the next ``options.orbits`` orbits every orbit and fly the first (see the module
+    docstring); each window is solved with ``options`` (rule ``off``, no time limit: the
+    windows run to their optimum)."""
     t0 = time.perf_counter()
+    options = SolveOptions.of(options, **changes)
+    fidelity, orbits = options.fidelity, options.orbits
     p = at_fidelity(problem, fidelity)
     S, T, M = p.n_sat, p.n_steps, p.n_modes
     period = float(np.median(p.orbit_period_s)) if p.orbit_period_s is not None else DEFAULT_ORBIT_S
@@ -54,8 +59,8 @@ def rolling_horizon(problem: ScheduleProblem, *, fidelity: str = "topological", 
                      onboard_raw_value=np.maximum(p.onboard_raw_value, ROLLING_RAW_VALUE))
         # each window is planned and handed on in one energy count, the planning view's
         view = sub.planning_view()
-        sched = solve_optimal(view, inner, fidelity=window_fidelity, perpetual="off", mip_gap=mip_gap,
-                              end_energy_j=reserve[:, b] if b < T else None)
+        sched = solve_optimal(view, inner, replace(options, fidelity=window_fidelity, perpetual="off",
+                                                   time_limit_s=None, end_energy_j=reserve[:, b] if b < T else None))
         if not sched.has_plan:
             sched = Greedy(sub, window_fidelity).run()
         n = min(fly, b - a)

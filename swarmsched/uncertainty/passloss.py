@@ -28,6 +28,7 @@ from swarmsched.judge.simulate import simulate
 from swarmsched.problem.fidelity import at_fidelity
 from swarmsched.problem.problem import ScheduleProblem
 from swarmsched.problem.schedule import Schedule
+from swarmsched.solvers.methods import HEURISTIC_METHODS
 from swarmsched.solvers.methods import solve as solve_method
 from swarmsched.solvers.program import PERPETUAL, PERPETUAL_LABELS
 from swarmsched.solvers.robust import station_passes
@@ -246,7 +247,9 @@ def pass_loss_study(problem: ScheduleProblem, plans, probability: np.ndarray, *,
     for name in plans:
         method = ROBUST_PLANS.get(name, name)
         g = int(budget) if name in ROBUST_PLANS else 0
-        made[name] = solve(problem, method, perpetual=perpetual, **({"robust_passes": g} if g else {}))
+        # a heuristic plans to its own rule (off), said in its row
+        made[name] = solve(problem, method, perpetual=None if method in HEURISTIC_METHODS else perpetual,
+                           **({"robust_passes": g} if g else {}))
         if replan:
             again[name] = _replanner(solve, method if method != "rolling" else "milp", g)
     out = run_pass_loss(problem, made, probability, runs=runs, seed=seed, replan=again if replan else None)

@@ -558,7 +558,9 @@ def evaluate_case(scenario_path: str, method: str = "greedy", fidelity: str = "t
     if end_energy not in END_ENERGY:
         raise InputError.one("--end-energy", "", end_energy, "one of " + ", ".join(END_ENERGY))
     problem = build_problem(load_scenario(scenario_path))
-    if method in ("greedy", "energy-aware", "rolling") or end_energy == "perpetual":
+    if method in ("greedy", "energy-aware", "rolling"):
+        schedule = solve(problem, method, fidelity=fidelity)    # a heuristic's own rule: off
+    elif end_energy == "perpetual":
         schedule = solve(problem, method, fidelity=fidelity, perpetual="cyclic")
     elif end_energy == "free":
         schedule = solve(problem, method, fidelity=fidelity, perpetual="off")

@@ -461,7 +461,7 @@ def bound(
     """The seed 002 Eq. 16 capacity per radio: (eta_sol P_sol - P_op) T / (K_pr + 1/alpha)."""
     _, horizon_s = _check_options(None, _options("topological", None, None), horizon, step, f_dr)
     built = _load(instance, horizon_s, step, f_dr)
-    from swarmsched.solvers.compare import bound_terms
+    from swarmsched.problem.bound import bound_terms
     terms = bound_terms(built)
     if as_json:
         print(dumps({"radios": terms["radios"], "horizon_s": terms["horizon_s"]}, allow_nan=False))

@@ -28,7 +28,7 @@ import numpy as np
 from swarmsched.problem.fidelity import maximum_model
 from swarmsched.problem.problem import ScheduleProblem
 
-__all__ = ["eq16_cmax_bits", "cmax_bits", "implied_net_power_w"]
+__all__ = ["eq16_cmax_bits", "cmax_bits", "implied_net_power_w", "bound_terms"]
 
 
 def eq16_cmax_bits(net_power_w, horizon_s, k_pr_j_per_bit, alpha_bpj):
@@ -76,3 +76,40 @@ def cmax_bits(problem: ScheduleProblem) -> dict:
         out[name] = eq16_cmax_bits(idle_net, mp.horizon_s, mp.processing_j_per_bit, alpha)
         alphas[name] = alpha
     return {"radios": out, "horizon_s": mp.horizon_s, "net_power_w": idle_net, "alpha_bpj": alphas}
+
+
+def bound_terms(built) -> dict:
+    """Eq. 16 per radio, with its terms (network capacity: summed over satellites, Eq. 1).
+
+    * eta_sol P_sol: the horizon-mean array power in the nominal mode's attitude (the
+      lowest-load mode keying no radio), from the geometry;
+    * P_op: the nominal mode's load;
+    * K_pr = processing_power_w / processing_rate_bps (per bit, as built);
+    * alpha = rate / P_dl: the station's fixed rate (or the mean in-view link-budget
+      rate) of the best station receiving the radio, over the transmitter's draw.
+    """
+    p = built.problem
+    radios = {}
+    per_sat = []
+    for s, name in enumerate(p.satellite_names):
+        m = p.mode_names.index(built.nominal_mode[s])
+        p_sol = float(p.solar_w[s, :, m].mean())
+        p_op = float(built.p_op_w[s])
+        row = {"satellite": name, "nominal_mode": built.nominal_mode[s], "p_sol_w": p_sol, "p_op_w": p_op,
+               "k_pr_j_per_bit": float(built.k_pr_j_per_bit[s]), "radios": {}}
+        cap = p.rate_cap_bps(with_eta=False)[s]               # (T, G, K)
+        vis = p.visible[s] > 0
+        for k, rn in enumerate(p.radio_names):
+            best = 0.0
+            for g in range(p.n_stations):
+                on = vis[:, g] & (cap[:, g, k] > 0)
+                if on.any():
+                    best = max(best, float(cap[on, g, k].mean()))
+            p_dl = float(p.tx_power_w[s, k])
+            alpha = best / p_dl if p_dl > 0 else 0.0
+            c = float(eq16_cmax_bits(p_sol - p_op, p.horizon_s, built.k_pr_j_per_bit[s], alpha))
+            row["radios"][rn] = {"rate_bps": best, "p_dl_w": p_dl, "alpha_bpj": alpha, "cmax_bits": c}
+            radios[rn] = radios.get(rn, 0.0) + c
+        per_sat.append(row)
+    return {"radios": {k: {"cmax_bits": v} for k, v in radios.items()}, "horizon_s": float(p.horizon_s),
+            "per_satellite": per_sat}

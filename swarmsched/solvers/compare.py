@@ -10,7 +10,7 @@
   :meth:`~swarmsched.problem.problem.ScheduleProblem.planning_view`), and the steady state
   (the cyclic LP/MILP): start energy and buffers chosen, the horizon ends with at least
   them - the plan that repeats, not the spacecraft's state now.
-* :func:`bound_terms`: seed 002 Eq. 16 per radio with its terms.
+* :func:`~swarmsched.problem.bound.bound_terms`: seed 002 Eq. 16 per radio with its terms.
 """
 from __future__ import annotations
 
@@ -22,7 +22,7 @@ import numpy as np
 from swarmsched.judge.simulate import Trace, simulate
 from swarmsched.judge.verdict import judge
 from swarmsched.problem.schedule import Schedule
-from swarmsched.problem.bound import eq16_cmax_bits
+from swarmsched.problem.bound import bound_terms
 from swarmsched.solvers.methods import HEURISTIC_METHODS, solve
 from swarmsched.solvers.reductions import SolveOptions
 
@@ -107,40 +107,3 @@ def compare_plans(problem, fidelity: str = "topological", *, time_limit_s=None, 
         r.extra["gain_over_greedy"] = None if not g else bits / g - 1.0
         r.extra["gain_over_best_heuristic"] = None if not b else bits / b - 1.0
     return rows
-
-
-def bound_terms(built) -> dict:
-    """Eq. 16 per radio, with its terms (network capacity: summed over satellites, Eq. 1).
-
-    * eta_sol P_sol: the horizon-mean array power in the nominal mode's attitude (the
-      lowest-load mode keying no radio), from the geometry;
-    * P_op: the nominal mode's load;
-    * K_pr = processing_power_w / processing_rate_bps (per bit, as built);
-    * alpha = rate / P_dl: the station's fixed rate (or the mean in-view link-budget
-      rate) of the best station receiving the radio, over the transmitter's draw.
-    """
-    p = built.problem
-    radios = {}
-    per_sat = []
-    for s, name in enumerate(p.satellite_names):
-        m = p.mode_names.index(built.nominal_mode[s])
-        p_sol = float(p.solar_w[s, :, m].mean())
-        p_op = float(built.p_op_w[s])
-        row = {"satellite": name, "nominal_mode": built.nominal_mode[s], "p_sol_w": p_sol, "p_op_w": p_op,
-               "k_pr_j_per_bit": float(built.k_pr_j_per_bit[s]), "radios": {}}
-        cap = p.rate_cap_bps(with_eta=False)[s]               # (T, G, K)
-        vis = p.visible[s] > 0
-        for k, rn in enumerate(p.radio_names):
-            best = 0.0
-            for g in range(p.n_stations):
-                on = vis[:, g] & (cap[:, g, k] > 0)
-                if on.any():
-                    best = max(best, float(cap[on, g, k].mean()))
-            p_dl = float(p.tx_power_w[s, k])
-            alpha = best / p_dl if p_dl > 0 else 0.0
-            c = float(eq16_cmax_bits(p_sol - p_op, p.horizon_s, built.k_pr_j_per_bit[s], alpha))
-            row["radios"][rn] = {"rate_bps": best, "p_dl_w": p_dl, "alpha_bpj": alpha, "cmax_bits": c}
-            radios[rn] = radios.get(rn, 0.0) + c
-        per_sat.append(row)
-    return {"radios": {k: {"cmax_bits": v} for k, v in radios.items()}, "horizon_s": float(p.horizon_s),
-            "per_satellite": per_sat}

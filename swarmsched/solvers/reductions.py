@@ -1,22 +1,13 @@
-"""A solve's options as one value, the checks every method's options pass, and the
-reductions that turn one solve into the program that is solved.
+"""A solve's options as one frozen value, the one check of what a method honours, and
+the reductions that turn a solve into the program that is solved.
 
-:class:`SolveOptions` is frozen: a call that solves on behalf of another (the steady state
-of ``sustain``, a kept plan's rest, a rolling window, a re-plan after a lost pass) passes
-it on changed with :func:`dataclasses.replace`, so no option is dropped between calls.
-:func:`check_options` refuses what a method cannot honour, with one message for the
-library and the command line.
-
-A :class:`Reduction` turns a problem and its options into another solve and maps that
-solve's plan back (the model is cvxpy's ``Reduction.apply`` / ``invert``):
-
-* :class:`Sustain`: the steady state solved with the same options, then the plan from the
-  spacecraft's state ending with at least min(start energy, steady-state level);
-* :class:`SteadyState`: the ``cyclic`` program with the start energy and buffers free;
-* :class:`AtFidelity`: the problem as seen at a fidelity level (seed 002 Sec. III).
-
-:func:`apply_chain` applies what a solve needs, in that order; the program of its last
-problem and options is the one solved and the one ``--export`` writes.
+A call that solves for another (the steady state of ``sustain``, a kept plan's rest, a
+rolling window, a re-plan) passes :class:`SolveOptions` on with :func:`dataclasses.replace`,
+so no option is dropped.  A :class:`Reduction` (cvxpy's ``Reduction`` is the model) maps a
+problem and options to another solve (:meth:`~Reduction.apply`) and that solve's plan back
+(:meth:`~Reduction.invert`): :class:`Sustain`, :class:`SteadyState`, :class:`AtFidelity`.
+The program of :func:`apply_chain`'s last problem and options is the one solved and the one
+``--export`` writes.
 """
 from __future__ import annotations
 
@@ -50,33 +41,24 @@ _LINEAR = ("lp", "milp")
 
 @dataclass(frozen=True, eq=False)
 class SolveOptions:
-    """The options of one solve, for every method (:func:`check_options` says which method
-    honours which).
+    """The options of one solve (:func:`check_options` says which method honours which).
 
-    Parameters
-    ----------
     fidelity : maximum | topological | actualized (seed 002 Sec. III)
-    perpetual : sustain | cyclic | from-start | off (seed 002 Eq. 12,
-        :data:`swarmsched.solvers.program.PERPETUAL`); None: the method's own rule
-        (``sustain`` for the optimal and fleet methods, ``off`` for the heuristics)
-    end_energy_j : (S,) or scalar [J] each battery must end with, on top of the rule
-    time_limit_s : wall-clock budget [s] of the build and the solve (the heuristics run to
-        their end)
+    perpetual : sustain | cyclic | from-start | off (:data:`~swarmsched.solvers.program.PERPETUAL`);
+        None: the method's own (sustain; off for the heuristics)
+    end_energy_j, end_raw_bits, end_downlink_bits : (S,) or scalar [J, bit], the least each
+        battery and buffer ends with, on top of the rule
+    time_limit_s : budget [s] of the build and the solve (the heuristics run to their end)
     mip_gap : relative MIP gap at which HiGHS stops
-    one_mode_per_step : milp: binary duty (one mode per step)
-    start : milp: a plan to start from (its pass choices are a MIP start); default greedy's
-    station_price : (T, G) [Mbit per unit of station time share] subtracted from the
-        objective (the multipliers of a Lagrangian decomposition)
-    backend : highs (LP/MILP straight to HiGHS) | cvxpy (the same model through cvxpy)
-    verbose : the solver's log on stdout
+    one_mode_per_step : milp: binary duty; start : milp: a plan whose passes are a MIP start
+    station_price : (T, G) [Mbit per unit of station time share] off the objective
+    backend : highs | cvxpy (LP/MILP); verbose : the solver's log on stdout
     robust_passes : lp/milp: the pass-loss budget G (:mod:`swarmsched.solvers.robust`)
-    end_raw_bits, end_downlink_bits : (S,) or scalar [bit], the least each buffer ends with
-    exclusivity : step | contact (:data:`swarmsched.solvers.program.EXCLUSIVITY`)
+    exclusivity : step | contact (:data:`~swarmsched.solvers.program.EXCLUSIVITY`)
     orbits : rolling: the window [orbits]
-    iterations, scheduler_address, workers : decompose: most priced rounds, a Dask
-        scheduler's address, LocalCluster worker processes
-    export_path : lp/milp: write the program that is solved (after every reduction) to
-        this ``.mps`` or ``.lp`` file
+    iterations, scheduler_address, workers : decompose: priced rounds, Dask scheduler, processes
+    export_path : lp/milp: write the program solved (every reduction applied; not when a time
+        limit runs out before the build) to this ``.mps`` / ``.lp`` file
     """
 
     fidelity: str = "topological"
@@ -161,12 +143,10 @@ def check_options(method: str | None, options: SolveOptions) -> SolveOptions:
     rule = o.rule(method)
     if method in HEURISTIC_METHODS and rule != "off":
         raise InputError.one("--perpetual", "method", method, f"--perpetual off with --method {method} (a "
-                             "heuristic plans to no end condition; sustain, cyclic and from-start are rows of "
-                             "the optimal and fleet methods)")
+                             "heuristic plans to no end condition)")
     return replace(o, perpetual=rule, robust_passes=int(g))
 
 
-# ---------------------------------------------------------------------- reductions
 class Reduction:
     """A transformation of a solve (cvxpy's ``Reduction``): :meth:`apply` gives the problem
     and options to solve instead and the data :meth:`invert` needs to map that solve's
@@ -187,9 +167,6 @@ class SteadyState(Reduction):
     """The steady state: the ``cyclic`` program with the start energy and buffers decisions.
     The plan's end conditions and MIP start are the plan from the state's, not the repeating
     day's: they are left out."""
-
-    def accepts(self, method, options):
-        return options.perpetual == "cyclic"
 
     def apply(self, problem, method, options):
         free = problem.copy(fix_initial_energy=np.zeros(problem.n_sat, bool),
@@ -253,15 +230,14 @@ class Sustain(Reduction):
 
 class AtFidelity(Reduction):
     """The problem at ``options.fidelity`` (:func:`swarmsched.problem.fidelity.at_fidelity`),
-    the end energy held to its battery's capacity.  The inverse data is the original
-    problem, against which a plan is judged."""
+    the end energy held to its battery's capacity."""
 
     def apply(self, problem, method, options):
         p = at_fidelity(problem, options.fidelity)
         end = options.end_energy_j
         if end is not None:
             end = np.minimum(np.broadcast_to(np.asarray(end, float), (p.n_sat,)), p.battery_capacity_j)
-        return p, replace(options, end_energy_j=end), problem
+        return p, replace(options, end_energy_j=end), None
 
 
 def apply_chain(problem: ScheduleProblem, method: str, options: SolveOptions, solve: Callable):

@@ -5,6 +5,7 @@ import itertools
 import numpy as np
 import pytest
 
+from swarmsched.errors import InputError
 from swarmsched.judge.simulate import simulate
 from swarmsched.problem.build import build_problem
 from swarmsched.problem.problem import ScheduleProblem
@@ -143,7 +144,7 @@ def test_lost_pass_keeps_its_energy_and_its_data_on_board():
 
 def test_bad_budget_is_refused():
     p = _collecting()
-    with pytest.raises(ValueError, match="robust_passes"):
+    with pytest.raises(InputError, match="robust_passes: got -1"):
         solve(p, "lp", robust_passes=-1)
 
 

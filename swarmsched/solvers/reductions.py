@@ -164,15 +164,16 @@ class Reduction:
 
 
 class SteadyState(Reduction):
-    """The steady state: the ``cyclic`` program with the start energy and buffers decisions.
-    The plan's end conditions and MIP start are the plan from the state's, not the repeating
-    day's: they are left out."""
+    """The steady state: the ``cyclic`` program with the start energy and buffers decisions,
+    every other option kept.  Left out: the plan's end conditions and MIP start (the plan
+    from the state's, not the repeating day's) and the pass-loss budget (the repeating day
+    is the nominal one: a lost pass leaves its energy unspent)."""
 
     def apply(self, problem, method, options):
         free = problem.copy(fix_initial_energy=np.zeros(problem.n_sat, bool),
                             fix_initial_buffers=np.zeros(problem.n_sat, bool))
         return free, replace(options, perpetual="cyclic", start=None, end_energy_j=None, end_raw_bits=None,
-                             end_downlink_bits=None, export_path=None), None
+                             end_downlink_bits=None, robust_passes=0, export_path=None), None
 
 
 def steady_state(problem: ScheduleProblem, method: str, options: SolveOptions, solve: Callable) -> np.ndarray | None:

@@ -29,6 +29,6 @@ def test_highs_time_limit_is_time_limit_with_a_plan():
                              initial_j=1500.0, min_j=500.0, rates_bps=[[300.0, 700.0, 1000.0]],
                              setup_energy_j=20.0)
     p.alpha_bpj[:] = rng.uniform(100, 600, p.alpha_bpj.shape)
-    sch = solve(p, "milp", perpetual="off", time_limit_s=0.0)
+    sch = solve(p, "milp", perpetual="off", time_limit_s=1e-6)   # a time limit is > 0 (as --time-limit)
     assert sch.status == "time_limit"
     assert simulate(p, sch).violations == []

@@ -343,6 +343,9 @@ def solve(
     if link_confidence is not None and not CONFIDENCE_RANGE[0] <= link_confidence <= CONFIDENCE_RANGE[1]:
         raise InputError.one("--link-confidence", "", link_confidence,
                              "a probability in [0.95, 0.99999] (ITU-R P.618 exceedances 0.001-5 %), e.g. 0.99")
+    if export is not None:
+        check_output_path("--export", export)
+        exported_before = Path(export).stat().st_mtime_ns if Path(export).is_file() else None
     with phase("geometry, power and the problem's arrays"):
         day = _load_day(instance, horizon, step, f_dr, fidelity, start, state, state_max_age, tle_file, keep, freeze,
                         link_confidence, truncate_at_decay)
@@ -353,7 +356,7 @@ def solve(
     with phase(f"{method}: build, solve and replay"), keep_plan:   # Ctrl-C in HiGHS: the plan so far
         # --export: the program solved, after every reduction, written by the solve itself
         schedule, trace = plan_day(day, method, replace(options, time_limit_s=_remaining(time_limit, t0)))
-    if export is not None and not Path(export).is_file():
+    if export is not None and (not Path(export).is_file() or Path(export).stat().st_mtime_ns == exported_before):
         print(f"warning: --export: no program was built to write to {export} (the time limit ran out first)",
               file=sys.stderr)
     with phase("the judge's replay"):

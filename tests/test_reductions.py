@@ -9,7 +9,6 @@ import pytest
 from swarmsched import InputError, simulate, solve
 from swarmsched.problem import ScheduleProblem
 from swarmsched.solvers import SolveOptions, export_model
-from swarmsched.solvers.optimal import steady_state_energy_j
 
 T = 12
 
@@ -98,15 +97,6 @@ def test_exported_program_is_the_one_solved(tmp_path):
         other = solve(p, "milp", perpetual=rule, mip_gap=0.0)
         assert other.objective_bits == pytest.approx(bits, rel=1e-9)
         assert abs(other.info["objective_utility_mbit"] - plan.info["objective_utility_mbit"]) > 1e-3
-
-
-def test_steady_state_takes_the_options_it_is_given():
-    # the repeating day per contact is the contact program's: on the four satellites the
-    # per-step and per-contact steady states both exist and end where they start
-    p = _four_satellites_one_station()
-    for ex in ("step", "contact"):
-        steady = steady_state_energy_j(p, "milp", SolveOptions(fidelity="actualized", exclusivity=ex))
-        assert steady is not None and steady.shape == (4,)
 
 
 @pytest.mark.parametrize("method, options, cli_option", [

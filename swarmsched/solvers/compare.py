@@ -10,20 +10,21 @@
   :meth:`~swarmsched.problem.problem.ScheduleProblem.planning_view`), and the steady state
   (the cyclic LP/MILP): start energy and buffers chosen, the horizon ends with at least
   them - the plan that repeats, not the spacecraft's state now.
-* :func:`bound_terms`: seed 002 Eq. 16 per radio with its terms.
+* :func:`~swarmsched.problem.bound.bound_terms`: seed 002 Eq. 16 per radio with its terms.
 """
 from __future__ import annotations
 
 import time
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 
 import numpy as np
 
 from swarmsched.judge.simulate import Trace, simulate
 from swarmsched.judge.verdict import judge
 from swarmsched.problem.schedule import Schedule
-from swarmsched.problem.bound import eq16_cmax_bits
+from swarmsched.problem.bound import bound_terms
 from swarmsched.solvers.methods import HEURISTIC_METHODS, solve
+from swarmsched.solvers.reductions import SolveOptions
 
 __all__ = ["plan", "compare_plans", "PlanRow", "bound_terms", "ROW_ASSUMPTIONS"]
 
@@ -44,9 +45,10 @@ _KIND = {"greedy": "heuristic", "energy-aware": "heuristic", "rolling": "heurist
          "milp": "optimal", "lp_cyclic": "bound", "milp_cyclic": "optimal"}
 
 
-def plan(problem, method: str = "milp", **kw) -> tuple[Schedule, Trace]:
-    """Solve and judge: ``(schedule, trace)`` (status from the replay)."""
-    sched = solve(problem, method, **kw)
+def plan(problem, method: str = "milp", options: SolveOptions | None = None, **kw) -> tuple[Schedule, Trace]:
+    """Solve and judge: ``(schedule, trace)`` (status from the replay); ``options`` and ``kw``
+    as :func:`~swarmsched.solvers.methods.solve` takes them."""
+    sched = solve(problem, method, options, **kw)
     return sched, judge(problem, sched)
 
 
@@ -72,17 +74,18 @@ def compare_plans(problem, fidelity: str = "topological", *, time_limit_s=None, 
     unknown = [n for n in names if n not in ROW_ASSUMPTIONS]
     if unknown:
         raise ValueError(f"methods: got {unknown}; expected names among {', '.join(ROW_ASSUMPTIONS)}")
-    kw = {} if mip_gap is None else {"mip_gap": mip_gap}
+    base = SolveOptions.of(fidelity=fidelity, orbits=orbits, perpetual="off",
+                           **({} if mip_gap is None else {"mip_gap": mip_gap}))
     rows: list[PlanRow] = []
 
-    def add(name, method, **opts):
+    def add(name, method, **changes):
         t0 = time.perf_counter()
-        sched, trace = plan(problem, method, fidelity=fidelity, **opts)
+        sched, trace = plan(problem, method, replace(base, **changes))
         rows.append(PlanRow(name, _KIND[name], ROW_ASSUMPTIONS[name], sched, trace, time.perf_counter() - t0))
 
     for h in HEURISTIC_METHODS:
         if h in names or any(n.startswith(("lp", "milp")) for n in names):
-            add(h, h, perpetual="off", **({"orbits": orbits} if h == "rolling" else {}), **kw)
+            add(h, h)
     heur = [r for r in rows if r.kind == "heuristic" and r.schedule.has_plan]
     # the heuristics' end energy as the planners count it (the lowest power inside each step
     # where a mode consumes): the same energy model as the program's
@@ -95,7 +98,7 @@ def compare_plans(problem, fidelity: str = "topological", *, time_limit_s=None, 
             ("lp_cyclic", "lp", dict(perpetual="cyclic")),
             ("milp_cyclic", "milp", dict(perpetual="cyclic", start=best.schedule if best else None))):
         if name in names:
-            add(name, method, time_limit_s=time_limit_s, **opts, **kw)
+            add(name, method, time_limit_s=time_limit_s, **opts)
     rows = [r for r in rows if r.name in names]
     g = next((r.trace.downlinked_bits for r in rows if r.name == "greedy"), None)
     b = max((r.trace.downlinked_bits for r in rows if r.kind == "heuristic"), default=None)
@@ -104,40 +107,3 @@ def compare_plans(problem, fidelity: str = "topological", *, time_limit_s=None, 
         r.extra["gain_over_greedy"] = None if not g else bits / g - 1.0
         r.extra["gain_over_best_heuristic"] = None if not b else bits / b - 1.0
     return rows
-
-
-def bound_terms(built) -> dict:
-    """Eq. 16 per radio, with its terms (network capacity: summed over satellites, Eq. 1).
-
-    * eta_sol P_sol: the horizon-mean array power in the nominal mode's attitude (the
-      lowest-load mode keying no radio), from the geometry;
-    * P_op: the nominal mode's load;
-    * K_pr = processing_power_w / processing_rate_bps (per bit, as built);
-    * alpha = rate / P_dl: the station's fixed rate (or the mean in-view link-budget
-      rate) of the best station receiving the radio, over the transmitter's draw.
-    """
-    p = built.problem
-    radios = {}
-    per_sat = []
-    for s, name in enumerate(p.satellite_names):
-        m = p.mode_names.index(built.nominal_mode[s])
-        p_sol = float(p.solar_w[s, :, m].mean())
-        p_op = float(built.p_op_w[s])
-        row = {"satellite": name, "nominal_mode": built.nominal_mode[s], "p_sol_w": p_sol, "p_op_w": p_op,
-               "k_pr_j_per_bit": float(built.k_pr_j_per_bit[s]), "radios": {}}
-        cap = p.rate_cap_bps(with_eta=False)[s]               # (T, G, K)
-        vis = p.visible[s] > 0
-        for k, rn in enumerate(p.radio_names):
-            best = 0.0
-            for g in range(p.n_stations):
-                on = vis[:, g] & (cap[:, g, k] > 0)
-                if on.any():
-                    best = max(best, float(cap[on, g, k].mean()))
-            p_dl = float(p.tx_power_w[s, k])
-            alpha = best / p_dl if p_dl > 0 else 0.0
-            c = float(eq16_cmax_bits(p_sol - p_op, p.horizon_s, built.k_pr_j_per_bit[s], alpha))
-            row["radios"][rn] = {"rate_bps": best, "p_dl_w": p_dl, "alpha_bpj": alpha, "cmax_bits": c}
-            radios[rn] = radios.get(rn, 0.0) + c
-        per_sat.append(row)
-    return {"radios": {k: {"cmax_bits": v} for k, v in radios.items()}, "horizon_s": float(p.horizon_s),
-            "per_satellite": per_sat}

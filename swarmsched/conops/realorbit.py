@@ -50,7 +50,6 @@ from swarmsched.power.timelines import (
     timelines_from_model,
 )
 from swarmsched.problem.build import build, step_fractions
-from swarmsched.problem.problem import find_passes
 from swarmsched.problem.schedule import Schedule
 
 __all__ = ["expand_model", "RealOrbits", "real_orbits", "find_nodes", "Placement", "place",
@@ -461,26 +460,13 @@ def assemble(cp: ConopsProblem, plan: list[list], *, strict: bool = True):
 
 
 def _after_setup(p, tx: np.ndarray) -> np.ndarray:
-    """``tx`` without the first ``setup_time_s`` of each pass it uses (the radio's set-up at
-    AOS carries no data, seed 002's set-up time): the transmit time is taken from the pass's
-    earliest steps until the set-up time is covered."""
+    """``tx`` without the set-up of each pass it uses (the radio's set-up at AOS carries no
+    data, seed 002's set-up time): at most ``visible - setup_share`` of each step, the set-up
+    of the passes of :attr:`~swarmsched.problem.problem.ScheduleProblem.link_passes` that the
+    program and both judges count."""
     if not np.any(p.setup_time_s > 0):
         return tx
-    tx = tx.copy()
-    passes = find_passes(p.visible)
-    for i in range(len(passes)):
-        s, g, a, b = int(passes.satellite[i]), int(passes.station[i]), int(passes.start[i]), int(passes.stop[i])
-        for k in np.flatnonzero(tx[s, a:b, g].sum(axis=0) > 0):
-            left = float(p.setup_time_s[s, k]) / p.step_s        # [share of a step]
-            if a == 0 and p.setup_paid[s, g, k]:
-                continue
-            for t in range(a, b):
-                if left <= 1e-12:
-                    break
-                blocked = min(left, float(p.visible[s, t, g]))
-                tx[s, t, g, k] = min(tx[s, t, g, k], float(p.visible[s, t, g]) - blocked)
-                left -= blocked
-    return tx
+    return np.minimum(tx, np.clip(p.visible[..., None] - p.setup_share, 0.0, None))
 
 
 def fixed_schedule(cp: ConopsProblem, plan: list[list], method: str = "fixed", *, strict: bool = True):

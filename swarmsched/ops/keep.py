@@ -35,7 +35,7 @@ from swarmsched.errors import NO_VALUE, InputError, Problem
 from swarmsched.geometry.timegrid import iso_utc
 from swarmsched.judge.simulate import Trace, simulate
 from swarmsched.judge.verdict import judge
-from swarmsched.problem.problem import ScheduleProblem, find_passes
+from swarmsched.problem.problem import ScheduleProblem
 from swarmsched.problem.schedule import Schedule
 from swarmsched.problem.fidelity import at_fidelity
 from swarmsched.solvers.methods import FLEET_METHODS, OPTIMAL_METHODS, solve
@@ -128,13 +128,14 @@ def frozen_span(previous: PreviousPlan, problem: ScheduleProblem, freeze_s: floa
 
 
 def _paid_at(problem: ScheduleProblem, tx: np.ndarray, boundary: int, paid0: np.ndarray) -> np.ndarray:
-    """(S, G, K): a pass of ``problem`` in view at steps ``boundary - 1`` and ``boundary`` on
+    """(S, G, K): a pass of ``problem`` (:attr:`ScheduleProblem.link_passes`) at steps
+    ``boundary - 1`` and ``boundary`` on
     which the decisions ``tx`` (steps ``[0, boundary)``) already sent (its set-up is paid)."""
     S, G, K = problem.n_sat, problem.n_stations, problem.n_radios
     paid = np.zeros((S, G, K), bool)
     if boundary <= 0 or boundary >= problem.n_steps:
         return paid
-    passes = find_passes(problem.visible)
+    passes = problem.link_passes
     for s in range(S):
         for g in range(G):
             i = passes.index[s, boundary, g]

@@ -1,7 +1,7 @@
 """The pass-loss budget: plans that keep the most data if any ``G`` of their passes are lost.
 
-A *pass* is a maximal run of steps with a station in view of a satellite
-(:func:`station_passes`); a lost pass delivers nothing (weather, a station taken by
+A *pass* is a pass of :attr:`~swarmsched.problem.problem.ScheduleProblem.link_passes`
+(:func:`station_passes`): the same passes the MILP keys and pays set-up for; a lost pass delivers nothing (weather, a station taken by
 another mission, an antenna fault).  The plan is flown open loop: the satellite keys its
 radio as planned (the transmit energy and any set-up energy are spent whether or not the
 station answers), so the energy law and the battery floor are the nominal ones in every
@@ -49,7 +49,7 @@ import scipy.sparse as sp
 
 from swarmsched.judge.simulate import simulate
 from swarmsched.problem.fidelity import at_fidelity
-from swarmsched.problem.problem import ScheduleProblem, find_passes
+from swarmsched.problem.problem import ScheduleProblem
 
 __all__ = ["station_passes", "pass_bits_matrix", "add_pass_loss_budget", "RobustRows", "counting_segments",
            "NOMINAL_WEIGHT", "guaranteed_utility", "loss_value"]
@@ -66,8 +66,9 @@ def _csr(rows, cols, vals, shape):
 
 
 def station_passes(p: ScheduleProblem):
-    """The passes a loss pattern draws from: visibility runs per (satellite, station)."""
-    return find_passes(p.visible)
+    """The passes a loss pattern draws from: :attr:`ScheduleProblem.link_passes`, the passes
+    of the program and both judges (a visibility run that link support splits is two passes)."""
+    return p.link_passes
 
 
 def loss_value(p: ScheduleProblem) -> np.ndarray:

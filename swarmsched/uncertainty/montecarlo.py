@@ -31,7 +31,6 @@ import pandas as pd
 from swarmsched.errors import InputError
 from swarmsched.jsonout import strict
 from swarmsched.judge.simulate import ABS_TOL_J, REL_TOL
-from swarmsched.problem.problem import find_passes
 from swarmsched.uncertainty.efficiency import EfficiencyDistribution
 
 __all__ = ["MonteCarloResult", "RunJournal", "run_montecarlo", "run_generators", "distribution_summary",
@@ -263,8 +262,8 @@ def pass_efficiency_builder(problem, distribution: EfficiencyDistribution, *, ba
                             intervals: int | None = None) -> Callable[[np.random.Generator], Any]:
     """``build_problem(rng)`` for a ScheduleProblem: one sampled efficiency per interval.
 
-    By default each maximal run of in-view steps of a (satellite, station) pair is one
-    interval of seed 002 Sec. V-B-4; with ``intervals = N`` the horizon is cut into N
+    By default each pass of :attr:`~swarmsched.problem.problem.ScheduleProblem.link_passes`
+    (the passes the MILP keys) is one interval of seed 002 Sec. V-B-4; with ``intervals = N`` the horizon is cut into N
     equal time intervals instead (the paper draws 39 per day for RAX, Fig. 6), each with
     one efficiency for every link.  The efficiency multiplies the link rate
     (``problem.eta``), times ``base_eta``: the efficiency the problem was built with
@@ -285,7 +284,7 @@ def pass_efficiency_builder(problem, distribution: EfficiencyDistribution, *, ba
             levels = distribution.sample(n, rng)
             return problem.copy(eta=base * levels[of_step][None, :, None])
     else:
-        passes = find_passes(problem.visible)
+        passes = problem.link_passes
         index = passes.index
         n = len(passes)
 

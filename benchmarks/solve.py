@@ -32,6 +32,7 @@ import time
 import numpy as np
 
 from swarmsched import ScheduleProblem, simulate, solve
+from swarmsched.judge.status import has_plan
 
 DAY_S = 86400.0
 
@@ -168,7 +169,7 @@ def main(argv=None) -> int:
             gap = f"{100 * s.mip_gap:.3f}" if s.mip_gap is not None else "-"
             # replayed bits against the method's own objective (held to 1e-6 relative)
             dev = (f"{abs(tr.downlinked_bits - s.objective_bits) / s.objective_bits:.1e}"
-                   if s.has_plan and s.objective_bits > 0 else "-")
+                   if has_plan(s) and s.objective_bits > 0 else "-")
             solver = info.get("solver", "-")
             if len(info.get("attempts", ())) > 1:
                 solver += f" (attempt {len(info['attempts'])})"

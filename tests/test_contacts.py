@@ -10,6 +10,7 @@ import pytest
 
 from swarmsched import simulate, solve
 from swarmsched.cli import main
+from swarmsched.judge.status import has_plan
 from swarmsched.problem.contacts import find_contacts
 
 ROOT = Path(__file__).resolve().parents[1]
@@ -69,7 +70,7 @@ def test_contact_model_against_the_step_model_on_six_satellites(request):
     contact = solve(p, "milp", fidelity="actualized", time_limit_s=120, exclusivity="contact")
     step_lp = solve(p, "lp", fidelity="actualized")
     # any contact plan is below the step MILP's dual bound, and that bound below the step LP's
-    assert contact.has_plan and contact.objective_bits <= step.bound_bits * (1 + 1e-6)
+    assert has_plan(contact) and contact.objective_bits <= step.bound_bits * (1 + 1e-6)
     assert step.bound_bits <= step_lp.objective_bits * (1 + 1e-6)
     assert not simulate(p, contact).violations
 

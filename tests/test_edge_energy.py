@@ -12,6 +12,7 @@ import numpy as np
 import pytest
 
 from swarmsched import simulate, solve
+from swarmsched.judge.status import has_plan
 from swarmsched.problem.problem import ScheduleProblem
 
 DT = 60.0
@@ -75,5 +76,5 @@ def test_edge_step_low_point_holds_for_the_worst_placement():
     """The lowest point inside step 0 is E0 less the shadowed 20 s at the downlink's 3 W
     (60 J) when the downlink may sit in the shadow: from 50 J the step cannot be planned
     on that count, from 70 J it can."""
-    assert not solve(_edge_problem(50.0), "lp", perpetual="off").has_plan
-    assert solve(_edge_problem(70.0), "lp", perpetual="off").has_plan
+    assert not has_plan(solve(_edge_problem(50.0), "lp", perpetual="off"))
+    assert has_plan(solve(_edge_problem(70.0), "lp", perpetual="off"))

@@ -12,6 +12,7 @@ import numpy as np
 import pytest
 
 from swarmsched import simulate, solve
+from swarmsched.judge.status import has_plan
 from swarmsched.solvers.compare import bound_terms, compare_plans
 from swarmsched.problem.build import build
 from swarmsched.scenario import load_scenario
@@ -42,7 +43,7 @@ def check_instance(bp, fidelity="topological", **kw):
     rows = {r.name: r for r in compare_plans(p, fidelity, **kw)}
     for name, r in rows.items():
         s, tr = r.schedule, r.trace
-        if not s.has_plan:
+        if not has_plan(s):
             continue
         assert tr.violations == [], (name, [str(v) for v in tr.violations[:3]])
         assert s.status in ("optimal", "heuristic"), (name, s.status)
@@ -247,7 +248,7 @@ def test_cirbe_invariants():
 def _exclusive(res, p):
     for name, r in res.items():
         s, tr = r.schedule, r.trace
-        if not s.has_plan:
+        if not has_plan(s):
             continue
         share = np.minimum(np.clip(s.tx_time, 0, None), p.visible[..., None]).sum(axis=(0, 3))  # (T, G)
         assert share.max() <= 1 + 1e-6, name          # one satellite per station per instant

@@ -8,6 +8,8 @@ import numpy as np
 import pytest
 
 from swarmsched import simulate, solve
+from swarmsched.judge.status import EXIT_CODES, STATUSES, has_plan
+from swarmsched.problem.problem import ScheduleProblem
 
 ROOT = Path(__file__).resolve().parents[1]
 
@@ -119,3 +121,17 @@ def test_aggregate_prices_by_hand():
     assert share[0, 1] == pytest.approx(1.0) and share[0, 0] == pytest.approx(0.0, abs=1e-9)
     assert share[1, 0] == pytest.approx(1.0)
     assert price.shape == (2,) and (price >= 0).all()
+
+
+def test_an_iteration_cap_is_iteration_limit_with_its_reason():
+    """Two satellites sharing a station over four steps (in view half of the third): one
+    priced round does not close the gap, so the plan stops at the cap, which is said
+    (``iteration_limit``), not called a time limit."""
+    vis = np.array([1.0, 1.0, 0.5, 1.0])
+    sats = [ScheduleProblem.tiny([5.0] * 4, vis, rate_bps=r, satellite_names=[f"sat{i}"])
+            for i, r in enumerate((1000.0, 2000.0))]
+    d = solve(ScheduleProblem.concat(sats), "decompose", fidelity="actualized", perpetual="off", workers=0,
+              iterations=1)
+    assert d.status == "iteration_limit" and "cap of 1 priced round" in d.reason
+    assert has_plan(d) and EXIT_CODES[d.status] == 0
+    assert set(EXIT_CODES) == set(STATUSES)

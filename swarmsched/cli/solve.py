@@ -329,6 +329,7 @@ def solve(
 ) -> None:
     """Plan an instance and replay the plan; every figure comes from the replay."""
     from swarmsched.ops.day import plan_day
+    from swarmsched.judge.status import has_plan
     from swarmsched.report.tables import summary
     _check_options(method, fidelity, horizon, step, f_dr, time_limit, mip_gap, perpetual, judge)
     if plot and out is None:
@@ -372,7 +373,7 @@ def solve(
         fine = _fine(built, schedule, judge if schedule.status != "interrupted" else "step")
     summ = _assumed(summary(instance, built, schedule, trace, judge="fine" if fine else "step", fine=fine), day,
                     schedule.perpetual)
-    if robust_passes and schedule.has_plan:
+    if robust_passes and has_plan(schedule):
         from swarmsched.uncertainty.passloss import guaranteed
         with phase(f"replays through the loss patterns of {robust_passes} lost passes"):
             summ["robust"] = guaranteed(built.problem, schedule, robust_passes)
@@ -394,10 +395,11 @@ def solve(
 
 
 def _compare_json(instance, built, rows, judge: str = "step") -> dict:
+    from swarmsched.judge.status import has_plan
     from swarmsched.report.tables import SCHEMA_VERSION, pass_rows, summary
     out = []
     for r in rows:
-        fine = _fine(built, r.schedule, judge) if r.schedule.has_plan else None
+        fine = _fine(built, r.schedule, judge) if has_plan(r.schedule) else None
         sm = summary(instance, built, r.schedule, r.trace, judge="fine" if fine else "step", fine=fine)
         sm.update({"plan": r.name, "kind": r.kind, "assumption": r.assumption, "seconds": r.seconds,
                    "passes_used": sum(1 for x in pass_rows(built, r.schedule, r.trace) if x["used"]), **r.extra})

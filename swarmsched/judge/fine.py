@@ -69,7 +69,7 @@ from swarmsched.judge.simulate import (
     end_energy_need_j,
     simulate,
 )
-from swarmsched.judge.status import fine_verdict
+from swarmsched.judge.status import fine_verdict, has_plan
 from swarmsched.power.battery import replay_energy, slice_changes_j
 from swarmsched.problem.build import build
 from swarmsched.problem.fidelity import at_fidelity
@@ -252,7 +252,7 @@ def resolve_judge(judge: str, built, schedule: Schedule) -> str:
     if judge not in JUDGES:
         raise ValueError(f"judge: got {judge!r}; expected one of {', '.join(JUDGES)}")
     if judge == "auto":
-        return "fine" if schedule.has_plan and fine_applies(built, schedule) else "step"
+        return "fine" if has_plan(schedule) and fine_applies(built, schedule) else "step"
     return judge
 
 

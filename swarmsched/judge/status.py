@@ -10,15 +10,19 @@ they reach us, so this table is keyed by cvxpy's status strings
 from __future__ import annotations
 
 __all__ = ["STATUSES", "CVXPY_STATUS", "HIGHS_STATUS", "map_status", "map_highs_status", "SOLUTION_STATUSES",
-           "EXIT_CODES", "CLEAN_STATUSES", "is_clean", "relaxation_of", "fine_verdict"]
+           "EXIT_CODES", "CLEAN_STATUSES", "is_clean", "has_plan", "relaxation_of", "fine_verdict"]
 
-STATUSES = ("optimal", "heuristic", "time_limit", "interrupted", "infeasible", "violates", "unbounded", "error")
+STATUSES = ("optimal", "heuristic", "time_limit", "iteration_limit", "interrupted", "infeasible", "violates",
+            "unbounded", "error")
 
 #: Exit code of the command line for each status: 0 a plan without violations, 1 no
 #: usable plan (infeasible, violating, or failed), 2 is reserved for bad input, 130 a solve
 #: stopped by Ctrl-C (``interrupted``: the best plan found so far, with bound and gap).
-EXIT_CODES = {"optimal": 0, "heuristic": 0, "time_limit": 0, "interrupted": 130, "infeasible": 1, "violates": 1,
-              "unbounded": 1, "error": 1}
+#: ``time_limit`` and ``iteration_limit`` are plans stopped by the clock or by an iteration
+#: cap (the fleet decomposition's priced rounds) before the gap closed: the best plan found,
+#: with its bound and gap.
+EXIT_CODES = {"optimal": 0, "heuristic": 0, "time_limit": 0, "iteration_limit": 0, "interrupted": 130,
+              "infeasible": 1, "violates": 1, "unbounded": 1, "error": 1}
 
 #: cvxpy status -> swarmsched status.  ``*_inaccurate`` keep their meaning: the
 #: simulator replays every plan and reports any violated bound, so an inaccurate
@@ -46,7 +50,7 @@ HIGHS_STATUS: dict[str, str] = {
 }
 
 #: swarmsched statuses that come with a plan.
-SOLUTION_STATUSES = ("optimal", "heuristic", "time_limit", "interrupted")
+SOLUTION_STATUSES = ("optimal", "heuristic", "time_limit", "iteration_limit", "interrupted")
 #: Statuses of a finished plan with nothing to qualify it (no limit hit, no violation).
 CLEAN_STATUSES = ("optimal", "heuristic")
 
@@ -64,6 +68,11 @@ def map_highs_status(text: str) -> str:
 def is_clean(status: str) -> bool:
     """The status of a finished plan with nothing to qualify it (:data:`CLEAN_STATUSES`)."""
     return status in CLEAN_STATUSES
+
+
+def has_plan(schedule) -> bool:
+    """Whether ``schedule`` comes with a plan (its status is in :data:`SOLUTION_STATUSES`)."""
+    return schedule.status in SOLUTION_STATUSES
 
 
 def relaxation_of(schedule) -> str | None:

@@ -2,6 +2,7 @@
 from __future__ import annotations
 
 from swarmsched.judge.simulate import Trace, simulate
+from swarmsched.judge.status import has_plan
 from swarmsched.problem.schedule import Schedule
 
 __all__ = ["judge"]
@@ -12,7 +13,7 @@ def judge(problem, schedule: Schedule) -> Trace:
     of violations when the replay finds any; a plan that is a bound keeps saying so)."""
     trace = simulate(problem, schedule)
     schedule.violations = [v.as_dict(problem) for v in trace.violations]
-    if trace.violations and schedule.has_plan:
+    if trace.violations and has_plan(schedule):
         schedule.info["status_before_replay"] = schedule.status
         kinds = sorted({v.kind for v in trace.violations})
         schedule.status = "violates"

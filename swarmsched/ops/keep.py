@@ -34,6 +34,7 @@ import numpy as np
 from swarmsched.errors import NO_VALUE, InputError, Problem
 from swarmsched.geometry.timegrid import iso_utc
 from swarmsched.judge.simulate import Trace, simulate
+from swarmsched.judge.status import has_plan
 from swarmsched.judge.verdict import judge
 from swarmsched.problem.problem import ScheduleProblem
 from swarmsched.problem.schedule import Schedule
@@ -226,7 +227,7 @@ def plan_kept(problem: ScheduleProblem, frozen: Frozen, method: str, *, fidelity
         kw["end_energy_j"] = np.minimum(problem.battery_initial_j, problem.battery_capacity_j)
     rest = solve(p_rest, method, fidelity=fidelity, perpetual="off" if optimal else perpetual, **kw)
     status, reason = rest.status, rest.reason
-    if not rest.has_plan:
+    if not has_plan(rest):
         reason = f"after the frozen span ({n} steps): {rest.reason}"
         rest = Schedule.idle(p_rest, method, rest.status, reason, fidelity=fidelity)
     joined = _join(problem, first, p_first, rest, p_rest)

@@ -30,7 +30,7 @@ class Schedule:
     pass_used : (S, T, G, K) bool, True at the first step of each pass used
         (pays the radio's set-up energy there)
     link : "linear" (Eq. 9) or "shannon" (conic)
-    status : one of swarmsched.judge.status.STATUSES
+    status : one of swarmsched.judge.status.STATUSES (``has_plan`` there: whether it comes with a plan)
     objective_bits : the method's own count of downlinked bits (the simulator's
         replay is what gets reported)
     bound_bits : an upper bound on the optimum (LP: its objective; MILP: HiGHS's
@@ -63,10 +63,6 @@ class Schedule:
     perpetual: str = "off"
     violations: list = field(default_factory=list)
     end_energy_j: np.ndarray | None = None
-
-    @property
-    def has_plan(self) -> bool:
-        return self.status in ("optimal", "time_limit", "heuristic", "interrupted")
 
     def copy_as(self, method: str, status: str, reason: str = "", **changes) -> "Schedule":
         """The same decisions under another method name and status (e.g. a MILP that

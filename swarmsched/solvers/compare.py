@@ -20,6 +20,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from swarmsched.judge.simulate import Trace, simulate
+from swarmsched.judge.status import has_plan
 from swarmsched.judge.verdict import judge
 from swarmsched.problem.schedule import Schedule
 from swarmsched.problem.bound import eq16_cmax_bits
@@ -83,7 +84,7 @@ def compare_plans(problem, fidelity: str = "topological", *, time_limit_s=None, 
     for h in HEURISTIC_METHODS:
         if h in names or any(n.startswith(("lp", "milp")) for n in names):
             add(h, h, perpetual="off", **({"orbits": orbits} if h == "rolling" else {}), **kw)
-    heur = [r for r in rows if r.kind == "heuristic" and r.schedule.has_plan]
+    heur = [r for r in rows if r.kind == "heuristic" and has_plan(r.schedule)]
     # the heuristics' end energy as the planners count it (the lowest power inside each step
     # where a mode consumes): the same energy model as the program's
     view = problem.planning_view()

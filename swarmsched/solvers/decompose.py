@@ -43,6 +43,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from swarmsched.cluster import dask_client
+from swarmsched.judge.status import has_plan
 from swarmsched.problem.fidelity import at_fidelity
 from swarmsched.problem.problem import ScheduleProblem, link_support
 from swarmsched.problem.schedule import Schedule
@@ -509,14 +510,14 @@ def _repaired_fleet(run, key, owner, share, cell_bits, cell_id, left, n_sat) -> 
     t0 = time.perf_counter()
     plans = _repair(run, key, owner, cell_bits, _sub_limit(left(), run.n_workers, n_sat), 1e-4)
     for _ in range(SECOND_CHANCES):
-        if not all(pl.has_plan for pl in plans) or left() < 2 * (time.perf_counter() - t0):
+        if not all(has_plan(pl) for pl in plans) or left() < 2 * (time.perf_counter() - t0):
             break
         owner, again = _second_chance(plans, owner, share, cell_bits, cell_id)
         if not again:
             break
         limit = _sub_limit(left(), run.n_workers, n_sat)
         for s, pl in zip(again, _repair(run, key, owner, cell_bits, limit, 1e-4, only=again)):
-            if pl.has_plan and _plan_mbit(pl) >= _plan_mbit(plans[s]):
+            if has_plan(pl) and _plan_mbit(pl) >= _plan_mbit(plans[s]):
                 plans[s] = pl
     return plans
 
@@ -591,7 +592,7 @@ def decompose(problem: ScheduleProblem, *, fidelity: str = "actualized", perpetu
                 tr = time.perf_counter()
                 plans = _repaired_fleet(run, key, _owners(share, cell_bits, n_cells), share, cell_bits, cell_id,
                                         left, S)
-                if all(pl.has_plan for pl in plans):
+                if all(has_plan(pl) for pl in plans):
                     for s, pl in enumerate(plans):
                         master.add(s, _plan_mbit(pl), *_plan_cells(pl, cell_id))
                     value = _value_mbit(plans)
@@ -629,7 +630,7 @@ def decompose(problem: ScheduleProblem, *, fidelity: str = "actualized", perpetu
         finally:
             with contextlib.suppress(Exception):
                 run.broadcast(task_release, key)
-    return _fleet_schedule(p, best[0], state, best[1], n_iter, n_cells, build_s,
+    return _fleet_schedule(p, best[0], state, best[1], (n_iter, iterations), n_cells, build_s,
                            time.perf_counter() - t0, fidelity, perpetual, run.n_workers, mip_gap)
 
 
@@ -639,8 +640,14 @@ def _sub_limit(left_s: float, n_workers: int, n_sat: int) -> float | None:
     return max(left_s / max(np.ceil(n_sat / max(n_workers, 1)), 1.0), 0.5)
 
 
-def _fleet_schedule(p, plans, state: DualState, value_mbit, n_iter, n_cells, build_s, total_s,
+def _fleet_schedule(p, plans, state: DualState, value_mbit, rounds, n_cells, build_s, total_s,
                     fidelity, perpetual, n_workers, mip_gap) -> Schedule:
+    """The fleet's Schedule; ``rounds`` ``(priced rounds run, the cap)``.  A gap above
+    ``mip_gap`` is ``iteration_limit`` where the rounds reached their cap, ``time_limit``
+    where the clock stopped them (the reason says which, with the gap)."""
+    n_iter, cap = rounds
+    stopped = (("iteration_limit", f"stopped at the cap of {cap} priced round(s) ({n_iter} run)") if n_iter >= cap
+               else ("time_limit", f"stopped by the time limit after {n_iter} priced round(s)"))
     bound_bits = float(state.best_bound) * MBIT
     info = {"solver": "HIGHS", "method_detail": "Lagrangian decomposition (Dantzig-Wolfe master, Wentges smoothing)",
             "iterations": n_iter, "contested_cells": n_cells, "workers": n_workers,
@@ -657,7 +664,8 @@ def _fleet_schedule(p, plans, state: DualState, value_mbit, n_iter, n_cells, bui
         "mode_processed_bits", "mode_collected_bits", "initial_energy_j", "initial_raw_bits",
         "initial_downlink_bits")}
     gap = max(bound_bits - value_mbit * MBIT, 0.0) / max(bound_bits, 1e-12)
-    status = "optimal" if gap <= mip_gap else "time_limit"
-    return Schedule(method="decompose", status=status, objective_bits=float(arrays["bits"].sum()),
+    status, reason = ("optimal", "") if gap <= mip_gap else (
+        stopped[0], f"{stopped[1]} at a gap of {gap:.3g} (above the mip_gap {mip_gap:g})")
+    return Schedule(method="decompose", status=status, reason=reason, objective_bits=float(arrays["bits"].sum()),
                     bound_bits=bound_bits, mip_gap=gap, fidelity=fidelity, perpetual=perpetual, info=info,
                     build_seconds=build_s, solve_seconds=total_s - build_s, **arrays)

@@ -19,7 +19,7 @@ import numpy as np
 
 from swarmsched.heuristics.greedy import greedy_keeping
 from swarmsched.judge.simulate import simulate
-from swarmsched.judge.status import map_status
+from swarmsched.judge.status import has_plan, map_status
 from swarmsched.problem.fidelity import at_fidelity, is_exclusive
 from swarmsched.problem.infeasibility import infeasibility_reason
 from swarmsched.problem.problem import ScheduleProblem
@@ -82,7 +82,7 @@ def steady_state_energy_j(problem: ScheduleProblem, method: str = "milp", *, fid
     free = problem.copy(fix_initial_energy=np.zeros(problem.n_sat, bool), fix_initial_buffers=np.zeros(problem.n_sat, bool))
     cyc = solve_optimal(free, method, fidelity=fidelity, perpetual="cyclic", time_limit_s=time_limit_s,
                         mip_gap=mip_gap)
-    if not cyc.has_plan or cyc.initial_energy_j is None:
+    if not has_plan(cyc) or cyc.initial_energy_j is None:
         return None
     return np.asarray(cyc.initial_energy_j, float)
 
@@ -202,7 +202,7 @@ def solve_optimal(problem: ScheduleProblem, method: str = "milp", *, fidelity: s
         sched.end_energy_j = np.asarray(end_energy_j, float).copy()
     if robust_passes:
         sched.info["robust_passes"] = robust_passes
-    if method == "milp" and res.status in _STOPPED and fallback is not None and fallback.has_plan \
+    if method == "milp" and res.status in _STOPPED and fallback is not None and has_plan(fallback) \
             and sched.method == method and sched.info.get("plan_from") is None:
         # a robust plan is worth what it guarantees, not its nominal data
         if _worth(problem, fallback, robust_passes) > _worth(problem, sched, robust_passes):
@@ -245,7 +245,7 @@ def _keeps(problem: ScheduleProblem, plan: Schedule, perpetual: str, end_energy_
     """``plan`` replays without a violation under the perpetuity rule ``perpetual`` and ends
     with at least ``end_energy_j``."""
     from dataclasses import replace
-    if not plan.has_plan:
+    if not has_plan(plan):
         return False
     tr = simulate(problem, replace(plan, perpetual=perpetual))
     need = -np.inf if end_energy_j is None else np.asarray(end_energy_j, float)
@@ -365,7 +365,7 @@ def _solve_cvxpy(model: LinearModel, method: str, time_limit_s, mip_gap, verbose
 def _mip_start(model: LinearModel, ix: Index, start: Schedule | None) -> dict | None:
     """Integer values of a heuristic plan: the passes it uses at its rates and the
     satellite each shared station serves (HiGHS completes the continuous part)."""
-    if start is None or not start.has_plan:
+    if start is None or not has_plan(start):
         return None
     out = {}
     tx = np.asarray(start.tx_time, float)
@@ -476,7 +476,7 @@ def _schedule_from(p, model, ix, res: HighsResult, method, fidelity, perpetual, 
                   perpetual=perpetual)
     bound_bits = _bound_bits(res, model, ix)
     if res.x is None:
-        if res.status in _STOPPED and start is not None and start.has_plan:
+        if res.status in _STOPPED and start is not None and has_plan(start):
             keep = {k: v for k, v in common.items() if k != "perpetual"}   # the start keeps the rule
             kept = start.copy_as(method, res.status, reason=(
                 f"{_STOPPED[res.status]} before the MILP improved on its start ({start.method}, perpetuity "

@@ -10,6 +10,7 @@ import numpy as np
 
 from swarmsched.heuristics.greedy import Greedy
 from swarmsched.judge.simulate import simulate
+from swarmsched.judge.status import has_plan
 from swarmsched.problem.fidelity import at_fidelity
 from swarmsched.problem.infeasibility import idle_reserve_j
 from swarmsched.problem.problem import ScheduleProblem
@@ -56,7 +57,7 @@ def rolling_horizon(problem: ScheduleProblem, *, fidelity: str = "topological", 
         view = sub.planning_view()
         sched = solve_optimal(view, inner, fidelity=window_fidelity, perpetual="off", mip_gap=mip_gap,
                               end_energy_j=reserve[:, b] if b < T else None)
-        if not sched.has_plan:
+        if not has_plan(sched):
             sched = Greedy(sub, window_fidelity).run()
         n = min(fly, b - a)
         tr = simulate(view, sched)   # the state handed on, as the planner counts energy

@@ -251,10 +251,6 @@ def trace_metrics(trace: Any, schedule: Any = None) -> dict:
             value = getattr(schedule, attr, None)
             if key not in out and isinstance(value, (bool, int, float, str, np.generic)):
                 out[key] = value.item() if isinstance(value, np.generic) else value
-        # the greedy heuristic returns status "optimal" (the status table has no heuristic
-        # entry) and marks itself in info: the tables say what it is
-        if (getattr(schedule, "info", None) or {}).get("heuristic") and out.get("solver_status") == "optimal":
-            out["solver_status"] = "heuristic"
     return out
 
 

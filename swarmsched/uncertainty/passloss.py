@@ -25,6 +25,7 @@ from typing import Callable, Mapping
 import numpy as np
 
 from swarmsched.judge.simulate import simulate
+from swarmsched.judge.status import has_plan
 from swarmsched.problem.fidelity import at_fidelity
 from swarmsched.problem.problem import ScheduleProblem
 from swarmsched.problem.schedule import Schedule
@@ -161,7 +162,7 @@ def _replan_from(problem, flown: Schedule, b: int, replan, n_lost: int, lost) ->
                          downlink_initial_bits=tr.downlink_buffer_bits[:, b].copy(),
                          fix_initial_energy=True, fix_initial_buffers=True)
     new = replan(sub, n_lost, **window_ends(flown, E0, R0, D0))
-    if new is None or not new.has_plan:
+    if new is None or not has_plan(new):
         return flown
     out = replace(flown, duty=flown.duty.copy(), tx_time=flown.tx_time.copy(), bits=flown.bits.copy(),
                   pass_used=np.asarray(flown.pass_used, bool).copy(),
@@ -253,7 +254,7 @@ def pass_loss_study(problem: ScheduleProblem, plans, probability: np.ndarray, *,
     for name, sched in made.items():
         out["plans"][name]["status"] = sched.status
         out["plans"][name]["perpetual"] = sched.perpetual
-        out["plans"][name]["guaranteed"] = guaranteed(problem, sched, budget) if sched.has_plan else None
+        out["plans"][name]["guaranteed"] = guaranteed(problem, sched, budget) if has_plan(sched) else None
     nominal = next((n for n in plans if n not in ROBUST_PLANS), None)
     out["price"] = {}
     if nominal is not None:

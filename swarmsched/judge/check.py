@@ -5,7 +5,8 @@ the scenario and its fidelity, both written by ``swarmsched solve --out``), rebu
 scenario's geometry and power at 1 s (:func:`swarmsched.problem.build.build` with a 1 s step,
 one satellite at a time, so access windows, solar power and link caps come from the same
 physics as the planner but on a grid of its own) and checks every command against the rules
-a spacecraft and its ground stations impose.  It reads nothing the optimiser decided but the
+a spacecraft and its ground stations impose.  The 1 s problem is the fine replay's
+(:func:`swarmsched.problem.build.fine_build` with the plan's build options).  It reads nothing the optimiser decided but the
 commands themselves, so a hand-edited file is checked exactly like a written one.
 
 Rules (:data:`RULES`; each bad command is named with its line in ``commands.csv``):
@@ -24,7 +25,8 @@ Rules (:data:`RULES`; each bad command is named with its line in ``commands.csv`
   :data:`~swarmsched.geometry.access.EVENT_TOL_S`);
 * ``setup_time``: the transmit time does not fit after the radio's set-up time, counted from
   the start of the pass (AOS, or the first command of the pass that keys the radio, whichever
-  is later);
+  is later); a command keying several radios gives the longest radio's transmit time, which
+  must fit after the set-up of one of them;
 * ``min_pass``: a pass that carries data is in view for less than the radio's minimum pass;
 * ``station_radios``: one station would receive two radios at once (each station has one
   receiver): the transmit times of the commands sending to it cannot be laid out one at a
@@ -60,7 +62,7 @@ from swarmsched.geometry.access import EVENT_TOL_S
 from swarmsched.geometry.timegrid import as_utc, iso_utc
 from swarmsched.judge.fine import MAX_FINE_SAMPLES, fine_work_samples
 from swarmsched.power.battery import replay_energy, slice_changes_j
-from swarmsched.problem.build import build
+from swarmsched.problem.build import BuildOptions, fine_build
 from swarmsched.problem.fidelity import at_fidelity, is_exclusive
 from swarmsched.scenario import load_scenario
 
@@ -258,11 +260,12 @@ class _Fine:
     reach: np.ndarray      # (G, K) bool: the station can receive the radio at some second
 
 
-def _fine_satellites(scenario, horizon_s: float, fidelity: str, f_dr) -> dict:
+def _fine_satellites(scenario, horizon_s: float, fidelity: str, options: BuildOptions) -> dict:
+    """Each satellite's 1 s problem: :func:`~swarmsched.problem.build.fine_build`, the fine
+    replay's, with the plan's build options."""
     out = {}
-    for s, sc in enumerate(scenario.spacecraft):
-        one = scenario.model_copy(update={"spacecraft": [sc]})
-        fb = build(one, horizon_s=horizon_s, step_s=CHECK_STEP_S, f_dr=f_dr)
+    for s in range(len(scenario.spacecraft)):
+        fb = fine_build(scenario, s, options, horizon_s=horizon_s, step_s=CHECK_STEP_S)
         start = fb.times_utc[0]
         wins = [(w.station, (w.aos_utc - start).total_seconds(), (w.los_utc - start).total_seconds())
                 for w in fb.windows]
@@ -370,9 +373,11 @@ def _view_rules(c: Command, p, k_list, fine: _Fine, starts: dict, horizon_s: flo
         in_view += max(0.0, min(c.end_s, los) - max(c.start_s, aos))
         g_i = p.station_names.index(g)
         ks = [k for k in k_list if fine.reach[g_i, k]] or k_list
-        setup = max(float(p.setup_time_s[0, k]) for k in ks)
-        key = min(starts.get((k, i), max(aos, c.start_s)) for k in ks)
-        a, b = max(c.start_s, aos, key + setup), min(c.end_s, los)
+        # each radio after its own set-up; the file's transmit time is the longest radio's,
+        # so it must fit after the set-up of one of them
+        b = min(c.end_s, los)
+        a = min(max(c.start_s, aos, starts.get((k, i), max(aos, c.start_s)) + float(p.setup_time_s[0, k]))
+                for k in ks)
         after_setup += max(0.0, b - a)
         need = max(float(p.min_pass_s[0, k]) for k in ks)
         view = min(los, horizon_s) - max(aos, 0.0)
@@ -550,7 +555,7 @@ def _satellite_rules(cmds: list[Command], fine: _Fine, horizon_s: float) -> tupl
 
 
 def check_commands(commands: list[Command], scenario, *, horizon_s: float, fidelity: str = "topological",
-                   f_dr=None, initial_soc: dict | None = None, processed_bits: dict | None = None,
+                   options: BuildOptions | None = None, initial_soc: dict | None = None, processed_bits: dict | None = None,
                    plan_dir: str = "", scenario_path: str = "", start_utc=None) -> CheckResult:
     """Check ``commands`` against ``scenario`` at 1 s (module docstring).
 
@@ -560,13 +565,14 @@ def check_commands(commands: list[Command], scenario, *, horizon_s: float, fidel
     scenario : the Scenario the plan was made for
     horizon_s : horizon of the plan [s]
     fidelity : the plan's (``actualized``: one satellite per station at a time)
-    f_dr : the data-rate factor the plan was made with (None: each radio's own)
+    options : the build options the plan was made with (its data-rate factor, end of life,
+        link confidence; default :class:`~swarmsched.problem.build.BuildOptions`)
     initial_soc : satellite -> state of charge the plan starts from [fraction]
         (default: the scenario's)
     processed_bits : satellite -> (T,) bits processed per plan step (the processor's
         throttle; default: processing at its rate while raw data wait)
     """
-    fine = _fine_satellites(scenario, horizon_s, fidelity, f_dr)
+    fine = _fine_satellites(scenario, horizon_s, fidelity, options or BuildOptions())
     for name, f in fine.items():
         _names(plan_dir or "commands.csv", [c for c in commands if c.satellite == name], f.problem)
     _names(plan_dir or "commands.csv", [c for c in commands if c.satellite not in fine],
@@ -616,12 +622,13 @@ def check_plan(plan_dir: str | Path, *, scenario: str | None = None, loader=None
         sc = load_scenario(str(scen_path))
     horizon_s = float(ident.get("horizon_s") or sc.duration_s)
     fidelity = str(summ.get("fidelity") or "topological")
-    f_dr = options.get("f_dr")
+    built_with = BuildOptions(f_dr=options.get("f_dr"), eol=bool(options.get("eol") or False),
+                              link_confidence=options.get("link_confidence"))
     start = as_utc(sc.start_utc)
     commands = read_commands(path, start)
     soc = {n: v.get("initial_soc") for n, v in (summ.get("per_satellite") or {}).items()
            if isinstance(v, dict) and isinstance(v.get("initial_soc"), (int, float))}
-    return check_commands(commands, sc, horizon_s=horizon_s, fidelity=fidelity, f_dr=f_dr, initial_soc=soc,
+    return check_commands(commands, sc, horizon_s=horizon_s, fidelity=fidelity, options=built_with, initial_soc=soc,
                           processed_bits=_planned_processing(folder / "schedule.csv"), plan_dir=str(folder),
                           scenario_path=str(scen_path), start_utc=start)
 
@@ -655,7 +662,7 @@ def check_built_plan(built, schedule, trace, command_csv: str) -> CheckResult | 
     processed = {n: np.asarray(schedule.processed_bits, float)[s] for s, n in enumerate(p.satellite_names)}
     try:
         return check_commands(commands, built.scenario, horizon_s=p.horizon_s, fidelity=schedule.fidelity,
-                              f_dr=built.f_dr_override, initial_soc=soc, processed_bits=processed,
+                              options=built.options, initial_soc=soc, processed_bits=processed,
                               scenario_path=str(getattr(built.scenario, "name", "")), start_utc=start)
     except InputError:
         return None     # the 1 s geometry is above the build's memory or time limit

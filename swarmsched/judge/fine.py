@@ -5,8 +5,9 @@ shares the optimiser's modelling shortcuts: solar power sampled at the start of 
 the link capacity sampled once per step, and visibility as a share of the step with no
 place inside it.  :func:`fine_replay` re-evaluates the same plan on a grid of ``step_s``
 (1 s) from geometry, solar power per mode, refined access windows and link budgets
-recomputed on that grid: :func:`swarmsched.problem.build.build` at ``step_s``, one satellite
-at a time, so every per-second array comes from the functions the coarse build uses.
+recomputed on that grid: :func:`swarmsched.problem.build.fine_build` at ``step_s``, one
+satellite at a time with the plan's build options (the 1 s problem ``swarmsched check``
+builds too), so every per-second array comes from the functions the coarse build uses.
 The plan's own arrays (loads, battery, processing energy per bit, set-up energy) come
 from the coarse problem.
 
@@ -71,7 +72,7 @@ from swarmsched.judge.simulate import (
 )
 from swarmsched.judge.status import fine_verdict, has_plan
 from swarmsched.power.battery import replay_energy, slice_changes_j
-from swarmsched.problem.build import build
+from swarmsched.problem.build import fine_build
 from swarmsched.problem.fidelity import at_fidelity
 from swarmsched.problem.schedule import Schedule
 
@@ -377,9 +378,7 @@ def _buffer_cap(carried, processed, d0):
 def _fine_arrays(built, s: int, step_s: float, fidelity: str) -> dict:
     """Per-second solar (N, M), in-view share (N, G) and rate cap (N, G, K) of satellite s."""
     p = built.problem
-    sc = built.scenario
-    one = sc.model_copy(update={"spacecraft": [sc.spacecraft[s]]})
-    fb = build(one, horizon_s=p.n_steps * p.step_s, step_s=step_s, f_dr=built.f_dr_override, eol=built.eol)
+    fb = fine_build(built.scenario, s, built.options, horizon_s=p.n_steps * p.step_s, step_s=step_s)
     pf = at_fidelity(fb.problem, fidelity)
     cap = np.zeros((pf.n_steps, p.n_stations, p.n_radios))
     fine_cap = pf.rate_cap_bps(with_eta=True)[0]

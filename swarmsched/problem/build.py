@@ -99,13 +99,25 @@ from swarmsched.power.generation import mode_power_w
 from swarmsched.power.loads import mode_loads
 from swarmsched.problem.problem import SOLAR_JUMP_SHARE, ScheduleProblem
 
-__all__ = ["BuiltProblem", "build", "build_problem", "step_fractions", "pass_efficiency", "solar_floor",
+__all__ = ["BuiltProblem", "BuildOptions", "fine_build", "build", "build_problem", "step_fractions", "pass_efficiency", "solar_floor",
            "processor_components", "LINK_EFFICIENCY_AT_10_DEG", "LINK_EFFICIENCY_AT_90_DEG"]
 
 #: Link efficiency of a pass culminating at 10 deg / 90 deg elevation (seed 002 Sec. V-B-4,
 #: quoting Cakaj et al. (ref. 20): "just below 80 %" at 10 deg, 97 % at 90 deg, nearly linear).
 LINK_EFFICIENCY_AT_10_DEG = 0.80
 LINK_EFFICIENCY_AT_90_DEG = 0.97
+
+
+@dataclass(frozen=True)
+class BuildOptions:
+    """The build options a plan's physics depends on, carried from the plan's build to its
+    1 s rebuild (:func:`fine_build`): ``f_dr`` every radio's data-rate factor (None: each
+    radio's own), ``eol`` end-of-life array and battery, ``link_confidence`` the rain-fade
+    margin's probability (None: no margin)."""
+
+    f_dr: float | None = None
+    eol: bool = False
+    link_confidence: float | None = None
 
 
 @dataclass
@@ -147,6 +159,12 @@ class BuiltProblem:
     @property
     def windows(self):
         return self.geometry.windows
+
+    @property
+    def options(self) -> BuildOptions:
+        """The options it was built with (what :func:`fine_build` rebuilds it with)."""
+        return BuildOptions(f_dr=self.f_dr_override, eol=self.eol,
+                            link_confidence=None if self.link_margin is None else self.link_margin["confidence"])
 
 
 # ----------------------------------------------------------------------------- pure helpers
@@ -711,6 +729,19 @@ def _union(intervals):
         else:
             out.append((a, b))
     return out
+
+
+def fine_build(scenario, satellite: int, options: BuildOptions, *, horizon_s: float,
+               step_s: float = 1.0) -> BuiltProblem:
+    """Satellite ``satellite`` of ``scenario`` alone, built on a ``step_s`` grid (1 s) over
+    ``horizon_s`` with the plan's build ``options``: the one 1 s problem of both 1 s judges
+    (the fine replay, :mod:`swarmsched.judge.fine`, and ``swarmsched check``,
+    :mod:`swarmsched.judge.check`), so the two see the same access, power and link caps.
+
+    Raises InputError where the 1 s geometry is above the work or memory limit."""
+    one = scenario.model_copy(update={"spacecraft": [scenario.spacecraft[satellite]]})
+    return build(one, horizon_s=horizon_s, step_s=step_s, f_dr=options.f_dr, eol=options.eol,
+                 link_confidence=options.link_confidence)
 
 
 def build_problem(scenario, geometry=None, *, fidelity: str = "topological", horizon_s: float | None = None,

@@ -58,29 +58,22 @@ import numpy as np
 
 from swarmsched.errors import InputError
 from swarmsched.files import _sha256
-from swarmsched.geometry.access import EVENT_TOL_S
 from swarmsched.geometry.timegrid import as_utc, iso_utc
 from swarmsched.judge.fine import MAX_FINE_SAMPLES, fine_work_samples
+from swarmsched.judge.tolerances import ABS_TOL_BITS, FILE_TIME_S, RATE_REL_TOL, energy_tol_j
+from swarmsched.judge.tolerances import COMMAND_TIME_TOL_S as TIME_TOL_S
 from swarmsched.power.battery import replay_energy, slice_changes_j
 from swarmsched.problem.build import BuildOptions, fine_build
 from swarmsched.problem.fidelity import at_fidelity, is_exclusive
 from swarmsched.scenario import load_scenario
 
-__all__ = ["check_plan", "check_commands", "check_built_plan", "verdict_text", "read_commands", "parse_commands", "CheckResult", "RULES", "TIME_TOL_S",
-           "RATE_REL_TOL", "CHECK_STEP_S"]
+__all__ = ["check_plan", "check_commands", "check_built_plan", "verdict_text", "read_commands", "parse_commands", "CheckResult", "RULES", "CHECK_STEP_S"]
 
 #: Columns of ``commands.csv`` (those :mod:`swarmsched.report.commands` writes).
 COMMAND_COLUMNS = ("satellite", "start_utc", "end_utc", "duration_s", "mode", "attitude", "radios",
                    "stations", "tx_s", "rate_bps", "bits")
 #: Grid of the check [s].
 CHECK_STEP_S = 1.0
-#: Time tolerance [s]: the millisecond of the file plus both edges of a refined window.
-TIME_TOL_S = 1e-3 + 2.0 * EVENT_TOL_S
-#: Relative tolerance of a rate against its listed value (the file's float round-off).
-RATE_REL_TOL = 1e-6
-#: Absolute tolerance of the bit and energy checks [bit], [J].
-ABS_TOL_BITS = 1.0
-ABS_TOL_J = 1e-2
 
 #: Rule name -> what it checks (module docstring).
 RULES = {
@@ -288,17 +281,17 @@ def _sequence(cmds: list[Command], horizon_s: float) -> list[dict]:
     out = []
     t = 0.0
     for c in sorted(cmds, key=lambda c: (c.start_s, c.end_s)):
-        if c.start_s < t - 1e-3:
+        if c.start_s < t - FILE_TIME_S:
             out.append(_bad(c, "commands_overlap", f"starts {t - c.start_s:.3f} s before the previous command ends",
                             t - c.start_s, "s"))
-        elif c.start_s > t + 1e-3:
+        elif c.start_s > t + FILE_TIME_S:
             out.append(_bad(c, "commands_gap", f"{c.start_s - t:.3f} s without a command before it",
                             c.start_s - t, "s"))
-        if c.end_s > horizon_s + 1e-3:
+        if c.end_s > horizon_s + FILE_TIME_S:
             out.append(_bad(c, "command_after_horizon", f"ends {c.end_s - horizon_s:.3f} s after the horizon",
                             c.end_s - horizon_s, "s"))
         t = max(t, c.end_s)
-    if cmds and t < horizon_s - 1e-3:
+    if cmds and t < horizon_s - FILE_TIME_S:
         out.append(_bad(None, "commands_gap", f"the last {horizon_s - t:.3f} s of the horizon have no command",
                         horizon_s - t, "s", satellite=cmds[0].satellite))
     return out
@@ -307,7 +300,7 @@ def _sequence(cmds: list[Command], horizon_s: float) -> list[dict]:
 def _rate_rules(c: Command, p, k_list: list[int], fine: _Fine) -> list[dict]:
     """rate_not_listed / rate_above_link / bits_above_rate of one transmitting command."""
     out = []
-    if c.bits > c.rate_bps * (c.tx_s + 1e-3) * (1 + RATE_REL_TOL) + ABS_TOL_BITS:
+    if c.bits > c.rate_bps * (c.tx_s + FILE_TIME_S) * (1 + RATE_REL_TOL) + ABS_TOL_BITS:
         out.append(_bad(c, "bits_above_rate", f"{c.bits:.0f} bit > {c.rate_bps:.6g} bit/s x {c.tx_s:.3f} s",
                         c.bits - c.rate_bps * c.tx_s, "bit"))
     sets = [p.rates_bps[k] for k in k_list]
@@ -507,7 +500,7 @@ def _battery(cmds: list[Command], p, starts: dict, e0_j: float, start_utc,
     energy, lowest = np.ravel(rep.energy_j), np.ravel(rep.lowest_j)
     low = np.minimum(lowest, energy[1:])
     below = floor - low
-    bad = below > 1e-6 * cap + ABS_TOL_J
+    bad = below > energy_tol_j(cap)
     out = []
     if bad.any():
         idx = np.flatnonzero(bad)
@@ -535,7 +528,7 @@ def _satellite_rules(cmds: list[Command], fine: _Fine, horizon_s: float) -> tupl
     jobs = []
     for c in cmds:
         k_list = _keyed(c, p)
-        if c.tx_s <= 1e-3 and c.bits <= ABS_TOL_BITS:
+        if c.tx_s <= FILE_TIME_S and c.bits <= ABS_TOL_BITS:
             continue
         g_list = [p.station_names.index(g) for g in c.stations]
         receivable = [k for k in k_list if g_list and fine.reach[g_list, k].any()]

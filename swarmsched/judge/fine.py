@@ -60,17 +60,10 @@ import numpy as np
 
 from swarmsched.constants import SECONDS_PER_DAY
 from swarmsched.errors import InputError
-from swarmsched.geometry.access import EVENT_TOL_S
 from swarmsched.geometry.timegrid import iso_utc
-from swarmsched.judge.simulate import (
-    ABS_TOL_BITS,
-    ABS_TOL_J,
-    REL_TOL,
-    Violation,
-    end_energy_need_j,
-    simulate,
-)
+from swarmsched.judge.simulate import Violation, end_energy_need_j, simulate
 from swarmsched.judge.status import fine_verdict, has_plan
+from swarmsched.judge.tolerances import ABS_TOL_BITS, ABS_TOL_J, REL_TOL, WINDOW_TOL_S
 from swarmsched.power.battery import replay_energy, slice_changes_j
 from swarmsched.problem.build import fine_build
 from swarmsched.problem.fidelity import at_fidelity
@@ -84,10 +77,6 @@ FINE_STEP_S = 1.0
 #: Largest fine replay [samples = fine steps x satellites x modes]: 7 days x 10 satellites
 #: x 5 modes at 1 s.
 MAX_FINE_SAMPLES = 7 * int(SECONDS_PER_DAY) * 10 * 5
-
-#: Transmit time below which a missing in-view time is not a violation [s]: the coarse and
-#: the fine access windows are refined independently, each edge to EVENT_TOL_S.
-TIME_TOL_S = 2.0 * EVENT_TOL_S
 
 
 
@@ -467,7 +456,7 @@ def _transmit_violations(res, s: int, n: int, dt: float) -> list[Violation]:
     out = []
     step_s = dt / n
     missing_s = (res["want"] - res["placed"]) * step_s
-    for t, g, k in np.argwhere(missing_s > TIME_TOL_S):
+    for t, g, k in np.argwhere(missing_s > WINDOW_TOL_S):
         kind = "setup_time" if res["setup"][t, g, k] else "tx_outside_view"
         out.append(Violation(kind, s, int(t), float(missing_s[t, g, k]), "s", station=int(g), at_s=float(t * dt)))
     with np.errstate(invalid="ignore", divide="ignore"):
@@ -491,9 +480,9 @@ def _plan_violations(p, schedule: Schedule, res, s: int, n: int) -> list[Violati
     out = []
     T = p.n_steps
     planned, carried = float(res["bits_req"].sum()), float(res["carried"].sum())
-    # the coarse and fine access windows are refined independently (TIME_TOL_S at each edge)
+    # the coarse and fine access windows are refined independently (WINDOW_TOL_S, both edges)
     edge = (res["want"] > 0) & (p.visible[s][:, :, None] < 1.0)
-    tol = REL_TOL * planned + ABS_TOL_BITS + float((res["cap_max"] * edge).sum()) * TIME_TOL_S
+    tol = REL_TOL * planned + ABS_TOL_BITS + float((res["cap_max"] * edge).sum()) * WINDOW_TOL_S
     if planned - carried > tol:
         out.append(Violation("downlink_shortfall", s, T - 1, planned - carried, "bit", at_s=float(p.horizon_s)))
     need = end_energy_need_j(p, schedule, schedule.start_state(p)[0])

@@ -24,21 +24,14 @@ from datetime import timedelta
 import numpy as np
 
 from swarmsched.geometry.timegrid import iso_utc
+from swarmsched.judge.tolerances import ABS_TOL_BITS, ABS_TOL_J, REL_TOL, SHARE_TOL, TX_USED_SHARE
 from swarmsched.power.battery import replay_energy, slice_changes_j
 from swarmsched.problem.fidelity import at_fidelity, is_exclusive
 from swarmsched.problem.problem import ScheduleProblem
 from swarmsched.problem.schedule import Schedule
 
-__all__ = ["simulate", "Trace", "Violation", "REL_TOL", "ABS_TOL_BITS", "ABS_TOL_J", "shannon_bits",
-           "end_energy_need_j"]
+__all__ = ["simulate", "Trace", "Violation", "shannon_bits", "end_energy_need_j"]
 
-#: Relative tolerance on decisions before a violation is recorded.  HiGHS and
-#: Clarabel meet constraints to ~1e-7 in the scaled units (Mbit, kJ), i.e. 0.1 bit
-#: and 0.1 mJ; 1e-6 of the bound (plus an absolute floor) is well above that and far
-#: below anything physical (1e-6 of a 100 kJ battery is 0.1 J).
-REL_TOL = 1e-6
-ABS_TOL_BITS = 1.0
-ABS_TOL_J = 1e-2
 
 
 @dataclass
@@ -161,9 +154,9 @@ class _Recorder:
 
 def _check_modes(p, duty, rec):
     dsum = duty.sum(axis=2)
-    rec.mask("duty_sum", np.abs(dsum - 1.0) > 1e-6, dsum - 1.0, "fraction")
+    rec.mask("duty_sum", np.abs(dsum - 1.0) > SHARE_TOL, dsum - 1.0, "fraction")
     bad_mode = (duty * ~p.mode_allowed).sum(axis=2)
-    rec.mask("mode_not_allowed", bad_mode > 1e-6, bad_mode, "fraction")
+    rec.mask("mode_not_allowed", bad_mode > SHARE_TOL, bad_mode, "fraction")
 
 
 def _transmit_time(p, schedule, duty, exclusive, rec):
@@ -171,16 +164,16 @@ def _transmit_time(p, schedule, duty, exclusive, rec):
     satellite per station."""
     tx = np.clip(np.asarray(schedule.tx_time, float), 0.0, None)
     over_view = tx - p.visible[..., None]
-    rec.mask("tx_outside_view", (over_view > 1e-6).any(axis=(2, 3)), over_view.max(axis=(2, 3), initial=0.0), "fraction")
+    rec.mask("tx_outside_view", (over_view > SHARE_TOL).any(axis=(2, 3)), over_view.max(axis=(2, 3), initial=0.0), "fraction")
     tx = np.minimum(tx, p.visible[..., None])
     per_station = tx.sum(axis=3)               # one radio at a time to a station
     both = per_station - p.visible
-    rec.mask("tx_outside_view", (both > 1e-6).any(axis=2), both.max(axis=2, initial=0.0), "fraction")
-    tx = tx * np.where(both > 1e-6, p.visible / np.where(per_station > 0, per_station, 1.0), 1.0)[..., None]
+    rec.mask("tx_outside_view", (both > SHARE_TOL).any(axis=2), both.max(axis=2, initial=0.0), "fraction")
+    tx = tx * np.where(both > SHARE_TOL, p.visible / np.where(per_station > 0, per_station, 1.0), 1.0)[..., None]
     radio_on = np.einsum("stm,smk->stk", duty, p.mode_radio.astype(float))
     radio_tx = tx.sum(axis=2)
     over_radio = radio_tx - radio_on
-    rec.mask("radio_not_on", (over_radio > 1e-6).any(axis=2), over_radio.max(axis=2, initial=0.0), "fraction")
+    rec.mask("radio_not_on", (over_radio > SHARE_TOL).any(axis=2), over_radio.max(axis=2, initial=0.0), "fraction")
     scale_r = np.where(radio_tx > radio_on, radio_on / np.where(radio_tx > 0, radio_tx, 1.0), 1.0)
     tx = tx * scale_r[:, :, None, :]
     if np.any(p.setup_time_s > 0) and not schedule.info.get("relaxation"):
@@ -193,18 +186,18 @@ def _transmit_time(p, schedule, duty, exclusive, rec):
                 if a == 0 and p.setup_paid[s, g, k]:
                     continue        # set up before the horizon: its set-up time is behind it
                 sent = tx[s, a:b, g, k]
-                if sent.sum() <= 1e-9:
+                if sent.sum() <= TX_USED_SHARE:
                     continue
                 room = np.clip(p.visible[s, a:b, g] - share[s, a:b, g, k], 0.0, None)
                 over = sent - room
-                if (over > 1e-6).any():
-                    rec.items.append(Violation("setup_time", int(s), int(a + np.argmax(over > 1e-6)),
+                if (over > SHARE_TOL).any():
+                    rec.items.append(Violation("setup_time", int(s), int(a + np.argmax(over > SHARE_TOL)),
                                                float(np.clip(over, 0.0, None).sum() * p.step_s), "s"))
                     tx[s, a:b, g, k] = np.minimum(sent, room)
     if exclusive:
         station_load = tx.sum(axis=(0, 3))  # (T, G)
         over = station_load - 1.0
-        for t, g in np.argwhere(over > 1e-6):
+        for t, g in np.argwhere(over > SHARE_TOL):
             rec.items.append(Violation("station_shared", -1, int(t), float(over[t, g]), "fraction"))
         scale_g = np.where(station_load > 1.0, 1.0 / np.where(station_load > 0, station_load, 1.0), 1.0)
         tx = tx * scale_g[None, :, :, None]

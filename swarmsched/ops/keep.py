@@ -35,6 +35,7 @@ from swarmsched.errors import NO_VALUE, InputError, Problem
 from swarmsched.geometry.timegrid import iso_utc
 from swarmsched.judge.simulate import Trace, simulate
 from swarmsched.judge.status import has_plan
+from swarmsched.judge.tolerances import TX_USED_SHARE
 from swarmsched.judge.verdict import judge
 from swarmsched.problem.problem import ScheduleProblem
 from swarmsched.problem.schedule import Schedule
@@ -143,7 +144,7 @@ def _paid_at(problem: ScheduleProblem, tx: np.ndarray, boundary: int, paid0: np.
             if i < 0 or passes.index[s, boundary - 1, g] != i:
                 continue
             a = int(passes.start[i])
-            sent = tx[s, a:boundary, g, :].sum(axis=0) > 1e-9
+            sent = tx[s, a:boundary, g, :].sum(axis=0) > TX_USED_SHARE
             paid[s, g] = sent | (paid0[s, g] if a == 0 else False)
     return paid
 

@@ -20,6 +20,7 @@ import numpy as np
 from swarmsched.heuristics.greedy import greedy_keeping
 from swarmsched.judge.simulate import simulate
 from swarmsched.judge.status import has_plan, map_status
+from swarmsched.judge.tolerances import TX_USED_SHARE, energy_tol_j
 from swarmsched.problem.fidelity import at_fidelity, is_exclusive
 from swarmsched.problem.infeasibility import infeasibility_reason
 from swarmsched.problem.problem import ScheduleProblem
@@ -249,7 +250,7 @@ def _keeps(problem: ScheduleProblem, plan: Schedule, perpetual: str, end_energy_
         return False
     tr = simulate(problem, replace(plan, perpetual=perpetual))
     need = -np.inf if end_energy_j is None else np.asarray(end_energy_j, float)
-    tol = 1e-6 * tr.capacity_j + 1e-2
+    tol = energy_tol_j(tr.capacity_j)
     return not tr.violations and bool(np.all(tr.final_energy_j >= need - tol))
 
 
@@ -373,7 +374,7 @@ def _mip_start(model: LinearModel, ix: Index, start: Schedule | None) -> dict | 
         yv = ix.y_vars
         y_s, y_g, y_k, y_pass, y_j = yv.satellite, yv.station, yv.radio, yv.pass_id, yv.rate_option
         passes = ix.p.link_passes
-        used = np.array([tx[s, passes.start[i]:passes.stop[i], g, k].sum() > 1e-9
+        used = np.array([tx[s, passes.start[i]:passes.stop[i], g, k].sum() > TX_USED_SHARE
                          for s, g, k, i in zip(y_s, y_g, y_k, y_pass)], bool)
         rates = ix.p.rates_bps
         rate_of = np.array([_pass_rate(ix, start, s, passes.start[i], passes.stop[i], g, k)
@@ -385,13 +386,13 @@ def _mip_start(model: LinearModel, ix: Index, start: Schedule | None) -> dict | 
         ct = ix.contacts
         cells = ct.index(ix.p.n_steps, ix.p.n_stations)
         used_piece = np.zeros(len(ct), bool)
-        s_, t_, g_ = np.nonzero(tx.sum(axis=-1) > 1e-9)
+        s_, t_, g_ = np.nonzero(tx.sum(axis=-1) > TX_USED_SHARE)
         pc = cells[s_, t_, g_]
         used_piece[pc[pc >= 0]] = True
         out["u"] = used_piece[ix.u_piece].astype(float)
     if ix.v_vars is not None:
         v_s, v_t, v_g = ix.v_vars.satellite, ix.v_vars.step, ix.v_vars.station
-        out["v"] = (tx[v_s, v_t, v_g, :].sum(axis=-1) > 1e-9).astype(float)
+        out["v"] = (tx[v_s, v_t, v_g, :].sum(axis=-1) > TX_USED_SHARE).astype(float)
     if model.blocks["x"].integer:
         duty = np.asarray(start.duty, float).reshape(-1)[ix.ax]
         if np.all(np.isclose(duty, np.round(duty))):
@@ -439,7 +440,7 @@ def _decode(p: ScheduleProblem, model: LinearModel, ix: Index, xv: np.ndarray) -
         for j in np.flatnonzero(model.value(xv, "z") > 0.5):
             i = zp[j]
             s_, g_, a, b = ct.satellite[i], ct.station[i], ct.start[i], ct.stop[i]
-            used[s_, a, g_, :] |= tx[s_, a:b, g_, :].sum(axis=0) > 1e-9
+            used[s_, a, g_, :] |= tx[s_, a:b, g_, :].sum(axis=0) > TX_USED_SHARE
     mode_proc = np.zeros(S * T * M)
     mode_col = np.zeros(S * T * M)
     if "pm" in model.blocks:

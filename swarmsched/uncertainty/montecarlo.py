@@ -30,7 +30,7 @@ import pandas as pd
 
 from swarmsched.errors import InputError
 from swarmsched.jsonout import strict
-from swarmsched.judge.simulate import ABS_TOL_J, REL_TOL
+from swarmsched.judge.tolerances import ABS_TOL_J, REL_TOL
 from swarmsched.uncertainty.efficiency import EfficiencyDistribution
 
 __all__ = ["MonteCarloResult", "RunJournal", "run_montecarlo", "run_generators", "distribution_summary",

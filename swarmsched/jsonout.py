@@ -8,6 +8,7 @@ those shapes that can break a reader (a removed or renamed key, a changed unit).
 from __future__ import annotations
 
 import json
+import math
 from typing import Any
 
 #: Version of the shapes of every ``--json`` document (docs/json-schema/*.json).
@@ -19,19 +20,39 @@ def versioned(document: dict[str, Any]) -> dict[str, Any]:
     return {"schema_version": SCHEMA_VERSION, **{k: v for k, v in document.items() if k != "schema_version"}}
 
 
-def strict(value: Any) -> Any:
-    """``value`` as strict JSON values: NaN and infinities become null (a reader outside
-    Python cannot parse them), NumPy scalars and arrays plain numbers and lists, tuples lists."""
-    import math
+#: Significant digits of every float written: a double's last digits are round-off
+#: (0.1 + 0.2 = 0.30000000000000004), no figure here is known to 12 digits.
+SIGNIFICANT_DIGITS = 12
+#: Keys ending in a unit: their floats are rounded to a millionth of the unit (a millionth of
+#: a bit, a joule, a second, a watt, a degree is round-off of the solvers' arithmetic, so
+#: ``-2.5e-07`` bits left on board is 0).
+UNIT_SUFFIXES = ("_bits", "_bit", "_mbit", "_j", "_kj", "_wh", "_w", "_s", "_bps", "_km", "_m", "_deg", "_hz",
+                 "_db")
+UNIT_DECIMALS = 6
 
-    if isinstance(value, dict):
-        return {str(k): strict(v) for k, v in value.items()}
-    if isinstance(value, (list, tuple)):
-        return [strict(v) for v in value]
-    if hasattr(value, "tolist") and not isinstance(value, (str, bytes)):   # NumPy scalar or array
-        return strict(value.tolist())
-    if isinstance(value, float) and not math.isfinite(value):
+
+def _number(x: float, unit: bool) -> float | None:
+    if not math.isfinite(x):
         return None
+    if unit:
+        x = round(x, UNIT_DECIMALS)
+    x = float(f"{x:.{SIGNIFICANT_DIGITS}g}")
+    return x + 0.0          # -0.0 -> 0.0
+
+
+def strict(value: Any, _unit: bool = False) -> Any:
+    """``value`` as strict JSON values: NaN and infinities become null (a reader outside
+    Python cannot parse them), NumPy scalars and arrays plain numbers and lists, tuples lists;
+    every float to :data:`SIGNIFICANT_DIGITS` significant digits, under a key with a unit
+    suffix (:data:`UNIT_SUFFIXES`) also to a millionth of the unit, and never ``-0.0``."""
+    if isinstance(value, dict):
+        return {str(k): strict(v, str(k).lower().endswith(UNIT_SUFFIXES)) for k, v in value.items()}
+    if isinstance(value, (list, tuple)):
+        return [strict(v, _unit) for v in value]
+    if hasattr(value, "tolist") and not isinstance(value, (str, bytes)):   # NumPy scalar or array
+        return strict(value.tolist(), _unit)
+    if isinstance(value, float):
+        return _number(value, _unit)
     return value
 
 

@@ -11,8 +11,20 @@ from dataclasses import dataclass
 from typing import Any, Iterable
 
 
+def _plain(value: Any) -> Any:
+    """NumPy scalars and arrays as plain numbers and lists (a message says ``1e+15``, not
+    ``np.float64(1e+15)``), inside lists, tuples and dicts too."""
+    if type(value).__module__ == "numpy" and hasattr(value, "tolist"):
+        return value.tolist()
+    if isinstance(value, (list, tuple)):
+        return type(value)(_plain(v) for v in value)
+    if isinstance(value, dict):
+        return {k: _plain(v) for k, v in value.items()}
+    return value
+
+
 def _show(value: Any) -> str:
-    text = repr(value)
+    text = repr(_plain(value))
     return text if len(text) <= 80 else text[:77] + "..."
 
 

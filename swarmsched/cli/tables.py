@@ -48,11 +48,19 @@ def _onboard(row: dict) -> float:
     return sum(v["onboard_end_bits"] for v in row["per_satellite"].values())
 
 
+def _figure_bits(row: dict):
+    """A plan's downlinked bits (its replay); a bound's (kind ``bound``, the LP relaxation) is
+    its bound, not the replay of its relaxed decisions, which can be below the plans it bounds."""
+    if row.get("kind") == "bound" and row.get("bound_bits") is not None:
+        return row["bound_bits"]
+    return row["downlinked_bits"]
+
+
 COMPARE_COLUMNS = (
     Column("plan", "plan", True, lambda r: r["plan"], str),
     Column("kind", "kind", True, lambda r: r["kind"], str),
     Column("status", "status", True, lambda r: r["status"], str),
-    Column("downlinked_bits", "Mbit", True, lambda r: r["downlinked_bits"], _mbit),
+    Column("downlinked_bits", "Mbit", True, lambda r: _figure_bits(r), _mbit),
     Column("step_downlinked_bits", "step replay [Mbit]", False,
            lambda r: r["step"]["downlinked_bits"] if r.get("step") else None, _mbit),
     Column("gain_over_greedy", "vs\ngreedy", True, lambda r: r["gain_over_greedy"], _gain),

@@ -101,7 +101,9 @@ def compare_plans(problem, fidelity: str = "topological", *, time_limit_s=None, 
     g = next((r.trace.downlinked_bits for r in rows if r.name == "greedy"), None)
     b = max((r.trace.downlinked_bits for r in rows if r.kind == "heuristic"), default=None)
     for r in rows:
-        bits = r.trace.downlinked_bits
+        # a bound row's figure is its bound (its relaxed decisions' replay can be below the plans)
+        bits = r.schedule.bound_bits if r.kind == "bound" and r.schedule.bound_bits is not None \
+            else r.trace.downlinked_bits
         r.extra["gain_over_greedy"] = None if not g else bits / g - 1.0
         r.extra["gain_over_best_heuristic"] = None if not b else bits / b - 1.0
     return rows

@@ -117,7 +117,7 @@ def test_keep_flies_the_frozen_commands_unchanged(day1, tmp_path, capsys):
     assert summ["violations"] == 0
     # no seam: the new plan starts at day 1's predicted SoC at 06:00 (its timeline)
     t1 = [r for r in csv.DictReader(open(day1 / "schedule.csv")) if r["time_utc"] == "2025-03-20T05:59:00Z"][0]
-    assert summ["initial_soc"] == pytest.approx(float(t1["soc"]), abs=1e-6)
+    assert summ["initial_soc"] == pytest.approx(float(t1["soc_end"]), abs=1e-6)
     assert summ["assumptions"]["frozen"]["steps"] == 180
     assert "frozen span" in (out / "report.html").read_text()
 

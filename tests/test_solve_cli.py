@@ -81,9 +81,9 @@ def test_solve_json_and_files_agree_with_the_replay(capsys, tmp_path):
         assert b == pytest.approx(summ["downlinked_bits"], rel=1e-9)
     assert abs(pass_bits - summ["downlinked_bits"]) <= 0.5 * len(passes)
     assert summ["downlinked_bits"] > 0
-    assert float(rows[-1]["soc"]) == pytest.approx(summ["final_soc"], rel=1e-12)
+    assert float(rows[-1]["soc_end"]) == pytest.approx(summ["final_soc"], rel=1e-12)
     # the summary's minimum includes the lowest point inside each step (consuming slices first)
-    assert summ["min_soc"] <= min(float(r["soc"]) for r in rows) + 1e-12
+    assert summ["min_soc"] <= min(float(r["soc_end"]) for r in rows) + 1e-12
     # problem.npz holds every ScheduleProblem field: the plan can be re-checked from it
     from swarmsched.problem import ScheduleProblem
     again = ScheduleProblem.from_npz(out_dir / "problem.npz")

@@ -9,6 +9,7 @@ from __future__ import annotations
 import csv
 import io
 import json
+from datetime import timedelta
 
 import numpy as np
 
@@ -122,7 +123,9 @@ def schedule_columns(built, schedule, trace) -> dict[str, np.ndarray]:
     cols: dict[str, np.ndarray] = {
         "satellite": np.repeat(np.asarray(p.satellite_names, dtype=object), T),
         "step": np.tile(np.arange(T), S),
-        "time_utc": np.tile(np.asarray([_iso(t) for t in built.times_utc[:T]], dtype=object), S)}
+        "time_utc": np.tile(np.asarray([_iso(t) for t in built.times_utc[:T]], dtype=object), S),
+        "end_utc": np.tile(np.asarray([_iso(t + timedelta(seconds=p.step_s)) for t in built.times_utc[:T]],
+                                      dtype=object), S)}
     for m, mode in enumerate(p.mode_names):
         cols[f"duty.{mode}"] = np.round(flat(schedule.duty[:, :T, m]), 9) + 0.0   # + 0.0: no -0.0
     for g, st in enumerate(p.station_names):
@@ -132,16 +135,17 @@ def schedule_columns(built, schedule, trace) -> dict[str, np.ndarray]:
                  "processed_bits": flat(trace.processed_bits[:, :T]),
                  "collected_bits": flat(trace.collected_bits[:, :T]),
                  "net_energy_j": flat(trace.net_energy_j[:, :T]), "curtailed_j": flat(trace.curtailed_j[:, :T]),
-                 "energy_j": flat(trace.energy_j[:, 1:T + 1]), "soc": flat(trace.soc[:, 1:T + 1]),
-                 "raw_bits": flat(trace.raw_bits[:, 1:T + 1]),
-                 "downlink_buffer_bits": flat(trace.downlink_buffer_bits[:, 1:T + 1])})
+                 "energy_end_j": flat(trace.energy_j[:, 1:T + 1]), "soc_end": flat(trace.soc[:, 1:T + 1]),
+                 "raw_end_bits": flat(trace.raw_bits[:, 1:T + 1]),
+                 "downlink_buffer_end_bits": flat(trace.downlink_buffer_bits[:, 1:T + 1])})
     return cols
 
 
 def schedule_rows(built, schedule, trace) -> list[dict]:
     """One row per satellite and step: time, duty per mode, bits per station, energy, SoC, buffers.
 
-    ``energy_j``, ``soc``, ``raw_bits`` and ``downlink_buffer_bits`` are at the end of the step.
+    ``time_utc`` is the step's start, ``end_utc`` its end; ``energy_end_j``, ``soc_end``,
+    ``raw_end_bits`` and ``downlink_buffer_end_bits`` are at the end of the step.
     """
     cols = schedule_columns(built, schedule, trace)
     names = list(cols)

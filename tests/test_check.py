@@ -191,3 +191,56 @@ def test_check_rebuilds_the_plan_at_its_own_start(tmp_path, capsys):
     (out / "summary.json").write_text(json.dumps(summary))
     code, doc = _check_json(capsys, out)
     assert code == 1 and any(v["rule"] == "outside_view" for v in doc["violations"])
+
+
+def _tx_row(rows):
+    return next(j for j, r in enumerate(rows) if float(r["tx_s"]) > 10)
+
+
+def _more_bits(rows, summ):
+    i = _tx_row(rows)
+    rows[i]["bits"] = str(int(10 * float(rows[i]["rate_bps"]) * float(rows[i]["tx_s"])))
+    return i
+
+
+def _past_horizon(rows, summ):
+    r = rows[-1]
+    r["end_utc"] = _ms(_utc(r["end_utc"]) + timedelta(seconds=60))
+    r["duration_s"] = str(float(r["duration_s"]) + 60)
+    return len(rows) - 1
+
+
+def _unkeyed(rows, summ):
+    i = _tx_row(rows)
+    rows[i]["mode"], rows[i]["radios"] = "nominal", ""     # nominal keys no radio
+    return i
+
+
+def _gap(rows, summ):
+    del rows[1]
+    return None
+
+
+def _below_floor(rows, summ):
+    summ["per_satellite"]["RAX"]["initial_soc"] = 0.5        # the floor is 80.191 %
+    return None
+
+
+@pytest.mark.parametrize("tamper, rule", [(_more_bits, "bits_above_rate"), (_past_horizon, "command_after_horizon"),
+                                          (_unkeyed, "radio_not_keyed"), (_gap, "commands_gap"),
+                                          (_below_floor, "battery_below_min")])
+def test_check_names_each_broken_rule(plan, tmp_path, capsys, tamper, rule):
+    """A plan solve wrote, tampered one way: check exits 1 and names the rule (at the line
+    tampered where the rule is of one command)."""
+    from swarmsched.judge.check import RULES
+    assert rule in RULES
+    folder = _copy(plan, tmp_path)
+    rows = _rows(folder)
+    summ = json.loads((folder / "summary.json").read_text())
+    i = tamper(rows, summ)
+    _write(folder, rows)
+    (folder / "summary.json").write_text(json.dumps(summ))
+    code, doc = _check_json(capsys, folder)
+    assert code == 1 and not doc["flyable"]
+    hits = [v for v in doc["violations"] if v["rule"] == rule]
+    assert hits and (i is None or any(v["line"] == i + 2 for v in hits))

@@ -180,7 +180,8 @@ def test_replay_prediction_matches_the_written_timeline(day1, tmp_path):
         f.write("satellite,utc,soc\n")
         for r in rows:
             end = start + timedelta(seconds=60 * (int(r["step"]) + 1))
-            f.write(f"CUBE-1,{end:%Y-%m-%dT%H:%M:%SZ},{float(r['soc']):.9f}\n")
+            assert r["end_utc"] == f"{end:%Y-%m-%dT%H:%M:%SZ}"
+            f.write(f"CUBE-1,{r['end_utc']},{float(r['soc_end']):.9f}\n")
     doc, _ = compare_telemetry(day1, tm)
     assert doc["satellites"]["CUBE-1"]["soc_points"]["max_abs"] < 1e-5
 

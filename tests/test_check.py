@@ -216,6 +216,13 @@ def _unkeyed(rows, summ):
     return i
 
 
+def _overlap(rows, summ):
+    r = rows[0]
+    r["end_utc"] = _ms(_utc(r["end_utc"]) + timedelta(seconds=30))
+    r["duration_s"] = str(float(r["duration_s"]) + 30)
+    return 1                                                # the next command starts inside it
+
+
 def _gap(rows, summ):
     del rows[1]
     return None
@@ -228,6 +235,7 @@ def _below_floor(rows, summ):
 
 @pytest.mark.parametrize("tamper, rule", [(_more_bits, "bits_above_rate"), (_past_horizon, "command_after_horizon"),
                                           (_unkeyed, "radio_not_keyed"), (_gap, "commands_gap"),
+                                          (_overlap, "commands_overlap"),
                                           (_below_floor, "battery_below_min")])
 def test_check_names_each_broken_rule(plan, tmp_path, capsys, tamper, rule):
     """A plan solve wrote, tampered one way: check exits 1 and names the rule (at the line
@@ -244,3 +252,96 @@ def test_check_names_each_broken_rule(plan, tmp_path, capsys, tamper, rule):
     assert code == 1 and not doc["flyable"]
     hits = [v for v in doc["violations"] if v["rule"] == rule]
     assert hits and (i is None or any(v["line"] == i + 2 for v in hits))
+
+
+def _variant(tmp_path, *, overrides: str = "", model_text=None, twin: bool = False) -> str:
+    """rax-1day.yaml with the RAX entry changed: ``overrides`` its radio_overrides, ``model_text``
+    the text of its model file, ``twin`` a second satellite RAX2 on the same orbit."""
+    text = Path(RAX).read_text()
+    model = ROOT / "models" / "rax.yaml"
+    if model_text is not None:
+        model = tmp_path / "rax-model.yaml"
+        model.write_text(model_text)
+    text = text.replace("../models/rax.yaml", str(model))
+    if overrides:
+        text = text.replace("    mission_year: 0\n", f"    mission_year: 0\n    radio_overrides: {overrides}\n", 1)
+    if twin:
+        head, rest = text.split("spacecraft:\n", 1)
+        entry, tail = rest.split("ground_stations:", 1)
+        text = head + "spacecraft:\n" + entry + entry.replace("name: RAX", "name: RAX2") + "ground_stations:" + tail
+    path = tmp_path / "variant.yaml"
+    path.write_text(text)
+    return str(path)
+
+
+def _check_against(capsys, folder, scenario):
+    code = main(["check", str(folder), "--json", "--scenario", scenario])
+    return code, json.loads(capsys.readouterr().out)
+
+
+def _sband_rows(rows):
+    return [j for j, r in enumerate(rows) if "sband" in r["radios"] and float(r["tx_s"]) > 10]
+
+
+@pytest.mark.parametrize("overrides, rule", [("{sband: {setup_time_s: 45}}", "setup_time"),
+                                             ("{sband: {min_pass_s: 86400}}", "min_pass")])
+def test_check_holds_the_plan_to_the_radio_it_is_checked_against(plan, tmp_path, capsys, overrides, rule):
+    """The plan was made for an S-band radio without set-up or minimum pass; checked against one
+    with 45 s of set-up its full-pass S-band commands send inside the set-up, and against a
+    minimum pass of a day every pass is too short."""
+    folder = _copy(plan, tmp_path)
+    code, doc = _check_against(capsys, folder, _variant(tmp_path, overrides=overrides))
+    lines = {j + 2 for j in _sband_rows(_rows(folder))}
+    assert code == 1 and lines
+    assert {v["line"] for v in doc["violations"] if v["rule"] == rule} & lines
+
+
+def test_check_a_station_serves_one_satellite_at_a_time(plan, tmp_path, capsys):
+    """Two satellites on one orbit flying the same commands at the actualized fidelity: each
+    station hears both at once."""
+    folder = _copy(plan, tmp_path)
+    rows = _rows(folder)
+    _write(folder, rows + [dict(r, satellite="RAX2") for r in rows])
+    summ = json.loads((folder / "summary.json").read_text())
+    summ["fidelity"] = "actualized"
+    (folder / "summary.json").write_text(json.dumps(summ))
+    code, doc = _check_against(capsys, folder, _variant(tmp_path, twin=True))
+    assert code == 1
+    hits = [v for v in doc["violations"] if v["rule"] == "station_satellites"]
+    assert {v["satellite"] for v in hits} == {"RAX", "RAX2"}
+
+
+@pytest.fixture(scope="module")
+def cirbe_plan(tmp_path_factory):
+    """CIRBE's first 7 h (one pass over Boulder at 18:26), planned by solve: its downlink mode
+    keys the S-band and the UHF radio together, both to Boulder."""
+    out = tmp_path_factory.mktemp("check-cirbe") / "plan"
+    assert main(["solve", str(ROOT / "instances" / "cirbe.yaml"), "--horizon", "7h", "--out", str(out)]) == 0
+    return out
+
+
+@pytest.mark.slow      # its own plan (CIRBE's 7 h, about 5 s): the one shipped model keying two radios at once
+def test_check_a_station_hears_one_radio_at_a_time(cirbe_plan, tmp_path, capsys):
+    """A command that sends on both radios at once (their listed rates summed, 1 Mbit/s +
+    9600 bit/s) for its whole transmit time asks Boulder's one receiver for twice that time
+    inside the command's view: more than the view holds."""
+    folder = _copy(cirbe_plan, tmp_path)
+    rows = _rows(folder)
+    i = next(j for j, r in enumerate(rows) if r["radios"] == "sband+uhf" and float(r["tx_s"]) > 10)
+    rows[i]["rate_bps"] = "1009600.0"
+    rows[i]["bits"] = str(int(1009600 * float(rows[i]["tx_s"])))
+    assert 2 * float(rows[i]["tx_s"]) > float(rows[i]["duration_s"])
+    _write(folder, rows)
+    code, doc = _check_json(capsys, folder)
+    assert code == 1
+    assert any(v["rule"] == "station_radios" and v["line"] == i + 2 for v in doc["violations"])
+
+
+def test_every_rule_has_a_negative_test():
+    """The rules these tests break (rate_above_link is held only by a radio without a rate set,
+    which no scenario has: every radio lists its rates)."""
+    tested = {"outside_view", "commands_overlap", "rate_not_listed", "bits_above_rate", "command_after_horizon",
+              "radio_not_keyed", "commands_gap", "battery_below_min", "setup_time", "min_pass",
+              "station_satellites", "station_radios"}
+    from swarmsched.judge.check import RULES
+    assert set(RULES) - tested == {"rate_above_link"}

@@ -2,12 +2,12 @@
 
 :func:`check_plan` reads a plan folder (``commands.csv`` and the ``summary.json`` that names
 the scenario and its fidelity, both written by ``swarmsched solve --out``), rebuilds the
-scenario's geometry and power at 1 s (:func:`swarmsched.problem.build.build` with a 1 s step,
-one satellite at a time, so access windows, solar power and link caps come from the same
-physics as the planner but on a grid of its own) and checks every command against the rules
-a spacecraft and its ground stations impose.  The 1 s problem is the fine replay's
-(:func:`swarmsched.problem.build.fine_build` with the plan's build options).  It reads nothing the optimiser decided but the
-commands themselves, so a hand-edited file is checked exactly like a written one.
+scenario's geometry and power at 1 s (:func:`swarmsched.problem.build.fine_build`, the fine
+replay's 1 s problem, one satellite at a time with the plan's build options, so access
+windows, solar power and link caps come from the same physics as the planner but on a grid of
+its own) and checks every command against the rules a spacecraft and its ground stations
+impose.  It reads nothing the optimiser decided but the commands themselves, so a hand-edited
+file is checked exactly like a written one.
 
 Rules (:data:`RULES`; each bad command is named with its line in ``commands.csv``):
 
@@ -16,9 +16,10 @@ Rules (:data:`RULES`; each bad command is named with its line in ``commands.csv`
 * ``radio_not_keyed``: a command transmits or names stations but its mode keys no radio, or a
   station cannot receive any radio the mode keys;
 * ``rate_not_listed``: a transmitting command's rate is not in its radio's rate set (within
-  :data:`RATE_REL_TOL`); a radio without a set (any rate) is held to its link instead:
-  ``rate_above_link``: the rate is above ``min(alpha P_tx, max rate)`` at every in-view second
-  the command could use (seed 002 Eq. 9);
+  :data:`~swarmsched.judge.tolerances.RATE_REL_TOL`); a radio without a set (any rate) is held
+  to its link instead: ``rate_above_link``: the rate is above ``min(alpha P_tx, max rate)`` at
+  every in-view second the command could use (seed 002 Eq. 9; a problem built from a scenario
+  always has a set: every radio lists its rates);
 * ``bits_above_rate``: the bits are more than rate x transmit time;
 * ``outside_view``: the transmit time does not fit inside the command between the station's
   AOS and LOS (access recomputed at 1 s, edges refined to
@@ -40,8 +41,8 @@ Rules (:data:`RULES`; each bad command is named with its line in ``commands.csv`
   and pay ``processing_j_per_bit``; the set-up energy of each used pass is drawn at its
   start); ``battery_over_horizon``: a command ends after the horizon.
 
-Times are compared to the millisecond (:data:`TIME_TOL_S`: the file's rounding plus the
-access refinement).  Bad input (a missing folder or file, a malformed line) is an
+Times are compared to the millisecond (:data:`~swarmsched.judge.tolerances.COMMAND_TIME_TOL_S`:
+the file's rounding plus the access refinement).  Bad input (a missing folder or file, a malformed line) is an
 :class:`~swarmsched.errors.InputError` naming the file, line, field, value and what was
 expected.
 """

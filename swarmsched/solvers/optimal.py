@@ -20,7 +20,7 @@ import numpy as np
 from swarmsched.heuristics.greedy import greedy_keeping
 from swarmsched.judge.simulate import simulate
 from swarmsched.judge.status import has_plan, map_status
-from swarmsched.judge.tolerances import TX_USED_SHARE, energy_tol_j
+from swarmsched.judge.tolerances import RATE_REL_TOL, TX_USED_SHARE, energy_tol_j
 from swarmsched.problem.fidelity import at_fidelity, is_exclusive
 from swarmsched.problem.infeasibility import infeasibility_reason
 from swarmsched.problem.problem import ScheduleProblem
@@ -380,7 +380,7 @@ def _mip_start(model: LinearModel, ix: Index, start: Schedule | None) -> dict | 
         rate_of = np.array([_pass_rate(ix, start, s, passes.start[i], passes.stop[i], g, k)
                             for s, g, k, i in zip(y_s, y_g, y_k, y_pass)])
         chosen = np.array([(rates[k][j] if rates[k] else np.nan) for k, j in zip(y_k, y_j)])
-        match = np.where(np.isnan(chosen), True, np.isclose(rate_of, chosen, rtol=1e-6))
+        match = np.where(np.isnan(chosen), True, np.isclose(rate_of, chosen, rtol=RATE_REL_TOL))
         out["y"] = (used & match).astype(float)
     if ix.u_piece is not None:
         ct = ix.contacts

@@ -142,7 +142,12 @@ def test_compare_at_maximum_fidelity(capsys):
     ending with at least the heuristics' lowest end energy, carries at least each of them."""
     code = main(["compare", RAX, "--fidelity", "maximum", "--horizon", "6h", "--json"])
     assert code == 0
-    rows = {r["plan"]: r for r in json.loads(capsys.readouterr().out)["rows"]}
+    doc = json.loads(capsys.readouterr().out)
+    rows = {r["plan"]: r for r in doc["rows"]}
+    # the LP row's figure in the table is its bound, at least the MILP's replay
+    from swarmsched.cli.tables import compare_records
+    shown = {r["plan"]: r["downlinked_bits"] for r in compare_records(doc)}
+    assert shown["lp"] == rows["lp"]["bound_bits"] and shown["lp"] >= rows["milp"]["downlinked_bits"] - 1.0
     for h in ("greedy", "energy-aware", "rolling"):
         assert rows[h]["fidelity"] == "maximum"
         assert rows["lp"]["downlinked_bits"] >= rows[h]["downlinked_bits"] - 1.0

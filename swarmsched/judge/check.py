@@ -2,11 +2,12 @@
 
 :func:`check_plan` reads a plan folder (``commands.csv`` and the ``summary.json`` that names
 the scenario and its fidelity, both written by ``swarmsched solve --out``), rebuilds the
-scenario's geometry and power at 1 s (:func:`swarmsched.problem.build.build` with a 1 s step,
-one satellite at a time, so access windows, solar power and link caps come from the same
-physics as the planner but on a grid of its own) and checks every command against the rules
-a spacecraft and its ground stations impose.  It reads nothing the optimiser decided but the
-commands themselves, so a hand-edited file is checked exactly like a written one.
+scenario's geometry and power at 1 s (:func:`swarmsched.problem.build.fine_build`, the fine
+replay's 1 s problem, one satellite at a time with the plan's build options, so access
+windows, solar power and link caps come from the same physics as the planner but on a grid of
+its own) and checks every command against the rules a spacecraft and its ground stations
+impose.  It reads nothing the optimiser decided but the commands themselves, so a hand-edited
+file is checked exactly like a written one.
 
 Rules (:data:`RULES`; each bad command is named with its line in ``commands.csv``):
 
@@ -15,16 +16,18 @@ Rules (:data:`RULES`; each bad command is named with its line in ``commands.csv`
 * ``radio_not_keyed``: a command transmits or names stations but its mode keys no radio, or a
   station cannot receive any radio the mode keys;
 * ``rate_not_listed``: a transmitting command's rate is not in its radio's rate set (within
-  :data:`RATE_REL_TOL`); a radio without a set (any rate) is held to its link instead:
-  ``rate_above_link``: the rate is above ``min(alpha P_tx, max rate)`` at every in-view second
-  the command could use (seed 002 Eq. 9);
+  :data:`~swarmsched.judge.tolerances.RATE_REL_TOL`); a radio without a set (any rate) is held
+  to its link instead: ``rate_above_link``: the rate is above ``min(alpha P_tx, max rate)`` at
+  every in-view second the command could use (seed 002 Eq. 9; a problem built from a scenario
+  always has a set: every radio lists its rates);
 * ``bits_above_rate``: the bits are more than rate x transmit time;
 * ``outside_view``: the transmit time does not fit inside the command between the station's
   AOS and LOS (access recomputed at 1 s, edges refined to
   :data:`~swarmsched.geometry.access.EVENT_TOL_S`);
 * ``setup_time``: the transmit time does not fit after the radio's set-up time, counted from
   the start of the pass (AOS, or the first command of the pass that keys the radio, whichever
-  is later);
+  is later); a command keying several radios gives the longest radio's transmit time, which
+  must fit after the set-up of one of them;
 * ``min_pass``: a pass that carries data is in view for less than the radio's minimum pass;
 * ``station_radios``: one station would receive two radios at once (each station has one
   receiver): the transmit times of the commands sending to it cannot be laid out one at a
@@ -38,8 +41,8 @@ Rules (:data:`RULES`; each bad command is named with its line in ``commands.csv`
   and pay ``processing_j_per_bit``; the set-up energy of each used pass is drawn at its
   start); ``battery_over_horizon``: a command ends after the horizon.
 
-Times are compared to the millisecond (:data:`TIME_TOL_S`: the file's rounding plus the
-access refinement).  Bad input (a missing folder or file, a malformed line) is an
+Times are compared to the millisecond (:data:`~swarmsched.judge.tolerances.COMMAND_TIME_TOL_S`:
+the file's rounding plus the access refinement).  Bad input (a missing folder or file, a malformed line) is an
 :class:`~swarmsched.errors.InputError` naming the file, line, field, value and what was
 expected.
 """
@@ -56,29 +59,22 @@ import numpy as np
 
 from swarmsched.errors import InputError
 from swarmsched.files import _sha256
-from swarmsched.geometry.access import EVENT_TOL_S
 from swarmsched.geometry.timegrid import as_utc, iso_utc
 from swarmsched.judge.fine import MAX_FINE_SAMPLES, fine_work_samples
+from swarmsched.judge.tolerances import ABS_TOL_BITS, FILE_TIME_S, RATE_REL_TOL, energy_tol_j
+from swarmsched.judge.tolerances import COMMAND_TIME_TOL_S as TIME_TOL_S
 from swarmsched.power.battery import replay_energy, slice_changes_j
-from swarmsched.problem.build import build
+from swarmsched.problem.build import BuildOptions, fine_build
 from swarmsched.problem.fidelity import at_fidelity, is_exclusive
 from swarmsched.scenario import load_scenario
 
-__all__ = ["check_plan", "check_commands", "check_built_plan", "verdict_text", "read_commands", "parse_commands", "CheckResult", "RULES", "TIME_TOL_S",
-           "RATE_REL_TOL", "CHECK_STEP_S"]
+__all__ = ["check_plan", "check_commands", "check_built_plan", "verdict_text", "read_commands", "parse_commands", "CheckResult", "RULES", "CHECK_STEP_S"]
 
 #: Columns of ``commands.csv`` (those :mod:`swarmsched.report.commands` writes).
 COMMAND_COLUMNS = ("satellite", "start_utc", "end_utc", "duration_s", "mode", "attitude", "radios",
                    "stations", "tx_s", "rate_bps", "bits")
 #: Grid of the check [s].
 CHECK_STEP_S = 1.0
-#: Time tolerance [s]: the millisecond of the file plus both edges of a refined window.
-TIME_TOL_S = 1e-3 + 2.0 * EVENT_TOL_S
-#: Relative tolerance of a rate against its listed value (the file's float round-off).
-RATE_REL_TOL = 1e-6
-#: Absolute tolerance of the bit and energy checks [bit], [J].
-ABS_TOL_BITS = 1.0
-ABS_TOL_J = 1e-2
 
 #: Rule name -> what it checks (module docstring).
 RULES = {
@@ -258,11 +254,12 @@ class _Fine:
     reach: np.ndarray      # (G, K) bool: the station can receive the radio at some second
 
 
-def _fine_satellites(scenario, horizon_s: float, fidelity: str, f_dr) -> dict:
+def _fine_satellites(scenario, horizon_s: float, fidelity: str, options: BuildOptions) -> dict:
+    """Each satellite's 1 s problem: :func:`~swarmsched.problem.build.fine_build`, the fine
+    replay's, with the plan's build options."""
     out = {}
-    for s, sc in enumerate(scenario.spacecraft):
-        one = scenario.model_copy(update={"spacecraft": [sc]})
-        fb = build(one, horizon_s=horizon_s, step_s=CHECK_STEP_S, f_dr=f_dr)
+    for s in range(len(scenario.spacecraft)):
+        fb = fine_build(scenario, s, options, horizon_s=horizon_s, step_s=CHECK_STEP_S)
         start = fb.times_utc[0]
         wins = [(w.station, (w.aos_utc - start).total_seconds(), (w.los_utc - start).total_seconds())
                 for w in fb.windows]
@@ -285,17 +282,17 @@ def _sequence(cmds: list[Command], horizon_s: float) -> list[dict]:
     out = []
     t = 0.0
     for c in sorted(cmds, key=lambda c: (c.start_s, c.end_s)):
-        if c.start_s < t - 1e-3:
+        if c.start_s < t - FILE_TIME_S:
             out.append(_bad(c, "commands_overlap", f"starts {t - c.start_s:.3f} s before the previous command ends",
                             t - c.start_s, "s"))
-        elif c.start_s > t + 1e-3:
+        elif c.start_s > t + FILE_TIME_S:
             out.append(_bad(c, "commands_gap", f"{c.start_s - t:.3f} s without a command before it",
                             c.start_s - t, "s"))
-        if c.end_s > horizon_s + 1e-3:
+        if c.end_s > horizon_s + FILE_TIME_S:
             out.append(_bad(c, "command_after_horizon", f"ends {c.end_s - horizon_s:.3f} s after the horizon",
                             c.end_s - horizon_s, "s"))
         t = max(t, c.end_s)
-    if cmds and t < horizon_s - 1e-3:
+    if cmds and t < horizon_s - FILE_TIME_S:
         out.append(_bad(None, "commands_gap", f"the last {horizon_s - t:.3f} s of the horizon have no command",
                         horizon_s - t, "s", satellite=cmds[0].satellite))
     return out
@@ -304,7 +301,7 @@ def _sequence(cmds: list[Command], horizon_s: float) -> list[dict]:
 def _rate_rules(c: Command, p, k_list: list[int], fine: _Fine) -> list[dict]:
     """rate_not_listed / rate_above_link / bits_above_rate of one transmitting command."""
     out = []
-    if c.bits > c.rate_bps * (c.tx_s + 1e-3) * (1 + RATE_REL_TOL) + ABS_TOL_BITS:
+    if c.bits > c.rate_bps * (c.tx_s + FILE_TIME_S) * (1 + RATE_REL_TOL) + ABS_TOL_BITS:
         out.append(_bad(c, "bits_above_rate", f"{c.bits:.0f} bit > {c.rate_bps:.6g} bit/s x {c.tx_s:.3f} s",
                         c.bits - c.rate_bps * c.tx_s, "bit"))
     sets = [p.rates_bps[k] for k in k_list]
@@ -370,9 +367,11 @@ def _view_rules(c: Command, p, k_list, fine: _Fine, starts: dict, horizon_s: flo
         in_view += max(0.0, min(c.end_s, los) - max(c.start_s, aos))
         g_i = p.station_names.index(g)
         ks = [k for k in k_list if fine.reach[g_i, k]] or k_list
-        setup = max(float(p.setup_time_s[0, k]) for k in ks)
-        key = min(starts.get((k, i), max(aos, c.start_s)) for k in ks)
-        a, b = max(c.start_s, aos, key + setup), min(c.end_s, los)
+        # each radio after its own set-up; the file's transmit time is the longest radio's,
+        # so it must fit after the set-up of one of them
+        b = min(c.end_s, los)
+        a = min(max(c.start_s, aos, starts.get((k, i), max(aos, c.start_s)) + float(p.setup_time_s[0, k]))
+                for k in ks)
         after_setup += max(0.0, b - a)
         need = max(float(p.min_pass_s[0, k]) for k in ks)
         view = min(los, horizon_s) - max(aos, 0.0)
@@ -502,7 +501,7 @@ def _battery(cmds: list[Command], p, starts: dict, e0_j: float, start_utc,
     energy, lowest = np.ravel(rep.energy_j), np.ravel(rep.lowest_j)
     low = np.minimum(lowest, energy[1:])
     below = floor - low
-    bad = below > 1e-6 * cap + ABS_TOL_J
+    bad = below > energy_tol_j(cap)
     out = []
     if bad.any():
         idx = np.flatnonzero(bad)
@@ -530,7 +529,7 @@ def _satellite_rules(cmds: list[Command], fine: _Fine, horizon_s: float) -> tupl
     jobs = []
     for c in cmds:
         k_list = _keyed(c, p)
-        if c.tx_s <= 1e-3 and c.bits <= ABS_TOL_BITS:
+        if c.tx_s <= FILE_TIME_S and c.bits <= ABS_TOL_BITS:
             continue
         g_list = [p.station_names.index(g) for g in c.stations]
         receivable = [k for k in k_list if g_list and fine.reach[g_list, k].any()]
@@ -550,7 +549,7 @@ def _satellite_rules(cmds: list[Command], fine: _Fine, horizon_s: float) -> tupl
 
 
 def check_commands(commands: list[Command], scenario, *, horizon_s: float, fidelity: str = "topological",
-                   f_dr=None, initial_soc: dict | None = None, processed_bits: dict | None = None,
+                   options: BuildOptions | None = None, initial_soc: dict | None = None, processed_bits: dict | None = None,
                    plan_dir: str = "", scenario_path: str = "", start_utc=None) -> CheckResult:
     """Check ``commands`` against ``scenario`` at 1 s (module docstring).
 
@@ -560,13 +559,14 @@ def check_commands(commands: list[Command], scenario, *, horizon_s: float, fidel
     scenario : the Scenario the plan was made for
     horizon_s : horizon of the plan [s]
     fidelity : the plan's (``actualized``: one satellite per station at a time)
-    f_dr : the data-rate factor the plan was made with (None: each radio's own)
+    options : the build options the plan was made with (its data-rate factor, end of life,
+        link confidence; default :class:`~swarmsched.problem.build.BuildOptions`)
     initial_soc : satellite -> state of charge the plan starts from [fraction]
         (default: the scenario's)
     processed_bits : satellite -> (T,) bits processed per plan step (the processor's
         throttle; default: processing at its rate while raw data wait)
     """
-    fine = _fine_satellites(scenario, horizon_s, fidelity, f_dr)
+    fine = _fine_satellites(scenario, horizon_s, fidelity, options or BuildOptions())
     for name, f in fine.items():
         _names(plan_dir or "commands.csv", [c for c in commands if c.satellite == name], f.problem)
     _names(plan_dir or "commands.csv", [c for c in commands if c.satellite not in fine],
@@ -616,12 +616,13 @@ def check_plan(plan_dir: str | Path, *, scenario: str | None = None, loader=None
         sc = load_scenario(str(scen_path))
     horizon_s = float(ident.get("horizon_s") or sc.duration_s)
     fidelity = str(summ.get("fidelity") or "topological")
-    f_dr = options.get("f_dr")
+    built_with = BuildOptions(f_dr=options.get("f_dr"), eol=bool(options.get("eol") or False),
+                              link_confidence=options.get("link_confidence"))
     start = as_utc(sc.start_utc)
     commands = read_commands(path, start)
     soc = {n: v.get("initial_soc") for n, v in (summ.get("per_satellite") or {}).items()
            if isinstance(v, dict) and isinstance(v.get("initial_soc"), (int, float))}
-    return check_commands(commands, sc, horizon_s=horizon_s, fidelity=fidelity, f_dr=f_dr, initial_soc=soc,
+    return check_commands(commands, sc, horizon_s=horizon_s, fidelity=fidelity, options=built_with, initial_soc=soc,
                           processed_bits=_planned_processing(folder / "schedule.csv"), plan_dir=str(folder),
                           scenario_path=str(scen_path), start_utc=start)
 
@@ -655,7 +656,7 @@ def check_built_plan(built, schedule, trace, command_csv: str) -> CheckResult | 
     processed = {n: np.asarray(schedule.processed_bits, float)[s] for s, n in enumerate(p.satellite_names)}
     try:
         return check_commands(commands, built.scenario, horizon_s=p.horizon_s, fidelity=schedule.fidelity,
-                              f_dr=built.f_dr_override, initial_soc=soc, processed_bits=processed,
+                              options=built.options, initial_soc=soc, processed_bits=processed,
                               scenario_path=str(getattr(built.scenario, "name", "")), start_utc=start)
     except InputError:
         return None     # the 1 s geometry is above the build's memory or time limit

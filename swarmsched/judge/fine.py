@@ -5,8 +5,9 @@ shares the optimiser's modelling shortcuts: solar power sampled at the start of 
 the link capacity sampled once per step, and visibility as a share of the step with no
 place inside it.  :func:`fine_replay` re-evaluates the same plan on a grid of ``step_s``
 (1 s) from geometry, solar power per mode, refined access windows and link budgets
-recomputed on that grid: :func:`swarmsched.problem.build.build` at ``step_s``, one satellite
-at a time, so every per-second array comes from the functions the coarse build uses.
+recomputed on that grid: :func:`swarmsched.problem.build.fine_build` at ``step_s``, one
+satellite at a time with the plan's build options (the 1 s problem ``swarmsched check``
+builds too), so every per-second array comes from the functions the coarse build uses.
 The plan's own arrays (loads, battery, processing energy per bit, set-up energy) come
 from the coarse problem.
 
@@ -59,19 +60,12 @@ import numpy as np
 
 from swarmsched.constants import SECONDS_PER_DAY
 from swarmsched.errors import InputError
-from swarmsched.geometry.access import EVENT_TOL_S
 from swarmsched.geometry.timegrid import iso_utc
-from swarmsched.judge.simulate import (
-    ABS_TOL_BITS,
-    ABS_TOL_J,
-    REL_TOL,
-    Violation,
-    end_energy_need_j,
-    simulate,
-)
-from swarmsched.judge.status import fine_verdict
+from swarmsched.judge.simulate import Violation, end_energy_need_j, simulate
+from swarmsched.judge.status import fine_verdict, has_plan
+from swarmsched.judge.tolerances import ABS_TOL_BITS, ABS_TOL_J, REL_TOL, WINDOW_TOL_S
 from swarmsched.power.battery import replay_energy, slice_changes_j
-from swarmsched.problem.build import build
+from swarmsched.problem.build import fine_build
 from swarmsched.problem.fidelity import at_fidelity
 from swarmsched.problem.schedule import Schedule
 
@@ -83,10 +77,6 @@ FINE_STEP_S = 1.0
 #: Largest fine replay [samples = fine steps x satellites x modes]: 7 days x 10 satellites
 #: x 5 modes at 1 s.
 MAX_FINE_SAMPLES = 7 * int(SECONDS_PER_DAY) * 10 * 5
-
-#: Transmit time below which a missing in-view time is not a violation [s]: the coarse and
-#: the fine access windows are refined independently, each edge to EVENT_TOL_S.
-TIME_TOL_S = 2.0 * EVENT_TOL_S
 
 
 
@@ -252,7 +242,7 @@ def resolve_judge(judge: str, built, schedule: Schedule) -> str:
     if judge not in JUDGES:
         raise ValueError(f"judge: got {judge!r}; expected one of {', '.join(JUDGES)}")
     if judge == "auto":
-        return "fine" if schedule.has_plan and fine_applies(built, schedule) else "step"
+        return "fine" if has_plan(schedule) and fine_applies(built, schedule) else "step"
     return judge
 
 
@@ -377,9 +367,7 @@ def _buffer_cap(carried, processed, d0):
 def _fine_arrays(built, s: int, step_s: float, fidelity: str) -> dict:
     """Per-second solar (N, M), in-view share (N, G) and rate cap (N, G, K) of satellite s."""
     p = built.problem
-    sc = built.scenario
-    one = sc.model_copy(update={"spacecraft": [sc.spacecraft[s]]})
-    fb = build(one, horizon_s=p.n_steps * p.step_s, step_s=step_s, f_dr=built.f_dr_override, eol=built.eol)
+    fb = fine_build(built.scenario, s, built.options, horizon_s=p.n_steps * p.step_s, step_s=step_s)
     pf = at_fidelity(fb.problem, fidelity)
     cap = np.zeros((pf.n_steps, p.n_stations, p.n_radios))
     fine_cap = pf.rate_cap_bps(with_eta=True)[0]
@@ -468,7 +456,7 @@ def _transmit_violations(res, s: int, n: int, dt: float) -> list[Violation]:
     out = []
     step_s = dt / n
     missing_s = (res["want"] - res["placed"]) * step_s
-    for t, g, k in np.argwhere(missing_s > TIME_TOL_S):
+    for t, g, k in np.argwhere(missing_s > WINDOW_TOL_S):
         kind = "setup_time" if res["setup"][t, g, k] else "tx_outside_view"
         out.append(Violation(kind, s, int(t), float(missing_s[t, g, k]), "s", station=int(g), at_s=float(t * dt)))
     with np.errstate(invalid="ignore", divide="ignore"):
@@ -492,9 +480,9 @@ def _plan_violations(p, schedule: Schedule, res, s: int, n: int) -> list[Violati
     out = []
     T = p.n_steps
     planned, carried = float(res["bits_req"].sum()), float(res["carried"].sum())
-    # the coarse and fine access windows are refined independently (TIME_TOL_S at each edge)
+    # the coarse and fine access windows are refined independently (WINDOW_TOL_S, both edges)
     edge = (res["want"] > 0) & (p.visible[s][:, :, None] < 1.0)
-    tol = REL_TOL * planned + ABS_TOL_BITS + float((res["cap_max"] * edge).sum()) * TIME_TOL_S
+    tol = REL_TOL * planned + ABS_TOL_BITS + float((res["cap_max"] * edge).sum()) * WINDOW_TOL_S
     if planned - carried > tol:
         out.append(Violation("downlink_shortfall", s, T - 1, planned - carried, "bit", at_s=float(p.horizon_s)))
     need = end_energy_need_j(p, schedule, schedule.start_state(p)[0])

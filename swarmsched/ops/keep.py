@@ -34,8 +34,10 @@ import numpy as np
 from swarmsched.errors import NO_VALUE, InputError, Problem
 from swarmsched.geometry.timegrid import iso_utc
 from swarmsched.judge.simulate import Trace, simulate
+from swarmsched.judge.status import has_plan
+from swarmsched.judge.tolerances import TX_USED_SHARE
 from swarmsched.judge.verdict import judge
-from swarmsched.problem.problem import ScheduleProblem, find_passes
+from swarmsched.problem.problem import ScheduleProblem
 from swarmsched.problem.schedule import Schedule
 from swarmsched.solvers.methods import FLEET_METHODS, OPTIMAL_METHODS, solve
 from swarmsched.solvers.optimal import solve_optimal
@@ -128,20 +130,21 @@ def frozen_span(previous: PreviousPlan, problem: ScheduleProblem, freeze_s: floa
 
 
 def _paid_at(problem: ScheduleProblem, tx: np.ndarray, boundary: int, paid0: np.ndarray) -> np.ndarray:
-    """(S, G, K): a pass of ``problem`` in view at steps ``boundary - 1`` and ``boundary`` on
+    """(S, G, K): a pass of ``problem`` (:attr:`ScheduleProblem.link_passes`) at steps
+    ``boundary - 1`` and ``boundary`` on
     which the decisions ``tx`` (steps ``[0, boundary)``) already sent (its set-up is paid)."""
     S, G, K = problem.n_sat, problem.n_stations, problem.n_radios
     paid = np.zeros((S, G, K), bool)
     if boundary <= 0 or boundary >= problem.n_steps:
         return paid
-    passes = find_passes(problem.visible)
+    passes = problem.link_passes
     for s in range(S):
         for g in range(G):
             i = passes.index[s, boundary, g]
             if i < 0 or passes.index[s, boundary - 1, g] != i:
                 continue
             a = int(passes.start[i])
-            sent = tx[s, a:boundary, g, :].sum(axis=0) > 1e-9
+            sent = tx[s, a:boundary, g, :].sum(axis=0) > TX_USED_SHARE
             paid[s, g] = sent | (paid0[s, g] if a == 0 else False)
     return paid
 
@@ -230,7 +233,7 @@ def plan_kept(problem: ScheduleProblem, frozen: Frozen, method: str, options: So
         rest_o = replace(rest_o, end_energy_j=need if o.end_energy_j is None else np.maximum(need, o.end_energy_j))
     rest = solve(p_rest, method, replace(rest_o, perpetual="off" if optimal else perpetual))
     status, reason = rest.status, rest.reason
-    if not rest.has_plan:
+    if not has_plan(rest):
         reason = f"after the frozen span ({n} steps): {rest.reason}"
         rest = Schedule.idle(p_rest, method, rest.status, reason, fidelity=fidelity)
     joined = _join(problem, first, p_first, rest, p_rest)

@@ -20,6 +20,7 @@ from dataclasses import dataclass, field, replace
 import numpy as np
 
 from swarmsched.judge.simulate import Trace, simulate
+from swarmsched.judge.status import has_plan
 from swarmsched.judge.verdict import judge
 from swarmsched.problem.schedule import Schedule
 from swarmsched.problem.bound import bound_terms
@@ -86,7 +87,7 @@ def compare_plans(problem, fidelity: str = "topological", *, time_limit_s=None, 
     for h in HEURISTIC_METHODS:
         if h in names or any(n.startswith(("lp", "milp")) for n in names):
             add(h, h)
-    heur = [r for r in rows if r.kind == "heuristic" and r.schedule.has_plan]
+    heur = [r for r in rows if r.kind == "heuristic" and has_plan(r.schedule)]
     # the heuristics' end energy as the planners count it (the lowest power inside each step
     # where a mode consumes): the same energy model as the program's
     view = problem.planning_view()
@@ -103,7 +104,9 @@ def compare_plans(problem, fidelity: str = "topological", *, time_limit_s=None, 
     g = next((r.trace.downlinked_bits for r in rows if r.name == "greedy"), None)
     b = max((r.trace.downlinked_bits for r in rows if r.kind == "heuristic"), default=None)
     for r in rows:
-        bits = r.trace.downlinked_bits
+        # a bound row's figure is its bound (its relaxed decisions' replay can be below the plans)
+        bits = r.schedule.bound_bits if r.kind == "bound" and r.schedule.bound_bits is not None \
+            else r.trace.downlinked_bits
         r.extra["gain_over_greedy"] = None if not g else bits / g - 1.0
         r.extra["gain_over_best_heuristic"] = None if not b else bits / b - 1.0
     return rows

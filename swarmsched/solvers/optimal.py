@@ -20,7 +20,8 @@ import numpy as np
 
 from swarmsched.heuristics.greedy import greedy_keeping
 from swarmsched.judge.simulate import simulate
-from swarmsched.judge.status import map_status
+from swarmsched.judge.status import has_plan, map_status
+from swarmsched.judge.tolerances import RATE_REL_TOL, TX_USED_SHARE, energy_tol_j
 from swarmsched.problem.fidelity import is_exclusive
 from swarmsched.problem.infeasibility import infeasibility_reason
 from swarmsched.problem.problem import ScheduleProblem
@@ -183,7 +184,7 @@ def _solve_program(problem: ScheduleProblem, p: ScheduleProblem, method: str, o:
         sched.end_energy_j = np.asarray(end_energy_j, float).copy()
     if robust_passes:
         sched.info["robust_passes"] = robust_passes
-    if method == "milp" and res.status in _STOPPED and fallback is not None and fallback.has_plan \
+    if method == "milp" and res.status in _STOPPED and fallback is not None and has_plan(fallback) \
             and sched.method == method and sched.info.get("plan_from") is None:
         # a robust plan is worth what it guarantees, not its nominal data
         if _worth(problem, fallback, robust_passes) > _worth(problem, sched, robust_passes):
@@ -218,11 +219,11 @@ def _bound_words(bound_bits) -> str:
 def _keeps(problem: ScheduleProblem, plan: Schedule, perpetual: str, end_energy_j) -> bool:
     """``plan`` replays without a violation under the perpetuity rule ``perpetual`` and ends
     with at least ``end_energy_j``."""
-    if not plan.has_plan:
+    if not has_plan(plan):
         return False
     tr = simulate(problem, replace(plan, perpetual=perpetual))
     need = -np.inf if end_energy_j is None else np.asarray(end_energy_j, float)
-    tol = 1e-6 * tr.capacity_j + 1e-2
+    tol = energy_tol_j(tr.capacity_j)
     return not tr.violations and bool(np.all(tr.final_energy_j >= need - tol))
 
 
@@ -324,7 +325,7 @@ def _solve_cvxpy(model: LinearModel, method: str, time_limit_s, mip_gap, verbose
 def _mip_start(model: LinearModel, ix: Index, start: Schedule | None) -> dict | None:
     """Integer values of a heuristic plan: the passes it uses at its rates and the
     satellite each shared station serves (HiGHS completes the continuous part)."""
-    if start is None or not start.has_plan:
+    if start is None or not has_plan(start):
         return None
     out = {}
     tx = np.asarray(start.tx_time, float)
@@ -332,25 +333,25 @@ def _mip_start(model: LinearModel, ix: Index, start: Schedule | None) -> dict | 
         yv = ix.y_vars
         y_s, y_g, y_k, y_pass, y_j = yv.satellite, yv.station, yv.radio, yv.pass_id, yv.rate_option
         passes = ix.p.link_passes
-        used = np.array([tx[s, passes.start[i]:passes.stop[i], g, k].sum() > 1e-9
+        used = np.array([tx[s, passes.start[i]:passes.stop[i], g, k].sum() > TX_USED_SHARE
                          for s, g, k, i in zip(y_s, y_g, y_k, y_pass)], bool)
         rates = ix.p.rates_bps
         rate_of = np.array([_pass_rate(ix, start, s, passes.start[i], passes.stop[i], g, k)
                             for s, g, k, i in zip(y_s, y_g, y_k, y_pass)])
         chosen = np.array([(rates[k][j] if rates[k] else np.nan) for k, j in zip(y_k, y_j)])
-        match = np.where(np.isnan(chosen), True, np.isclose(rate_of, chosen, rtol=1e-6))
+        match = np.where(np.isnan(chosen), True, np.isclose(rate_of, chosen, rtol=RATE_REL_TOL))
         out["y"] = (used & match).astype(float)
     if ix.u_piece is not None:
         ct = ix.contacts
         cells = ct.index(ix.p.n_steps, ix.p.n_stations)
         used_piece = np.zeros(len(ct), bool)
-        s_, t_, g_ = np.nonzero(tx.sum(axis=-1) > 1e-9)
+        s_, t_, g_ = np.nonzero(tx.sum(axis=-1) > TX_USED_SHARE)
         pc = cells[s_, t_, g_]
         used_piece[pc[pc >= 0]] = True
         out["u"] = used_piece[ix.u_piece].astype(float)
     if ix.v_vars is not None:
         v_s, v_t, v_g = ix.v_vars.satellite, ix.v_vars.step, ix.v_vars.station
-        out["v"] = (tx[v_s, v_t, v_g, :].sum(axis=-1) > 1e-9).astype(float)
+        out["v"] = (tx[v_s, v_t, v_g, :].sum(axis=-1) > TX_USED_SHARE).astype(float)
     if model.blocks["x"].integer:
         duty = np.asarray(start.duty, float).reshape(-1)[ix.ax]
         if np.all(np.isclose(duty, np.round(duty))):
@@ -398,7 +399,7 @@ def _decode(p: ScheduleProblem, model: LinearModel, ix: Index, xv: np.ndarray) -
         for j in np.flatnonzero(model.value(xv, "z") > 0.5):
             i = zp[j]
             s_, g_, a, b = ct.satellite[i], ct.station[i], ct.start[i], ct.stop[i]
-            used[s_, a, g_, :] |= tx[s_, a:b, g_, :].sum(axis=0) > 1e-9
+            used[s_, a, g_, :] |= tx[s_, a:b, g_, :].sum(axis=0) > TX_USED_SHARE
     mode_proc = np.zeros(S * T * M)
     mode_col = np.zeros(S * T * M)
     if "pm" in model.blocks:
@@ -435,7 +436,7 @@ def _schedule_from(p, model, ix, res: HighsResult, method, fidelity, perpetual, 
                   perpetual=perpetual)
     bound_bits = _bound_bits(res, model, ix)
     if res.x is None:
-        if res.status in _STOPPED and start is not None and start.has_plan:
+        if res.status in _STOPPED and start is not None and has_plan(start):
             keep = {k: v for k, v in common.items() if k != "perpetual"}   # the start keeps the rule
             kept = start.copy_as(method, res.status, reason=(
                 f"{_STOPPED[res.status]} before the MILP improved on its start ({start.method}, perpetuity "

@@ -20,6 +20,7 @@ from typing import Any, Callable
 import numpy as np
 
 from swarmsched.errors import InputError
+from swarmsched.judge.status import has_plan
 from swarmsched.problem.fidelity import FIDELITIES, at_fidelity
 from swarmsched.problem.problem import ScheduleProblem
 from swarmsched.problem.schedule import Schedule
@@ -182,7 +183,7 @@ def steady_state(problem: ScheduleProblem, method: str, options: SolveOptions, s
     ``solve(problem, method, options) -> Schedule`` solves it."""
     free, opts, _ = SteadyState().apply(problem, method, options)
     cyc = solve(free, method, opts)
-    if not cyc.has_plan or cyc.initial_energy_j is None:
+    if not has_plan(cyc) or cyc.initial_energy_j is None:
         return None
     return np.asarray(cyc.initial_energy_j, float)
 

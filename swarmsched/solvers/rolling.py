@@ -11,6 +11,7 @@ import numpy as np
 
 from swarmsched.heuristics.greedy import Greedy
 from swarmsched.judge.simulate import simulate
+from swarmsched.judge.status import has_plan
 from swarmsched.problem.fidelity import at_fidelity
 from swarmsched.problem.infeasibility import idle_reserve_j
 from swarmsched.problem.problem import ScheduleProblem
@@ -61,7 +62,7 @@ def rolling_horizon(problem: ScheduleProblem, options: SolveOptions | None = Non
         view = sub.planning_view()
         sched = solve_optimal(view, inner, replace(options, fidelity=window_fidelity, perpetual="off",
                                                    time_limit_s=None, end_energy_j=reserve[:, b] if b < T else None))
-        if not sched.has_plan:
+        if not has_plan(sched):
             sched = Greedy(sub, window_fidelity).run()
         n = min(fly, b - a)
         tr = simulate(view, sched)   # the state handed on, as the planner counts energy

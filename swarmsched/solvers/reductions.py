@@ -124,6 +124,8 @@ def check_options(method: str | None, options: SolveOptions) -> SolveOptions:
         raise InputError.one("--perpetual", "perpetuity rule", o.perpetual, "one of " + ", ".join(PERPETUAL))
     if o.exclusivity not in EXCLUSIVITY:
         raise InputError.one("--exclusivity", "", o.exclusivity, " or ".join(EXCLUSIVITY))
+    if o.backend not in ("highs", "cvxpy"):
+        raise InputError.one("backend", "", o.backend, "highs or cvxpy")
     if o.time_limit_s is not None and not (o.time_limit_s > 0 and math.isfinite(o.time_limit_s)):
         raise InputError.one("--time-limit", "time limit", o.time_limit_s, "seconds > 0")
     if not (0 <= o.mip_gap < 1):

@@ -1,0 +1,173 @@
+"""Network design end to end: the scenario with every candidate, the selection, the
+scenario of the chosen network (the flown plan's), a plan's cost, the cost-vs-data front.
+
+The flown plan is an ordinary plan of the scenario with the chosen stations
+(:func:`network_scenario` writes it, self-contained); every figure of it comes from the
+replay.  The points of the front are plans of the problem with the unchosen candidates shut
+(:func:`shut_others`: their visibility zeroed, nothing else changed), judged by the step
+replay.
+"""
+from __future__ import annotations
+
+import copy
+import os
+from dataclasses import dataclass, replace
+from pathlib import Path
+
+import numpy as np
+import yaml
+
+from swarmsched.network.catalogue import Candidate, load_catalogue
+from swarmsched.network.costs import Costs, load_costs, period_factors
+from swarmsched.network.select import COST_ITEMS, NetworkOptions, Selection, select_network, station_candidates
+from swarmsched.ops.inputs import load_plan_scenario
+from swarmsched.problem.build import build
+from swarmsched.problem.problem import ScheduleProblem, find_passes, link_support
+from swarmsched.scenario.yamlio import read_yaml
+from swarmsched.solvers.compare import plan
+
+__all__ = ["NetworkInputs", "load_network", "build_all", "network_scenario", "shut_others", "plan_cost",
+           "longest_gap_s", "pareto_front", "flown_on_problem"]
+
+
+@dataclass
+class NetworkInputs:
+    """The scenario (its stations owned), the candidates and their costs."""
+
+    scenario_path: str
+    scenario: object
+    candidates: list
+    costs: Costs
+
+    @property
+    def all_in(self):
+        """The scenario with every candidate's antennas added after its own stations."""
+        extra = [st for c in self.candidates for st in c.antenna_stations()]
+        return self.scenario.model_copy(update={"ground_stations": list(self.scenario.ground_stations) + extra})
+
+
+def load_network(scenario_path: str, catalogue_path: str, costs_path: str, *, horizon_s: float | None = None) -> NetworkInputs:
+    """Load and check the three inputs (InputError, one line each, before any work)."""
+    sc = load_plan_scenario(scenario_path, horizon_s=horizon_s)
+    cands = load_catalogue(catalogue_path, sc)
+    return NetworkInputs(scenario_path=str(scenario_path), scenario=sc, candidates=cands,
+                         costs=load_costs(costs_path, cands))
+
+
+def build_all(inputs: NetworkInputs, *, fidelity: str = "topological", step_s: float | None = None):
+    """The :class:`~swarmsched.problem.build.BuiltProblem` with every station."""
+    return build(inputs.all_in, fidelity=fidelity, step_s=step_s)
+
+
+def network_scenario(inputs: NetworkInputs, chosen: list[str], *, duration_s: float, step_s: float) -> str:
+    """The YAML text of the scenario with the chosen candidates' antennas added to its own
+    stations, its horizon and step those planned with, and every file it names (models,
+    element sets, stations CSV) absolute, so that it loads from any folder."""
+    raw, problems = read_yaml(inputs.scenario_path)
+    doc = copy.deepcopy(raw)
+    base = Path(inputs.scenario_path).resolve().parent
+    absolute = lambda v: os.path.normpath(str(base / v))
+    if isinstance(doc.get("ground_stations_file"), str):
+        doc["ground_stations_file"] = absolute(doc["ground_stations_file"])
+    for entry in doc.get("spacecraft") or []:
+        entry["model"] = absolute(entry["model"])
+        orbit = entry.get("orbit") or {}
+        for key in ("tle_file", "omm_file"):
+            if isinstance(orbit.get(key), str):
+                orbit[key] = absolute(orbit[key])
+    keep = set(chosen)
+    added = [st.model_dump(mode="json", exclude_none=True, exclude_defaults=True)
+             for c in inputs.candidates if c.name in keep for st in c.antenna_stations()]
+    doc["ground_stations"] = list(doc.get("ground_stations") or []) + added
+    doc["duration_s"] = float(duration_s)
+    doc["step_s"] = float(step_s)
+    doc["start_utc"] = inputs.scenario.start_utc.isoformat().replace("+00:00", "Z")
+    return yaml.safe_dump(doc, sort_keys=False, allow_unicode=True)
+
+
+def shut_others(problem: ScheduleProblem, candidates: list[Candidate], chosen) -> ScheduleProblem:
+    """The problem with every candidate station not in ``chosen`` out of view."""
+    cand_of = station_candidates(problem.station_names, candidates)
+    keep = {i for i, c in enumerate(candidates) if c.name in set(chosen)}
+    shut = np.array([c >= 0 and c not in keep for c in cand_of], bool)
+    vis = problem.visible.copy()
+    vis[:, :, shut] = 0.0
+    return problem.copy(visible=vis)
+
+
+def plan_cost(problem: ScheduleProblem, candidates: list[Candidate], costs: Costs, chosen, schedule,
+              period_s: float) -> dict:
+    """``{"cost_usd", "cost_breakdown_usd": {item: USD}}`` of a network and a plan flown through
+    it over ``period_s``: one-off fees once, monthly x period / 30 d, a licence for every
+    satellite that sends through a station, pass and minute fees as the plan uses them,
+    x period / horizon."""
+    cand_of = station_candidates(problem.station_names, candidates)
+    idx = [i for i, c in enumerate(candidates) if c.name in set(chosen)]
+    months, usage = period_factors(period_s, problem.horizon_s)
+    out = {k: 0.0 for k in COST_ITEMS}
+    for name in dict.fromkeys(candidates[i].provider for i in idx):
+        out["integration_usd"] += costs.integration_usd.get(name, 0.0)
+    tx = np.asarray(schedule.tx_time, float)                        # (S, T, G, K) share of a step
+    bits = np.asarray(schedule.bits, float)
+    passes = find_passes(link_support(problem).any(axis=3).astype(float))
+    for i in idx:
+        fee = costs.fees[i]
+        cols = np.flatnonzero(cand_of == i)
+        out["setup_usd"] += fee["setup_usd"]
+        out["monthly_usd"] += fee["monthly_usd"] * months
+        out["per_satellite_usd"] += fee["per_satellite_usd"] * int(np.sum(bits[:, :, cols, :].sum(axis=(1, 2, 3)) > 0))
+        out["per_minute_usd"] += fee["per_minute_usd"] * usage * float(tx[:, :, cols, :].sum()) * problem.step_s / 60.0
+        used = sum(1 for j in range(len(passes)) if passes.station[j] in cols
+                   and bits[passes.satellite[j], passes.start[j]:passes.stop[j], passes.station[j], :].sum() > 0)
+        out["per_pass_usd"] += fee["per_pass_usd"] * usage * used
+    return {"cost_usd": float(sum(out.values())), "cost_breakdown_usd": out}
+
+
+def longest_gap_s(problem: ScheduleProblem) -> dict:
+    """satellite -> the longest time [s] with no station in view that can receive it (whole
+    steps; the horizon's edges count), as the selection's ``min-gap`` counts it."""
+    cover = link_support(problem).any(axis=(2, 3))                 # (S, T)
+    out = {}
+    for s, name in enumerate(problem.satellite_names):
+        run = best = 0
+        for c in cover[s]:
+            run = 0 if c else run + 1
+            best = max(best, run)
+        out[name] = float(best * problem.step_s)
+    return out
+
+
+def flown_on_problem(problem: ScheduleProblem, inputs: NetworkInputs, chosen, opts: NetworkOptions):
+    """``(schedule, trace)``: the plan of the problem with only the chosen candidates open
+    (an ordinary MILP plan, judged by the step replay)."""
+    return plan(shut_others(problem, inputs.candidates, chosen), "milp", fidelity=opts.fidelity,
+                perpetual=opts.perpetual, mip_gap=opts.mip_gap, time_limit_s=opts.time_limit_s)
+
+
+def _point(problem, inputs, opts, sel: Selection, budget) -> dict:
+    sched, trace = flown_on_problem(problem, inputs, sel.chosen, opts)
+    cost = plan_cost(problem, inputs.candidates, inputs.costs, sel.chosen, sched, opts.period_s)
+    return {"budget_usd": budget, "status": sel.status, "plan_status": sched.status, "chosen": sel.chosen,
+            "providers": sel.providers, "cost_usd": cost["cost_usd"], "downlinked_bits": float(trace.downlinked_bits),
+            "bound_bits": sel.bound_bits, "mip_gap": sel.mip_gap, "seconds": sel.seconds}
+
+
+def pareto_front(problem: ScheduleProblem, inputs: NetworkInputs, opts: NetworkOptions, n: int) -> list[dict]:
+    """``n`` max-data networks at budgets evenly spaced from the cheapest network (the
+    min-cost one, meeting ``opts.min_data_bits`` if given) to the all-in one (every
+    candidate the orbit sees), each with its plan's replayed data and cost."""
+    cheapest = select_network(problem, inputs.candidates, inputs.costs, replace(opts, objective="min-cost", budget_usd=None))
+    lo = cheapest.planned_cost_usd or 0.0
+    seen = [c.name for c in inputs.candidates
+            if np.any(link_support(problem)[:, :, station_candidates(problem.station_names, inputs.candidates) ==
+                                              inputs.candidates.index(c)])]
+    hi_plan, _ = flown_on_problem(problem, inputs, seen, opts)
+    hi = plan_cost(problem, inputs.candidates, inputs.costs, seen, hi_plan, opts.period_s)["cost_usd"]
+    points = []
+    for budget in np.linspace(lo, max(hi, lo), n):
+        sel = select_network(problem, inputs.candidates, inputs.costs,
+                             replace(opts, objective="max-data", budget_usd=float(budget) * (1 + 1e-9) + 1e-6))
+        points.append(_point(problem, inputs, opts, sel, float(budget)) if sel.chosen is not None and sel.status
+                      in ("optimal", "time_limit") else {"budget_usd": float(budget), "status": sel.status,
+                                                         "reason": sel.reason})
+    return points

@@ -1,0 +1,260 @@
+"""The selection MILP: which candidate stations and providers to contract, on top of the
+plan program (docs/network.md).
+
+:func:`select_network` builds the scheduling program of the problem with every station,
+owned and candidate (:func:`swarmsched.solvers.program.build_program`: energy, buffers,
+discrete rates, set-up, exclusivity), and adds
+
+* ``o`` one binary per candidate (all its antennas), ``q`` per provider, ``l`` per
+  (candidate, satellite) that can meet (its licence);
+* ``network_licence``: a candidate's transmit shares ``w <= visible * l``;
+  ``network_open``: ``l <= o``; ``network_provider``: ``o <= q``;
+* the cost [USD] over the period (:mod:`swarmsched.network.costs`): integration on ``q``,
+  set-up and monthly on ``o``, per satellite on ``l``, per pass on the pass binaries ``y``,
+  per minute on ``w``; ``network_budget``: cost <= budget;
+* ``network_min_data``: data over the period (the horizon's, scaled) >= ``--min-data``;
+* caps (``network_max_stations``, ``network_max_providers``, per provider) and required
+  stations and providers (lower bounds of 1);
+* the objective: ``max-data`` the plan's utility (less 1e-3 Mbit per all-in network cost, a
+  tie-breaker toward the cheaper of equal networks); ``min-cost`` the cost; ``min-gap`` the
+  longest time without a contact [h] (:func:`add_gap`), less the same tie-breaker.
+
+Scaled units: data in Mbit (the program's), cost in kUSD where it is the objective.
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+import numpy as np
+import scipy.sparse as sp
+
+from swarmsched.network.catalogue import Candidate, antenna_name
+from swarmsched.network.costs import Costs, period_factors
+from swarmsched.problem.fidelity import at_fidelity, is_exclusive
+from swarmsched.problem.problem import ScheduleProblem
+from swarmsched.solvers.model import LinearModel, solve_highs
+from swarmsched.solvers.program import MBIT, Index, build_program
+
+__all__ = ["NetworkOptions", "Selection", "OBJECTIVES", "select_network", "station_candidates", "add_gap",
+           "COST_ITEMS", "TIE_BREAK_MBIT"]
+
+#: What a network design optimises.
+OBJECTIVES = ("max-data", "min-cost", "min-gap")
+#: The parts of a network's cost, in the order they are reported.
+COST_ITEMS = ("integration_usd", "setup_usd", "monthly_usd", "per_satellite_usd", "per_pass_usd", "per_minute_usd")
+#: Weight [Mbit] of the whole all-in network's cost in the max-data and min-gap objectives:
+#: among networks with the same data (gap), the cheaper; never worth a bit.
+TIE_BREAK_MBIT = 1e-3
+
+
+@dataclass(frozen=True)
+class NetworkOptions:
+    """One network design's options.
+
+    ``budget_usd`` None: no budget; ``min_data_bits`` over the period (None: none);
+    ``period_s`` the contract period the costs and data are counted over; ``perpetual`` the
+    plan's end rule (``from-start``, ``cyclic`` or ``off``: the selection and the flown plan
+    keep the same one); ``time_limit_s`` and ``mip_gap`` of the selection MILP."""
+
+    objective: str = "max-data"
+    budget_usd: float | None = None
+    min_data_bits: float | None = None
+    period_s: float = 30 * 86400.0
+    fidelity: str = "topological"
+    perpetual: str = "from-start"
+    time_limit_s: float | None = None
+    mip_gap: float = 1e-4
+
+
+@dataclass
+class Selection:
+    """The chosen network: candidate indices, providers, the solver's status, bound and gap.
+
+    ``bound`` is in the objective's unit: Mbit of utility (max-data), USD (min-cost, a lower
+    bound) or hours (min-gap, a lower bound); ``planned_cost_usd`` the cost the MILP's own
+    plan carries; ``bound_bits`` the bound on data where the objective is data."""
+
+    status: str
+    chosen: list = field(default_factory=list)
+    providers: list = field(default_factory=list)
+    bound: float | None = None
+    mip_gap: float | None = None
+    objective: float | None = None
+    planned_cost_usd: float | None = None
+    planned_bits: float | None = None
+    bound_bits: float | None = None
+    seconds: float = 0.0
+    n_binaries: int = 0
+    reason: str = ""
+
+
+def station_candidates(station_names, candidates: list[Candidate]) -> np.ndarray:
+    """(G,) int: the candidate each station (or antenna) belongs to, -1 for an owned one."""
+    of = {}
+    for i, c in enumerate(candidates):
+        of[c.name] = i
+        for j in range(2, c.antennas + 1):
+            of[antenna_name(c.name, j)] = i
+    return np.array([of.get(n, -1) for n in station_names], int)
+
+
+def _csr(rows, cols, vals, shape):
+    return sp.csr_matrix((np.broadcast_to(np.asarray(vals, float), np.shape(rows)),
+                          (np.asarray(rows), np.asarray(cols))), shape=shape)
+
+
+@dataclass
+class _Vars:
+    """The network blocks and the cost terms [(block, USD per unit, item)]."""
+
+    o: object
+    q: object
+    l: object
+    l_cand: np.ndarray
+    terms: list
+
+
+def _add_network(m: LinearModel, ix: Index, cand_of: np.ndarray, candidates, costs: Costs, opts) -> _Vars:
+    """Station, provider and licence binaries with their rows, and the cost terms."""
+    p = ix.p
+    n_c, S = len(candidates), p.n_sat
+    opt_c = cand_of[ix.o_g] if ix.o_g.size else np.zeros(0, int)
+    on_cand = np.flatnonzero(opt_c >= 0)
+    seen = np.zeros(n_c, bool)
+    seen[opt_c[on_cand]] = True
+    req = np.array([c.name in costs.require_stations for c in candidates], bool)
+    o = m.add_var("o", n_c, np.where(req, 1.0, 0.0), np.where(seen | req, 1.0, 0.0), integer=True)
+    prov = {name: j for j, name in enumerate(costs.providers)}
+    c_prov = np.array([prov[c.provider] for c in candidates], int)
+    p_req = np.array([name in costs.require_providers for name in costs.providers], bool)
+    q = m.add_var("q", len(prov), np.where(p_req, 1.0, 0.0), 1.0, integer=True)
+    pair = opt_c[on_cand] * S + ix.o_s[on_cand]
+    keys, inv = np.unique(pair, return_inverse=True)
+    l = m.add_var("l", keys.size, 0.0, 1.0, integer=True)
+    if on_cand.size:
+        m.add_rows("network_licence", [(m.blocks["w"], _csr(np.arange(on_cand.size), on_cand, 1.0, (on_cand.size, ix.o_s.size))),
+                                       (l, -_csr(np.arange(on_cand.size), inv, ix.o_vis[on_cand], (on_cand.size, keys.size)))], hi=0.0)
+        m.add_rows("network_open", [(l, sp.identity(keys.size, format="csr")),
+                                    (o, -_csr(np.arange(keys.size), keys // S, 1.0, (keys.size, n_c)))], hi=0.0)
+    m.add_rows("network_provider", [(o, sp.identity(n_c, format="csr")), (q, -_csr(np.arange(n_c), c_prov, 1.0, (n_c, q.size)))], hi=0.0)
+    fee = lambda key: np.array([f[key] for f in costs.fees])
+    months, usage = period_factors(opts.period_s, p.horizon_s)
+    terms = [(q, np.array([costs.integration_usd.get(n, 0.0) for n in costs.providers]), "integration_usd"),
+             (o, fee("setup_usd"), "setup_usd"), (o, fee("monthly_usd") * months, "monthly_usd"),
+             (l, fee("per_satellite_usd")[keys // S], "per_satellite_usd")]
+    w_cost = np.zeros(ix.o_s.size)
+    w_cost[on_cand] = fee("per_minute_usd")[opt_c[on_cand]] * usage * p.step_s / 60.0
+    terms.append((m.blocks.get("w"), w_cost, "per_minute_usd"))
+    if ix.y_vars is not None:
+        yc = cand_of[ix.y_vars.station]
+        terms.append((m.blocks["y"], np.where(yc >= 0, fee("per_pass_usd")[np.maximum(yc, 0)], 0.0) * usage, "per_pass_usd"))
+    _add_caps(m, o, q, c_prov, candidates, costs)
+    return _Vars(o=o, q=q, l=l, l_cand=keys // S, terms=[t for t in terms if t[0] is not None and t[0].size])
+
+
+def _add_caps(m: LinearModel, o, q, c_prov, candidates, costs: Costs) -> None:
+    if costs.max_stations is not None:
+        m.add_rows("network_max_stations", [(o, np.ones((1, o.size)))], hi=float(costs.max_stations))
+    if costs.max_providers is not None:
+        m.add_rows("network_max_providers", [(q, np.ones((1, q.size)))], hi=float(costs.max_providers))
+    for j, name in enumerate(costs.providers):
+        cap = costs.provider_max.get(name)
+        if cap is not None:
+            m.add_rows(f"network_provider_cap_{j}", [(o, (c_prov == j).astype(float)[None, :])], hi=float(cap))
+
+
+def add_gap(m: LinearModel, ix: Index, o, cand_of: np.ndarray):
+    """The longest time without a contact [h], over every satellite: ``G >= r[s, t]`` where
+    ``r`` is the time since the last step with a contact (a station of the network in view
+    whose link can carry data), ``r[s, t] >= r[s, t-1] + dt - M a[s, t]``, and the contact
+    indicator ``a[s, t] <= sum of the open candidates in view`` (1 where an owned station is).
+    The horizon's edges count: the time before the first and after the last contact is a gap."""
+    p = ix.p
+    S, T, ST = p.n_sat, p.n_steps, p.n_sat * p.n_steps
+    cover = ix.support.any(axis=3)                                    # (S, T, G)
+    owned = cover[:, :, cand_of < 0].any(axis=2).ravel()
+    cand_cols = np.flatnonzero(cand_of >= 0)
+    s_, t_, gi = np.nonzero(cover[:, :, cand_cols])
+    cell = s_ * T + t_
+    reach = np.zeros(ST, bool)
+    reach[cell] = True
+    a = m.add_var("gap_contact", ST, np.where(owned, 1.0, 0.0), np.where(owned | reach, 1.0, 0.0))
+    rows = np.flatnonzero(reach & ~owned)
+    if rows.size:
+        row_of = np.full(ST, -1)
+        row_of[rows] = np.arange(rows.size)
+        keep = row_of[cell] >= 0
+        m.add_rows("gap_contact_open", [(a, _csr(np.arange(rows.size), rows, 1.0, (rows.size, ST))),
+                                        (o, -_csr(row_of[cell[keep]], cand_of[cand_cols[gi[keep]]], 1.0, (rows.size, o.size)))],
+                   hi=0.0)
+    dt_h = p.step_s / 3600.0
+    big = p.horizon_s / 3600.0 + dt_h
+    r = m.add_var("gap_run", ST, 0.0, big)
+    first = (np.arange(ST) % T) == 0
+    prev = sp.diags([np.where(first[1:], 0.0, 1.0)], [-1], shape=(ST, ST), format="csr")
+    m.add_rows("gap_run_step", [(r, sp.identity(ST, format="csr") - prev), (a, sp.identity(ST, format="csr") * big)], lo=dt_h)
+    g = m.add_var("gap_max", 1, 0.0, big)
+    m.add_rows("gap_longest", [(g, np.ones((ST, 1))), (r, -sp.identity(ST, format="csr"))], lo=0.0)
+    return g
+
+
+def _cost_rows(terms):
+    return [(b, np.asarray(c, float)[None, :]) for b, c, _ in terms]
+
+
+def select_network(problem: ScheduleProblem, candidates: list[Candidate], costs: Costs,
+                   opts: NetworkOptions) -> Selection:
+    """The network that ``opts.objective`` prefers, within the budget and caps, for the
+    problem with every station (owned and candidate; antennas as stations of their own)."""
+    p = at_fidelity(problem, opts.fidelity)
+    cand_of = station_candidates(p.station_names, candidates)
+    m, ix = build_program(p, "milp", exclusive=is_exclusive(opts.fidelity), perpetual=opts.perpetual)
+    if "w" not in m.blocks:
+        return Selection(status="infeasible", reason="no station, owned or candidate, can receive the spacecraft "
+                         "over the horizon")
+    v = _add_network(m, ix, cand_of, candidates, costs, opts)
+    all_in = float(sum(np.sum(np.clip(c, 0.0, None)) for _, c, _ in v.terms))   # every variable is <= 1
+    if opts.budget_usd is not None:
+        m.add_rows("network_budget", _cost_rows(v.terms), hi=float(opts.budget_usd))
+    w = m.blocks["w"]
+    _, usage = period_factors(opts.period_s, p.horizon_s)
+    if opts.min_data_bits is not None:
+        m.add_rows("network_min_data", [(w, (ix.bits_coef * usage)[None, :])], lo=float(opts.min_data_bits) / MBIT)
+    eps = TIE_BREAK_MBIT / max(all_in, 1.0)
+    if opts.objective == "min-cost":
+        m.cost = {}
+        for b, c, _ in v.terms:
+            m.add_cost(b, -np.asarray(c) / 1e3)
+    elif opts.objective == "min-gap":
+        m.cost = {}
+        m.add_cost(add_gap(m, ix, v.o, cand_of), -1.0)
+    if opts.objective != "min-cost":
+        for b, c, _ in v.terms:
+            m.add_cost(b, -eps * np.asarray(c))
+    res = solve_highs(m, time_limit_s=opts.time_limit_s, mip_gap=opts.mip_gap)
+    return _read(m, ix, v, res, candidates, costs, opts, eps)
+
+
+def _read(m, ix, v: _Vars, res, candidates, costs: Costs, opts, eps) -> Selection:
+    out = Selection(status=res.status, seconds=res.seconds, n_binaries=m.n_integer, reason=res.detail)
+    scale = {"max-data": MBIT, "min-cost": -1e3, "min-gap": -1.0}[opts.objective]
+    if res.bound is not None:
+        out.bound = float(res.bound) * scale
+        if opts.objective == "max-data":
+            out.bound_bits = out.bound
+    if res.x is None:
+        if res.status == "infeasible":
+            out.reason = "no network within the budget, caps and requirements meets them (" + ", ".join(
+                x for x in (f"budget {opts.budget_usd:g} USD" if opts.budget_usd is not None else "",
+                            f"min data {opts.min_data_bits / 1e6:g} Mbit" if opts.min_data_bits is not None else "")
+                if x) + ")"
+        return out
+    x = res.x
+    chosen = np.flatnonzero(m.value(x, "o") > 0.5)
+    out.chosen = [candidates[i].name for i in chosen]
+    out.providers = list(dict.fromkeys(candidates[i].provider for i in chosen))
+    out.mip_gap = res.gap
+    out.planned_cost_usd = float(sum(np.dot(c, m.value(x, b.name)) for b, c, _ in v.terms))
+    out.planned_bits = float(np.dot(ix.bits_coef, m.value(x, "w"))) * MBIT
+    out.objective = float(res.objective) * scale
+    return out

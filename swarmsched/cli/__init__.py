@@ -25,6 +25,7 @@ from swarmsched.cli import access as _access  # noqa: F401
 from swarmsched.cli import budget as _budget  # noqa: F401
 from swarmsched.cli import check as _check  # noqa: F401
 from swarmsched.cli import conops as _conops  # noqa: F401
+from swarmsched.cli import network as _network  # noqa: F401
 from swarmsched.cli import power as _power  # noqa: F401
 from swarmsched.cli import replay as _replay  # noqa: F401
 from swarmsched.cli import solve as _solve  # noqa: F401

@@ -147,9 +147,9 @@ def flown_on_problem(problem: ScheduleProblem, inputs: NetworkInputs, chosen, op
 def _point(problem, inputs, opts, sel: Selection, budget) -> dict:
     sched, trace = flown_on_problem(problem, inputs, sel.chosen, opts)
     cost = plan_cost(problem, inputs.candidates, inputs.costs, sel.chosen, sched, opts.period_s)
-    return {"budget_usd": budget, "status": sel.status, "plan_status": sched.status, "chosen": sel.chosen,
-            "providers": sel.providers, "cost_usd": cost["cost_usd"], "downlinked_bits": float(trace.downlinked_bits),
-            "bound_bits": sel.bound_bits, "mip_gap": sel.mip_gap, "seconds": sel.seconds}
+    return {"budget_usd": _usd(budget), "status": sel.status, "plan_status": sched.status, "chosen": sel.chosen,
+            "providers": sel.providers, "cost_usd": _usd(cost["cost_usd"]), "downlinked_bits": _bits(trace.downlinked_bits),
+            "bound_bits": _bits(sel.bound_bits), "mip_gap": _gap3(sel.mip_gap), "seconds": round(sel.seconds, 3)}
 
 
 def pareto_front(problem: ScheduleProblem, inputs: NetworkInputs, opts: NetworkOptions, n: int) -> list[dict]:
@@ -171,3 +171,43 @@ def pareto_front(problem: ScheduleProblem, inputs: NetworkInputs, opts: NetworkO
                       in ("optimal", "time_limit") else {"budget_usd": float(budget), "status": sel.status,
                                                          "reason": sel.reason})
     return points
+
+
+def _usd(x) -> float | None:
+    return None if x is None else round(float(x), 2)
+
+
+def _bits(x) -> float | None:
+    return None if x is None else float(round(float(x)))
+
+
+def _gap3(x) -> float | None:
+    return None if x is None else float(f"{x:.3g}")
+
+
+def network_document(inputs: NetworkInputs, sel: Selection, cost: dict, summ: dict, opts: NetworkOptions,
+                     problem: ScheduleProblem) -> dict:
+    """``network.json``: the chosen network, its cost over the period with the breakdown, the
+    flown plan's replayed data, the selection's bound and gap (USD to the cent, bits whole)."""
+    _, usage = period_factors(opts.period_s, problem.horizon_s)
+    return {
+        "instance": inputs.scenario_path, "objective": opts.objective, "status": sel.status,
+        "plan_status": summ["status"], "owned": [st.name for st in inputs.scenario.ground_stations],
+        "chosen": list(sel.chosen), "providers": list(sel.providers),
+        "cost_usd": _usd(cost["cost_usd"]),
+        "cost_breakdown_usd": {k: _usd(v) for k, v in cost["cost_breakdown_usd"].items()},
+        "budget_usd": _usd(opts.budget_usd), "min_data_bits": _bits(opts.min_data_bits),
+        "period_s": float(opts.period_s), "horizon_s": float(problem.horizon_s),
+        "downlinked_bits": _bits(summ["downlinked_bits"]), "judge": summ["judge"],
+        "downlinked_bits_per_period": _bits(summ["downlinked_bits"] * usage),
+        "bound": sel.bound if sel.bound is None else round(float(sel.bound), 6),
+        "bound_bits": _bits(sel.bound_bits), "mip_gap": _gap3(sel.mip_gap),
+        "selection_seconds": round(sel.seconds, 3), "n_binaries": sel.n_binaries,
+        "planned_cost_usd": _usd(sel.planned_cost_usd),
+        "longest_gap_s": longest_gap_s(shut_others(problem, inputs.candidates, sel.chosen)),
+        "notes": [f"cost over {opts.period_s / 86400:g} d: one-off fees once, monthly fees x period / 30 d, pass and "
+                  f"minute fees as the plan uses them over the {problem.horizon_s / 3600:g} h horizon x "
+                  f"{usage:.4g} (period / horizon)",
+                  "downlinked_bits: the flown plan's replay over the horizon; bound_bits: the selection MILP's bound "
+                  "on the same plan model (max-data)"],
+    }

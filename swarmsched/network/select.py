@@ -241,7 +241,8 @@ def _read(m, ix, v: _Vars, res, candidates, costs: Costs, opts, eps) -> Selectio
     if res.bound is not None:
         out.bound = float(res.bound) * scale
         if opts.objective == "max-data":
-            out.bound_bits = out.bound
+            # the tie-breaker takes at most TIE_BREAK_MBIT off the objective: add it back for a bound on data
+            out.bound_bits = out.bound + TIE_BREAK_MBIT * MBIT
     if res.x is None:
         if res.status == "infeasible":
             out.reason = "no network within the budget, caps and requirements meets them (" + ", ".join(

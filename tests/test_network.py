@@ -82,13 +82,16 @@ def test_max_data_is_the_best_affordable_network(design):
     affordable = [set(s) for r in range(len(seen) + 1) for s in itertools.combinations(seen, r)
                   if sum(fee[x] for x in s) <= BUDGET]
     maximal = [s for s in affordable if not any(s < t for t in affordable)]
-    best = max(_data(p, inputs, s) for s in maximal)
-    sched, trace = plan(shut_others(p, inputs.candidates, sel.chosen), "milp", perpetual="from-start")
+    plans = {frozenset(s): plan(shut_others(p, inputs.candidates, s), "milp", perpetual="from-start")
+             for s in maximal + [set(sel.chosen)]}
+    best = max(float(tr.downlinked_bits) for _, tr in plans.values())
+    sched, trace = plans[frozenset(sel.chosen)]
     assert trace.downlinked_bits >= 0.995 * best and best > 0
     cost = plan_cost(p, inputs.candidates, inputs.costs, sel.chosen, sched, 30 * 86400.0)
     assert cost["cost_usd"] == pytest.approx(sum(fee[x] for x in sel.chosen)) and cost["cost_usd"] <= BUDGET
 
 
+@pytest.mark.slow
 def test_min_cost_is_the_cheapest_network_that_meets_the_data(design):
     """min-cost with a data floor: the cheapest network whose own plan meets it, found by
     trying the networks of stations with a window cheapest first."""

@@ -31,6 +31,7 @@ import scipy.sparse as sp
 from swarmsched.network.catalogue import Candidate, antenna_name
 from swarmsched.network.costs import Costs, period_factors
 from swarmsched.problem.fidelity import at_fidelity, is_exclusive
+from swarmsched.problem.infeasibility import infeasibility_reason
 from swarmsched.problem.problem import ScheduleProblem
 from swarmsched.solvers.model import LinearModel, solve_highs
 from swarmsched.solvers.program import MBIT, Index, build_program
@@ -244,7 +245,10 @@ def _read(m, ix, v: _Vars, res, candidates, costs: Costs, opts, eps) -> Selectio
             # the tie-breaker takes at most TIE_BREAK_MBIT off the objective: add it back for a bound on data
             out.bound_bits = out.bound + TIE_BREAK_MBIT * MBIT
     if res.x is None:
-        if res.status == "infeasible":
+        energy = infeasibility_reason(ix.p, None, perpetual=opts.perpetual) if res.status == "infeasible" else None
+        if energy is not None:
+            out.reason = f"no plan with any network: {energy}"
+        elif res.status == "infeasible":
             out.reason = "no network within the budget, caps and requirements meets them (" + ", ".join(
                 x for x in (f"budget {opts.budget_usd:g} USD" if opts.budget_usd is not None else "",
                             f"min data {opts.min_data_bits / 1e6:g} Mbit" if opts.min_data_bits is not None else "")

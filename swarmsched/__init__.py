@@ -72,6 +72,11 @@ _LAZY = {
     "pass_efficiency_builder": "swarmsched.uncertainty.montecarlo",
     "trace_metrics": "swarmsched.uncertainty.montecarlo",
     "solve_unknown_level": "swarmsched.uncertainty",
+    # ground-network design
+    "load_network": "swarmsched.network.design",
+    "select_network": "swarmsched.network.select",
+    "NetworkOptions": "swarmsched.network.select",
+    "pareto_front": "swarmsched.network.design",
 }
 
 __all__ = ["InputError", "Problem", "__version__", *_LAZY]

@@ -87,8 +87,9 @@ def test_every_json_command_has_a_schema_and_one_version():
     command = typer.main.get_command(app)
     with_json = {name for name, cmd in command.commands.items() if any(p.name in ("as_json", "json_out")
                  or "--json" in getattr(p, "opts", []) for p in cmd.params)}
-    # replay reads a plan folder: tests/test_ops_loop.py validates its document against replay.json
-    documented = {n.split("-")[0] for n, _ in RUNS} | {"replay"}
+    # replay reads a plan folder: tests/test_ops_loop.py validates its document against replay.json;
+    # network builds its own instance: tests/test_network.py validates network.json against network.json
+    documented = {n.split("-")[0] for n, _ in RUNS} | {"replay", "network"}
     assert with_json <= documented, with_json - documented
     for path in SCHEMAS.glob("*.json"):
         assert json.loads(path.read_text())["properties"]["schema_version"]["const"] == SCHEMA_VERSION, path

@@ -12,6 +12,7 @@ import itertools
 import json
 from pathlib import Path
 
+import jsonschema
 import pytest
 import yaml
 
@@ -224,4 +225,6 @@ def test_cli_writes_a_checkable_plan(tmp_path, capsys):
     doc = json.loads((out / "network.json").read_text())
     assert code == 0 and doc["cost_usd"] <= 6000 and doc["chosen"] and len(doc["pareto"]) == 3
     assert (out / "network-pareto.csv").is_file() and (out / "network-pareto.png").is_file()
+    schema = json.loads((ROOT / "docs/json-schema/network.json").read_text())
+    jsonschema.Draft202012Validator(schema).validate(doc)
     assert main(["check", str(out / "plan")]) == 0

@@ -228,3 +228,28 @@ def test_cli_writes_a_checkable_plan(tmp_path, capsys):
     schema = json.loads((ROOT / "docs/json-schema/network.json").read_text())
     jsonschema.Draft202012Validator(schema).validate(doc)
     assert main(["check", str(out / "plan")]) == 0
+
+
+def test_caps_and_required_stations(design):
+    """A required station is bought even when another network would bring more; the station
+    and provider caps hold; the provider of every chosen station is bought."""
+    from dataclasses import replace
+    inputs, built = design
+    costs = replace(inputs.costs, require_stations=("svalbard",), max_stations=2, max_providers=1)
+    sel = select_network(built.problem, inputs.candidates, costs, NetworkOptions(budget_usd=BUDGET))
+    assert sel.status == "optimal" and "svalbard" in sel.chosen and len(sel.chosen) <= 2
+    assert sel.providers == ["a"]          # svalbard's provider; with one provider allowed, none of b's stations
+    assert set(sel.chosen) <= {c.name for c in inputs.candidates if c.provider == "a"}
+
+
+def test_antennas_are_stations_of_their_own(tmp_path):
+    """A station with two antennas is two scenario stations (the second named NAME#2) under
+    one contract; a name that clashes with an antenna's is refused."""
+    feats = [_feature("sri", 37.25, -122.9, 1000, "b", antennas=2)]
+    scen, cat, _ = _write(tmp_path, feats)
+    (c,) = load_catalogue(cat, load_scenario(scen))
+    assert [st.name for st in c.antenna_stations()] == ["sri", "sri#2"]
+    feats.append(_feature("sri#2", 10.0, 10.0, 10, "b"))
+    scen, cat, _ = _write(tmp_path, feats)
+    with pytest.raises(InputError, match="not already used"):
+        load_catalogue(cat, load_scenario(scen))

@@ -70,6 +70,8 @@ def _print(doc: dict, out) -> None:
         con.print(escape(f"{sat}: longest time without a station in view {gap / 3600:.2f} h"))
     for note in doc["notes"]:
         con.print(escape(f"note: {note}"))
+    if doc.get("reason"):
+        con.print(escape(f"selection: {doc['status']}: {doc['reason']}"))
     for pt in doc.get("pareto") or []:
         con.print(escape(f"pareto: budget {pt['budget_usd']:,.2f} USD -> " + (
             f"{pt['cost_usd']:,.2f} USD, {pt['downlinked_bits'] / 1e6:.3f} Mbit ({', '.join(pt['chosen']) or 'owned only'})"
@@ -129,7 +131,7 @@ def network(
         built_all = build_all(inputs, fidelity=fidelity, step_s=step)
     with phase("the selection MILP"):
         sel = select_network(built_all.problem, inputs.candidates, inputs.costs, opts)
-    if sel.status not in ("optimal", "time_limit") or (not sel.chosen and sel.planned_cost_usd is None):
+    if sel.status not in ("optimal", "time_limit", "interrupted") or (sel.planned_cost_usd is None and not sel.fallback):
         print(f"status {sel.status}: {sel.reason}", file=__import__("sys").stderr)
         raise typer.Exit(code=1)
     text = network_scenario(inputs, sel.chosen, duration_s=built_all.problem.horizon_s, step_s=built_all.problem.step_s)

@@ -167,9 +167,9 @@ def pareto_front(problem: ScheduleProblem, inputs: NetworkInputs, opts: NetworkO
     for budget in np.linspace(lo, max(hi, lo), n):
         sel = select_network(problem, inputs.candidates, inputs.costs,
                              replace(opts, objective="max-data", budget_usd=float(budget) * (1 + 1e-9) + 1e-6))
-        points.append(_point(problem, inputs, opts, sel, float(budget)) if sel.chosen is not None and sel.status
-                      in ("optimal", "time_limit") else {"budget_usd": float(budget), "status": sel.status,
-                                                         "reason": sel.reason})
+        usable = sel.status in ("optimal", "time_limit", "interrupted") and (sel.planned_cost_usd is not None or sel.fallback)
+        points.append(_point(problem, inputs, opts, sel, float(budget)) if usable else
+                      {"budget_usd": _usd(budget), "status": sel.status, "reason": sel.reason})
     return points
 
 
@@ -204,6 +204,7 @@ def network_document(inputs: NetworkInputs, sel: Selection, cost: dict, summ: di
         "bound_bits": _bits(sel.bound_bits), "mip_gap": _gap3(sel.mip_gap),
         "selection_seconds": round(sel.seconds, 3), "n_binaries": sel.n_binaries,
         "planned_cost_usd": _usd(sel.planned_cost_usd),
+        "reason": sel.reason if sel.status != "optimal" else "",
         "longest_gap_s": longest_gap_s(shut_others(problem, inputs.candidates, sel.chosen)),
         "notes": [f"cost over {opts.period_s / 86400:g} d: one-off fees once, monthly fees x period / 30 d, pass and "
                   f"minute fees as the plan uses them over the {problem.horizon_s / 3600:g} h horizon x "

@@ -87,6 +87,7 @@ class Selection:
     seconds: float = 0.0
     n_binaries: int = 0
     reason: str = ""
+    fallback: bool = False      # no incumbent when the solver stopped: the owned (and required) stations
 
 
 def station_candidates(station_names, candidates: list[Candidate]) -> np.ndarray:
@@ -244,6 +245,14 @@ def _read(m, ix, v: _Vars, res, candidates, costs: Costs, opts, eps) -> Selectio
         if opts.objective == "max-data":
             # the tie-breaker takes at most TIE_BREAK_MBIT off the objective: add it back for a bound on data
             out.bound_bits = out.bound + TIE_BREAK_MBIT * MBIT
+    if res.x is None and res.status in ("time_limit", "interrupted"):
+        # no incumbent yet: the network that needs no decision, the owned and required stations
+        out.chosen = [c.name for c in candidates if c.name in costs.require_stations]
+        out.providers = list(dict.fromkeys(c.provider for c in candidates if c.name in out.chosen))
+        out.fallback = True
+        out.reason = ("stopped before the MILP found a network: the owned and required stations only"
+                      + ("" if out.bound is None else ", with the solver's bound"))
+        return out
     if res.x is None:
         energy = infeasibility_reason(ix.p, None, perpetual=opts.perpetual) if res.status == "infeasible" else None
         if energy is not None:

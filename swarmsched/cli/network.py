@@ -4,6 +4,7 @@
 from __future__ import annotations
 
 import math
+import sys
 import tempfile
 from pathlib import Path
 from typing import Optional
@@ -132,7 +133,7 @@ def network(
     with phase("the selection MILP"):
         sel = select_network(built_all.problem, inputs.candidates, inputs.costs, opts)
     if sel.status not in ("optimal", "time_limit", "interrupted") or (sel.planned_cost_usd is None and not sel.fallback):
-        print(f"status {sel.status}: {sel.reason}", file=__import__("sys").stderr)
+        print(f"status {sel.status}: {sel.reason}", file=sys.stderr)
         raise typer.Exit(code=1)
     text = network_scenario(inputs, sel.chosen, duration_s=built_all.problem.horizon_s, step_s=built_all.problem.step_s)
     with tempfile.TemporaryDirectory(prefix="swarmsched-network-") as tmp:

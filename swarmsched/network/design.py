@@ -63,7 +63,7 @@ def network_scenario(inputs: NetworkInputs, chosen: list[str], *, duration_s: fl
     """The YAML text of the scenario with the chosen candidates' antennas added to its own
     stations, its horizon and step those planned with, and every file it names (models,
     element sets, stations CSV) absolute, so that it loads from any folder."""
-    raw, problems = read_yaml(inputs.scenario_path)
+    raw, _ = read_yaml(inputs.scenario_path)     # it loaded once already: no problems left to report
     doc = copy.deepcopy(raw)
     base = Path(inputs.scenario_path).resolve().parent
     absolute = lambda v: os.path.normpath(str(base / v))

@@ -112,7 +112,6 @@ class _Vars:
     o: object
     q: object
     l: object
-    l_cand: np.ndarray
     terms: list
 
 
@@ -151,7 +150,7 @@ def _add_network(m: LinearModel, ix: Index, cand_of: np.ndarray, candidates, cos
         yc = cand_of[ix.y_vars.station]
         terms.append((m.blocks["y"], np.where(yc >= 0, fee("per_pass_usd")[np.maximum(yc, 0)], 0.0) * usage, "per_pass_usd"))
     _add_caps(m, o, q, c_prov, candidates, costs)
-    return _Vars(o=o, q=q, l=l, l_cand=keys // S, terms=[t for t in terms if t[0] is not None and t[0].size])
+    return _Vars(o=o, q=q, l=l, terms=[t for t in terms if t[0] is not None and t[0].size])
 
 
 def _add_caps(m: LinearModel, o, q, c_prov, candidates, costs: Costs) -> None:

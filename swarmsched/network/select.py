@@ -71,9 +71,10 @@ class NetworkOptions:
 class Selection:
     """The chosen network: candidate indices, providers, the solver's status, bound and gap.
 
-    ``bound`` is in the objective's unit: Mbit of utility (max-data), USD (min-cost, a lower
+    ``bound`` is in the objective's unit: bits of utility (max-data), USD (min-cost, a lower
     bound) or hours (min-gap, a lower bound); ``planned_cost_usd`` the cost the MILP's own
-    plan carries; ``bound_bits`` the bound on data where the objective is data."""
+    plan carries; ``bound_bits`` the bound on the downlinked bits where the utility is the
+    downlinked data alone (no science or on-board value), else None."""
 
     status: str
     chosen: list = field(default_factory=list)
@@ -241,7 +242,9 @@ def _read(m, ix, v: _Vars, res, candidates, costs: Costs, opts, eps) -> Selectio
     scale = {"max-data": MBIT, "min-cost": -1e3, "min-gap": -1.0}[opts.objective]
     if res.bound is not None:
         out.bound = float(res.bound) * scale
-        if opts.objective == "max-data":
+        pure = not (np.any(ix.p.collect_value > 0) or np.any(ix.p.onboard_value > 0)
+                    or np.any(ix.p.onboard_raw_value > 0) or np.any(ix.p.downlink_value != 1.0))
+        if opts.objective == "max-data" and pure:   # the utility is the downlinked data alone
             # the tie-breaker takes at most TIE_BREAK_MBIT off the objective: add it back for a bound on data
             out.bound_bits = out.bound + TIE_BREAK_MBIT * MBIT
     if res.x is None and res.status in ("time_limit", "interrupted"):

@@ -10,6 +10,7 @@ import numpy as np
 import pytest
 
 from swarmsched import ScheduleProblem, simulate, solve
+from swarmsched.judge.status import has_plan
 
 B_HZ = 1e4
 ALPHA = 1000.0                    # bit/J of the linear model
@@ -117,7 +118,7 @@ def test_last_resort_scs_is_tried_and_only_an_accurate_point_is_a_plan(monkeypat
         assert tr.violations == []
         assert tr.downlinked_bits == pytest.approx(expect, rel=1e-4)
     else:
-        assert s.status == "error" and not s.has_plan
+        assert s.status == "error" and not has_plan(s)
         assert "CLARABEL one iteration" in s.reason and "SCS eps 1e-8: optimal_inaccurate" in s.reason
 
 

@@ -11,8 +11,7 @@ from typing import Optional
 
 import typer
 
-from swarmsched.cli.app import app, hold_output
-from swarmsched.cli.display import phase
+from swarmsched.cli.app import app, hold_output, phase
 from swarmsched.cli.solve import (
     DURATION_HELP,
     _assumed,
@@ -53,7 +52,7 @@ def _check(objective, budget, min_data, period, pareto, time_limit, mip_gap, per
 def _print(doc: dict, out) -> None:
     from rich.markup import escape
 
-    from swarmsched.cli.tables import fitted_table
+    from swarmsched.report.console import fitted_table
     con = _console()
     rows = [[k.replace("_usd", ""), f"{v:,.2f}"] for k, v in doc["cost_breakdown_usd"].items()]
     t = fitted_table(f"network ({doc['objective']}) -> {doc['status']}; plan {doc['plan_status']}",

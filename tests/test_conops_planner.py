@@ -176,7 +176,7 @@ def test_milp_model_solves_to_scipys_optimum(one_sat_day):
     from scipy.optimize import Bounds, LinearConstraint, milp
 
     from swarmsched.conops.planner import SOC_MARGIN, _build_milp
-    from swarmsched.solvers.model import solve_highs
+    from swarmsched.program.model import solve_highs
 
     model, cp, tc = one_sat_day
     m, _ = _build_milp(cp, tc, _rules(model, tc.names), SOC_MARGIN)

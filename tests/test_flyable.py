@@ -24,7 +24,7 @@ from swarmsched.judge.status import is_clean, map_highs_status, relaxation_of
 from swarmsched.problem.build import build
 from swarmsched.scenario import load_scenario
 from swarmsched.solvers.optimal import steady_state_energy_j
-from swarmsched.solvers.program import build_program
+from swarmsched.program.families import build_program
 
 ROOT = Path(__file__).resolve().parents[1]
 CUBE = ROOT / "instances" / "cubesat-3u-day.yaml"

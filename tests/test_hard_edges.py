@@ -554,7 +554,7 @@ def test_a_file_size_limit_is_one_true_line(tmp_path):
 # --------------------------------------------------------------------------- Ctrl-C in HiGHS
 def _knapsack(n=120, m=40, seed=3):
     """A multi-dimensional 0-1 knapsack HiGHS needs far more than a second to prove at gap 0."""
-    from swarmsched.solvers.model import LinearModel
+    from swarmsched.program.model import LinearModel
     rng = np.random.default_rng(seed)
     model = LinearModel()
     x = model.add_var("x", n, 0, 1, integer=True)
@@ -567,7 +567,7 @@ def _knapsack(n=120, m=40, seed=3):
 def test_ctrl_c_stops_highs_within_a_second_and_keeps_its_incumbent():
     import signal
     import threading
-    from swarmsched.solvers.model import keep_interrupted, solve_highs
+    from swarmsched.program.model import keep_interrupted, solve_highs
     model, a = _knapsack()
     sent = {}
 
@@ -597,7 +597,7 @@ def test_after_ctrl_c_the_next_solve_of_the_same_plan_does_not_start():
     Ctrl-C stopped one, the rest return ``interrupted`` at once; a new block solves again."""
     import signal
     import threading
-    from swarmsched.solvers.model import keep_interrupted, solve_highs
+    from swarmsched.program.model import keep_interrupted, solve_highs
     model, _ = _knapsack()
     threading.Timer(1.0, lambda: os.kill(os.getpid(), signal.SIGINT)).start()
     with keep_interrupted():

@@ -12,7 +12,7 @@ from swarmsched.conops.realorbit import _after_setup
 from swarmsched.ops.keep import _paid_at
 from swarmsched.problem.problem import ScheduleProblem
 from swarmsched.solvers.methods import solve
-from swarmsched.solvers.robust import guaranteed_utility, station_passes
+from swarmsched.program.robust import guaranteed_utility, station_passes
 from swarmsched.uncertainty.efficiency import EfficiencyDistribution
 from swarmsched.uncertainty.montecarlo import pass_efficiency_builder
 

@@ -26,7 +26,7 @@ def built():
 
 
 def test_station_availability_and_per_pass_file(built, tmp_path):
-    from swarmsched.solvers.robust import station_passes
+    from swarmsched.program.robust import station_passes
 
     passes = station_passes(built.problem)
     sri = built.problem.station_names.index("sri")

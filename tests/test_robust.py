@@ -11,7 +11,7 @@ from swarmsched.problem.build import build_problem
 from swarmsched.problem.problem import ScheduleProblem
 from swarmsched.scenario import load_scenario
 from swarmsched.solvers.methods import solve
-from swarmsched.solvers.robust import counting_segments, guaranteed_utility, station_passes
+from swarmsched.program.robust import counting_segments, guaranteed_utility, station_passes
 from swarmsched.uncertainty.passloss import (
     _replanner,
     fly,

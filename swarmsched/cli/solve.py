@@ -350,7 +350,7 @@ def solve(
                         link_confidence, truncate_at_decay)
         built = day.built
     t0 = time.perf_counter()   # the time limit covers the program's build, the solve and the replay
-    from swarmsched.solvers.model import keep_interrupted
+    from swarmsched.program.model import keep_interrupted
     keep_plan = keep_interrupted() if method in ("lp", "milp") else contextlib.nullcontext()
     with phase(f"{method}: build, solve and replay"), keep_plan:   # Ctrl-C in HiGHS: the plan so far
         # --export: the program solved, after every reduction, written by the solve itself

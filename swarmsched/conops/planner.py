@@ -68,8 +68,8 @@ from swarmsched.judge import simulate
 from swarmsched.judge.status import SOLUTION_STATUSES
 from swarmsched.ops.state import apply_state
 from swarmsched.power.battery import stored_change_j
-from swarmsched.solvers.model import LinearModel, solve_highs
-from swarmsched.solvers.program import KJ, MBIT
+from swarmsched.program.model import LinearModel, solve_highs
+from swarmsched.program.families import KJ, MBIT
 
 __all__ = ["TimelineConstants", "timeline_constants", "plan_milp", "plan_greedy", "plan_fixed",
            "PlanResult", "evaluate", "check_rules", "swarm_window", "real_budget", "METHODS"]
@@ -399,7 +399,7 @@ class PlanResult:
 
 def _build_milp(cp: ConopsProblem, tc: TimelineConstants, rules, soc_margin: float) -> tuple[LinearModel, _Columns]:
     """The MILP of the module docstring as a :class:`LinearModel` (value-Mbit and kJ, the
-    scheduler's program units :data:`~swarmsched.solvers.program.MBIT`, ``KJ``); raises
+    scheduler's program units :data:`~swarmsched.program.families.MBIT`, ``KJ``); raises
     :class:`_Infeasible` when an orbit offers no timeline."""
     p = cp.problem
     C = _Columns(tc, cp)
@@ -428,7 +428,7 @@ def _build_milp(cp: ConopsProblem, tc: TimelineConstants, rules, soc_margin: flo
 
 def plan_milp(cp: ConopsProblem, tc: TimelineConstants, rules=None, *, time_limit_s: float = 120.0,
               mip_rel_gap: float = MIP_REL_GAP, soc_margin: float = SOC_MARGIN) -> PlanResult:
-    """The MILP of the module docstring, solved by HiGHS (:func:`~swarmsched.solvers.model.solve_highs`).
+    """The MILP of the module docstring, solved by HiGHS (:func:`~swarmsched.program.model.solve_highs`).
 
     ``soc_margin`` [fraction of capacity] raises the floor the MILP plans to, so that the
     per-step battery approximation cannot put the replay below the real floor.  The status is

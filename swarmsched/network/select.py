@@ -2,7 +2,7 @@
 plan program (docs/network.md).
 
 :func:`select_network` builds the scheduling program of the problem with every station,
-owned and candidate (:func:`swarmsched.solvers.program.build_program`: energy, buffers,
+owned and candidate (:func:`swarmsched.program.families.build_program`: energy, buffers,
 discrete rates, set-up, exclusivity), and adds
 
 * ``o`` one binary per candidate (all its antennas), ``q`` per provider, ``l`` per
@@ -33,8 +33,8 @@ from swarmsched.network.costs import Costs, period_factors
 from swarmsched.problem.fidelity import at_fidelity, is_exclusive
 from swarmsched.problem.infeasibility import infeasibility_reason
 from swarmsched.problem.problem import ScheduleProblem
-from swarmsched.solvers.model import LinearModel, solve_highs
-from swarmsched.solvers.program import MBIT, Index, build_program
+from swarmsched.program.model import LinearModel, solve_highs
+from swarmsched.program.families import MBIT, Index, build_program
 
 __all__ = ["NetworkOptions", "Selection", "OBJECTIVES", "select_network", "station_candidates", "add_gap",
            "COST_ITEMS", "TIE_BREAK_MBIT"]

@@ -12,7 +12,7 @@ clique with two or more pieces: ``sum u <= 1`` over the pieces' use binaries ``u
 A satellite may hand a station over only where a piece ends (another pass starts or
 stops); each piece it starts using after a piece of the same pass it did not use is a
 re-acquisition and carries the radio's set-up energy and time (a piece that starts its
-pass carries the pass's own set-up, :func:`swarmsched.solvers.program.add_passes`).  The
+pass carries the pass's own set-up, :func:`swarmsched.program.families.add_passes`).  The
 step model (``station_shared`` / ``station_owner`` rows) lets the owner change at any step
 end at no cost, so its optimum is at least the contact model's; the difference is the
 mid-piece hand-overs (and, with set-up, the re-acquisitions).

@@ -91,7 +91,7 @@ def infeasibility_reason(problem: ScheduleProblem, end_energy_j=None, tol_j: flo
     Parameters
     ----------
     end_energy_j : (S,) or scalar or None: energy each battery must end with [J]
-    perpetual : cyclic | from-start | off (:data:`swarmsched.solvers.program.PERPETUAL`)
+    perpetual : cyclic | from-start | off (:data:`swarmsched.program.families.PERPETUAL`)
     tol_j : slack [J] before a shortfall counts
     """
     p = problem

@@ -19,7 +19,7 @@ from swarmsched.jsonout import SCHEMA_VERSION, strict
 from swarmsched.judge.status import relaxation_of
 from swarmsched.problem.fidelity import at_fidelity
 from swarmsched.report.passes import pass_margin_db, window_look_angles
-from swarmsched.solvers.program import PERPETUAL_LABELS
+from swarmsched.program.families import PERPETUAL_LABELS
 
 __all__ = ["SCHEMA_VERSION", "summary", "schedule_rows", "schedule_csv", "pass_rows", "timeline_rows", "ascending_node_orbits",
            "rows_to_csv", "SUMMARY_KEYS"]
@@ -59,7 +59,7 @@ def _num(x):
 
 def exclusivity_of(schedule) -> str:
     """How the plan shared stations: ``none`` below the actualized fidelity (no station
-    exclusivity), else ``step`` or ``contact`` (:data:`swarmsched.solvers.program.EXCLUSIVITY`;
+    exclusivity), else ``step`` or ``contact`` (:data:`swarmsched.program.families.EXCLUSIVITY`;
     the fleet decomposition always shares per contact, the heuristics per step)."""
     if schedule.fidelity != "actualized":
         return "none"

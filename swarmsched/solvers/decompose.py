@@ -10,7 +10,7 @@ satellites of the actualized program.  Relaxing it with multipliers
 
 and every ``L(lambda)`` bounds the fleet optimum from above (weak duality).  Each
 satellite's priced program is the LP relaxation of its MILP, built once
-(:func:`swarmsched.solvers.program.build_program` with ``station_price``) and kept in the
+(:func:`swarmsched.program.families.build_program` with ``station_price``) and kept in the
 worker that owns the satellite, so that a new ``lambda`` only changes the objective and
 HiGHS restarts from its last basis.
 
@@ -47,9 +47,9 @@ from swarmsched.judge.status import has_plan
 from swarmsched.problem.fidelity import at_fidelity
 from swarmsched.problem.problem import ScheduleProblem, link_support
 from swarmsched.problem.schedule import Schedule
-from swarmsched.solvers.model import HighsResult, _highs_lp, _quiet_stdout, solve_highs
+from swarmsched.program.model import HighsResult, _highs_lp, _quiet_stdout, solve_highs
 from swarmsched.solvers.optimal import _schedule_from
-from swarmsched.solvers.program import MBIT, build_program
+from swarmsched.program.families import MBIT, build_program
 
 __all__ = ["decompose", "contested_cells", "DualState", "Master", "aggregate_prices"]
 
@@ -67,7 +67,7 @@ REPAIR_EVERY = 4
 
 def contested_cells(problem: ScheduleProblem) -> np.ndarray:
     """(T, G) bool: the steps and stations two or more satellites can use (the
-    ``station_shared`` rows of the program, :func:`swarmsched.solvers.program.add_exclusivity`)."""
+    ``station_shared`` rows of the program, :func:`swarmsched.program.families.add_exclusivity`)."""
     return link_support(problem).any(axis=3).sum(axis=0) >= 2
 
 

@@ -1,7 +1,7 @@
 """Optimal plans: ``lp``, ``milp`` (HiGHS through highspy) and ``conic`` (Clarabel).
 
-The program is built once by :mod:`swarmsched.solvers.program` as a solver-neutral
-:class:`~swarmsched.solvers.model.LinearModel`; LP and MILP go straight to HiGHS, the
+The program is built once by :mod:`swarmsched.program.families` as a solver-neutral
+:class:`~swarmsched.program.model.LinearModel`; LP and MILP go straight to HiGHS, the
 conic method (Shannon link) through cvxpy to Clarabel.  :func:`solve_optimal` solves one
 of them; :func:`swarmsched.solvers.methods.solve` is the one entry point for every method.
 
@@ -26,7 +26,7 @@ from swarmsched.problem.fidelity import is_exclusive
 from swarmsched.problem.infeasibility import infeasibility_reason
 from swarmsched.problem.problem import ScheduleProblem
 from swarmsched.problem.schedule import Schedule
-from swarmsched.solvers.model import (
+from swarmsched.program.model import (
     HighsResult,
     LinearModel,
     _quiet_stdout,
@@ -34,7 +34,7 @@ from swarmsched.solvers.model import (
     to_cvxpy,
     write_model,
 )
-from swarmsched.solvers.program import KJ, MBIT, PERPETUAL, Index, build_program
+from swarmsched.program.families import KJ, MBIT, PERPETUAL, Index, build_program
 from swarmsched.solvers.reductions import (
     OPTIMAL_METHODS,
     SolveOptions,
@@ -43,7 +43,7 @@ from swarmsched.solvers.reductions import (
     invert_chain,
     steady_state,
 )
-from swarmsched.solvers.robust import guaranteed_utility
+from swarmsched.program.robust import guaranteed_utility
 
 __all__ = ["solve_optimal", "OPTIMAL_METHODS", "CONIC_ATTEMPTS", "export_model", "PERPETUAL", "program_of",
            "steady_state_energy_j"]
@@ -207,7 +207,7 @@ _STOPPED = {"time_limit": "time limit", "interrupted": "interrupted (Ctrl-C)"}
 
 def _worth(problem: ScheduleProblem, plan: Schedule, robust_passes: int) -> float:
     """The figure a plan is compared by: its replayed utility, or with a pass-loss budget
-    the utility it guarantees (:func:`swarmsched.solvers.robust.guaranteed_utility`)."""
+    the utility it guarantees (:func:`swarmsched.program.robust.guaranteed_utility`)."""
     return guaranteed_utility(problem, plan, robust_passes) if robust_passes else simulate(problem, plan).utility
 
 

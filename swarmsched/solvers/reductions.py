@@ -24,7 +24,7 @@ from swarmsched.judge.status import has_plan
 from swarmsched.problem.fidelity import FIDELITIES, at_fidelity
 from swarmsched.problem.problem import ScheduleProblem
 from swarmsched.problem.schedule import Schedule
-from swarmsched.solvers.program import EXCLUSIVITY, PERPETUAL
+from swarmsched.program.families import EXCLUSIVITY, PERPETUAL
 
 __all__ = ["SolveOptions", "check_options", "Reduction", "Sustain", "SteadyState", "AtFidelity", "apply_chain",
            "invert_chain", "steady_state", "sustain_end_energy_j", "OPTIMAL_METHODS", "HEURISTIC_METHODS",
@@ -45,7 +45,7 @@ class SolveOptions:
     """The options of one solve (:func:`check_options` says which method honours which).
 
     fidelity : maximum | topological | actualized (seed 002 Sec. III)
-    perpetual : sustain | cyclic | from-start | off (:data:`~swarmsched.solvers.program.PERPETUAL`);
+    perpetual : sustain | cyclic | from-start | off (:data:`~swarmsched.program.families.PERPETUAL`);
         None: the method's own (sustain; off for the heuristics)
     end_energy_j, end_raw_bits, end_downlink_bits : (S,) or scalar [J, bit], the least each
         battery and buffer ends with, on top of the rule
@@ -54,8 +54,8 @@ class SolveOptions:
     one_mode_per_step : milp: binary duty; start : milp: a plan whose passes are a MIP start
     station_price : (T, G) [Mbit per unit of station time share] off the objective
     backend : highs | cvxpy (LP/MILP); verbose : the solver's log on stdout
-    robust_passes : lp/milp: the pass-loss budget G (:mod:`swarmsched.solvers.robust`)
-    exclusivity : step | contact (:data:`~swarmsched.solvers.program.EXCLUSIVITY`)
+    robust_passes : lp/milp: the pass-loss budget G (:mod:`swarmsched.program.robust`)
+    exclusivity : step | contact (:data:`~swarmsched.program.families.EXCLUSIVITY`)
     orbits : rolling: the window [orbits]
     iterations, scheduler_address, workers : decompose: priced rounds, Dask scheduler, processes
     export_path : lp/milp: write the program solved (every reduction applied; not when a time

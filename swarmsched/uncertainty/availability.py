@@ -4,7 +4,7 @@ station taken by another mission, an antenna fault).
 Each ground station's ``availability`` key (default 1) applies to all its passes; a
 per-pass CSV file (``station,utc,availability``; ``utc`` any instant inside the pass,
 ISO 8601) overrides the passes it names, e.g. from a weather forecast or a booking
-calendar.  Passes are those of :func:`swarmsched.solvers.robust.station_passes`.
+calendar.  Passes are those of :func:`swarmsched.program.robust.station_passes`.
 """
 from __future__ import annotations
 
@@ -15,7 +15,7 @@ from pathlib import Path
 import numpy as np
 
 from swarmsched.errors import InputError
-from swarmsched.solvers.robust import station_passes
+from swarmsched.program.robust import station_passes
 
 __all__ = ["pass_availability", "AVAILABILITY_COLUMNS"]
 

@@ -1,7 +1,7 @@
 """Plans flown through lost passes: the guaranteed figures of a plan and the pass-loss
 Monte Carlo.
 
-A lost pass (:func:`swarmsched.solvers.robust.station_passes`) delivers nothing; the
+A lost pass (:func:`swarmsched.program.robust.station_passes`) delivers nothing; the
 plan is flown as made (the radio is keyed, so its energy is spent) and the data stays in
 the downlink buffer.  :func:`lost_schedule` is the plan as flown through a loss pattern;
 the judge (:func:`swarmsched.judge.simulate.simulate`) replays it, and every figure here
@@ -31,8 +31,8 @@ from swarmsched.problem.problem import ScheduleProblem
 from swarmsched.problem.schedule import Schedule
 from swarmsched.solvers.methods import HEURISTIC_METHODS
 from swarmsched.solvers.methods import solve as solve_method
-from swarmsched.solvers.program import PERPETUAL, PERPETUAL_LABELS
-from swarmsched.solvers.robust import station_passes
+from swarmsched.program.families import PERPETUAL, PERPETUAL_LABELS
+from swarmsched.program.robust import station_passes
 from swarmsched.uncertainty.montecarlo import distribution_summary, run_generators
 
 __all__ = ["lost_schedule", "guaranteed", "pass_loss_probability", "draw_losses", "fly",
@@ -231,7 +231,7 @@ ROBUST_PLANS = {"robust": "milp", "robust-lp": "lp"}
 def pass_loss_study(problem: ScheduleProblem, plans, probability: np.ndarray, *, budget: int, runs: int, seed: int,
                     replan: bool = False, solve: Callable | None = None, perpetual: str = "sustain") -> dict:
     """Make each plan of ``plans`` (names: a ``solve`` method or ``robust``) under the one
-    perpetuity rule ``perpetual`` (:data:`swarmsched.solvers.program.PERPETUAL`), then
+    perpetuity rule ``perpetual`` (:data:`swarmsched.program.families.PERPETUAL`), then
     fly them through the same drawn loss patterns (:func:`run_pass_loss`).
 
     ``solve(problem, method, **options) -> Schedule`` (default

@@ -1,6 +1,6 @@
 """A solver-neutral linear (mixed-integer) model: named variable blocks and row blocks.
 
-The scheduling program (:mod:`swarmsched.solvers.program`) is written once, as blocks of
+The scheduling program (:mod:`swarmsched.program.families`) is written once, as blocks of
 sparse rows ``lo <= A x <= hi`` over named variable blocks with bounds; backends hand
 it to a solver:
 

@@ -1,7 +1,7 @@
 """The scheduling program (docs/architecture.md, the scheduling program): one builder
 per constraint family over a shared index of the supports.
 
-:func:`build_program` returns a :class:`~swarmsched.solvers.model.LinearModel` (plus the
+:func:`build_program` returns a :class:`~swarmsched.program.model.LinearModel` (plus the
 exponential cones of the Shannon link for ``conic``) and the :class:`Index` needed to
 read a :class:`~swarmsched.problem.schedule.Schedule` back.  Every family is vectorised
 over time (sparse matrices, no Python loop per step).
@@ -37,8 +37,8 @@ import scipy.sparse as sp
 
 from swarmsched.problem.problem import ScheduleProblem, link_support
 from swarmsched.problem.contacts import Contacts, find_contacts
-from swarmsched.solvers.model import ExpCone, LinearModel
-from swarmsched.solvers.robust import RobustRows, add_pass_loss_budget
+from swarmsched.program.model import ExpCone, LinearModel
+from swarmsched.program.robust import RobustRows, add_pass_loss_budget
 
 __all__ = ["build_program", "Index", "PassVars", "OwnerVars", "PERPETUAL", "PERPETUAL_LABELS", "EXCLUSIVITY",
            "END_ENERGY_WEIGHT", "MBIT", "KJ", "useful_modes"]
@@ -752,7 +752,7 @@ def add_objective(m: LinearModel, ix: Index, station_price=None) -> None:
 
 
 def add_robust_passes(m: LinearModel, ix: Index, robust_passes: int) -> RobustRows:
-    """The pass-loss budget (:mod:`swarmsched.solvers.robust`): the objective becomes the
+    """The pass-loss budget (:mod:`swarmsched.program.robust`): the objective becomes the
     utility guaranteed if any ``robust_passes`` passes are lost, and the downlink buffer
     keeps room for their data."""
     return add_pass_loss_budget(m, ix, int(robust_passes))

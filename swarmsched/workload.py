@@ -18,13 +18,14 @@ from __future__ import annotations
 import math
 import os
 import re
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from types import SimpleNamespace
 from typing import Any
 
 from swarmsched.errors import InputError
 
-__all__ = ["Workload", "estimate_workload", "check_workload", "work_limits", "prescreen_text",
+__all__ = ["Workload", "Phase", "PHASES", "estimate_workload", "check_workload", "plan_judge", "work_limits",
+           "prescreen_text",
            "DEFAULT_MAX_MEMORY_GB", "DEFAULT_MAX_HOURS", "PRESCREEN_BYTES"]
 
 #: Default ceilings of one run: resident memory [GB] and wall time [h].
@@ -33,25 +34,71 @@ DEFAULT_MAX_HOURS = 2.0
 
 #: Resident memory of the interpreter and the imported libraries [bytes].
 BASE_BYTES = 150e6
-#: Bytes per satellite-sample: state vectors, Sun, shadow, beta, energy and data arrays.
-BYTES_PER_SAT_STEP = 2000.0
-#: ... and per mode (solar power per mode, duty cycles and their LP columns).
-BYTES_PER_SAT_STEP_MODE = 500.0
-#: ... and per station and radio (look angles, visibility, rate caps, link columns).
-BYTES_PER_SAT_STEP_LINK = 1000.0
+#: Bytes per satellite-sample held by the geometry and the problem's arrays: state vectors,
+#: Sun, shadow, beta, energy and data arrays ...
+BYTES_PER_SAT_STEP = 1000.0
+#: ... and per mode (solar power per mode, duty cycles) ...
+BYTES_PER_SAT_STEP_MODE = 300.0
+#: ... and per station and radio (look angles, visibility, rate caps) ...
+BYTES_PER_SAT_STEP_LINK = 150.0
 #: ... and per target (distance, zone flags, crossing search) [bytes].
 BYTES_PER_SAT_STEP_TARGET = 48.0
-#: Seconds per satellite-sample of geometry, build and LP; the LP grows faster than linearly,
-#: as ``(1 + n / LP_KNEE_SAT_STEPS)``.
-SECONDS_PER_SAT_STEP = 5e-4
-LP_KNEE_SAT_STEPS = 20000.0
-#: Seconds per satellite-sample and target (distance and crossing refinement).
-SECONDS_PER_SAT_STEP_TARGET = 2.5e-7
+#: Bytes per satellite-second of horizon: the build samples power and visibility inside each
+#: step (eclipse entries and exits, pass edges), whatever the step.
+BYTES_PER_SAT_SECOND = 500.0
+#: Seconds of geometry per satellite-sample, and per station and per target on top.
+GEOMETRY_S_PER_SAT_STEP = 2e-5
+GEOMETRY_S_PER_SAT_STEP_STATION = 2e-6
+GEOMETRY_S_PER_SAT_STEP_TARGET = 2.5e-7
+#: Seconds of the problem's build per satellite-second of horizon and per satellite-sample
+#: and station.
+BUILD_S_PER_SAT_SECOND = 1e-5
+BUILD_S_PER_SAT_STEP_STATION = 2e-5
+#: The program (LP / MILP) has per satellite-sample a column per mode, a few state columns
+#: (:data:`STATE_COLUMNS`) and link columns where a station is in view, about
+#: :data:`LINK_IN_VIEW` of the samples of each station and radio (a low orbit at 10 deg).
+STATE_COLUMNS = 6
+LINK_IN_VIEW = 0.1
+#: Seconds per column of the program, growing as ``(1 + columns / SOLVE_KNEE_COLUMNS)``
+#: (HiGHS's simplex, interior point and branch and bound are worse than linear in its size).
+SOLVE_S_PER_COLUMN = 1.5e-4
+SOLVE_KNEE_COLUMNS = 1e6
+#: Bytes per column of the program (the matrix, HiGHS's copy and factors, the solution).
+SOLVE_BYTES_PER_COLUMN = 2000.0
+#: Rounds over the satellites of a plan solved satellite by satellite (``decompose``).
+SPLIT_ROUNDS = 2
+#: Seconds and working bytes per satellite-sample and mode of the step replay.
+REPLAY_S_PER_SAMPLE = 2e-6
+REPLAY_BYTES_PER_SAMPLE = 100.0
+#: Seconds per satellite-second of the 1 s judge (its 1 s geometry and build of one satellite
+#: and its replay), and per station on top.
+FINE_S_PER_SAT_SECOND = 1.5e-5
+FINE_S_PER_SAT_SECOND_STATION = 1e-6
+#: Bytes per second of the 1 s judge's one satellite, and per station and radio on top.
+FINE_BYTES_PER_SECOND = 400.0
+FINE_BYTES_PER_SECOND_LINK = 40.0
+#: Step of the 1 s judge [s] (:data:`swarmsched.judge.fine.FINE_STEP_S`).
+FINE_STEP_S = 1.0
+
+#: Phases of a run, in their order (:attr:`Workload.phases`).
+PHASES = ("geometry", "build", "solve", "step judge", "fine judge")
+
+
+@dataclass(frozen=True)
+class Phase:
+    """One phase of a run: its estimated wall time [s] and the peak resident memory of the
+    run while it works [bytes] (what the phases before it keep, plus its own arrays)."""
+
+    name: str
+    seconds: float
+    memory_bytes: float
 
 
 @dataclass(frozen=True)
 class Workload:
-    """The size of a run and its estimated cost."""
+    """The size of a run and its estimated cost, phase by phase (:data:`PHASES`).
+
+    ``memory_bytes`` is the peak over the phases, ``seconds`` their sum."""
 
     n_steps: int
     n_satellites: int
@@ -59,8 +106,23 @@ class Workload:
     n_targets: int
     n_modes: int
     n_radios: int
-    memory_bytes: float
-    seconds: float
+    phases: tuple = ()
+
+    @property
+    def memory_bytes(self) -> float:
+        return max((ph.memory_bytes for ph in self.phases), default=BASE_BYTES)
+
+    @property
+    def seconds(self) -> float:
+        return float(sum(ph.seconds for ph in self.phases))
+
+    def phase(self, name: str) -> Phase:
+        """The phase called ``name`` (:data:`PHASES`)."""
+        return next(ph for ph in self.phases if ph.name == name)
+
+    def only(self, *names: str) -> "Workload":
+        """The same run restricted to the phases ``names``."""
+        return replace(self, phases=tuple(ph for ph in self.phases if ph.name in names))
 
     def describe(self) -> str:
         return (f"{self.n_steps} steps x {self.n_satellites} satellites x {self.n_stations} stations x "
@@ -76,8 +138,27 @@ def _duration(seconds: float) -> str:
     return f"{seconds / 3600:.3g} h"
 
 
-def estimate_workload(scenario: Any, horizon_s: float | None = None, step_s: float | None = None) -> Workload:
-    """Estimated memory [bytes] and time [s] of planning ``scenario`` (horizon, step override it).
+def _held_bytes(sat_steps: float, sat_seconds: float, n_modes: int, n_links: int, n_tg: int) -> float:
+    """Bytes the geometry and the problem's arrays hold (``sat_steps`` samples over ``sat_seconds``)."""
+    return (BASE_BYTES + BYTES_PER_SAT_SECOND * sat_seconds
+            + sat_steps * (BYTES_PER_SAT_STEP + BYTES_PER_SAT_STEP_MODE * n_modes
+                           + BYTES_PER_SAT_STEP_LINK * n_links + BYTES_PER_SAT_STEP_TARGET * n_tg))
+
+
+def _solve_phase(sat_steps: float, n_sat: int, n_modes: int, n_links: int, held: float, split: bool) -> Phase:
+    """The program's solve: one program, or ``SPLIT_ROUNDS`` rounds of one per satellite."""
+    columns = sat_steps * (n_modes + STATE_COLUMNS + LINK_IN_VIEW * n_links)
+    if split and n_sat > 1:
+        one = columns / n_sat
+        return Phase("solve", SPLIT_ROUNDS * n_sat * SOLVE_S_PER_COLUMN * one * (1.0 + one / SOLVE_KNEE_COLUMNS),
+                     held + SOLVE_BYTES_PER_COLUMN * one)
+    return Phase("solve", SOLVE_S_PER_COLUMN * columns * (1.0 + columns / SOLVE_KNEE_COLUMNS),
+                 held + SOLVE_BYTES_PER_COLUMN * columns)
+
+
+def estimate_workload(scenario: Any, horizon_s: float | None = None, step_s: float | None = None, *,
+                      judge: str = "step", split: bool = False) -> Workload:
+    """Estimated memory [bytes] and time [s] of planning ``scenario``, phase by phase.
 
     Parameters
     ----------
@@ -85,6 +166,12 @@ def estimate_workload(scenario: Any, horizon_s: float | None = None, step_s: flo
         A loaded scenario (models attached, as ``load_scenario`` returns it).
     horizon_s, step_s : float, optional
         Horizon and step [s]; default: the scenario's.
+    judge : {"step", "fine"}
+        The judge whose phase is estimated beside the step replay: ``fine`` adds the 1 s
+        replay (its 1 s geometry and build, one satellite at a time, and its replay).
+    split : bool
+        The program is solved satellite by satellite (``decompose``): its memory is one
+        satellite's and its time :data:`SPLIT_ROUNDS` rounds over the satellites.
     """
     horizon = float(horizon_s if horizon_s is not None else scenario.duration_s)
     step = float(step_s if step_s is not None else scenario.step_s)
@@ -96,13 +183,21 @@ def estimate_workload(scenario: Any, horizon_s: float | None = None, step_s: flo
     models = [getattr(sc, "model", None) for sc in sats]
     n_modes = max((len(m.modes) for m in models if hasattr(m, "modes")), default=1)
     n_radios = max((len(m.radios) for m in models if hasattr(m, "radios")), default=1)
-    sat_steps = float(n_steps) * n_sat
-    per_sample = (BYTES_PER_SAT_STEP + BYTES_PER_SAT_STEP_MODE * n_modes
-                  + BYTES_PER_SAT_STEP_LINK * n_gs * max(n_radios, 1) + BYTES_PER_SAT_STEP_TARGET * n_tg)
-    memory = BASE_BYTES + sat_steps * per_sample
-    seconds = (SECONDS_PER_SAT_STEP * sat_steps * (1.0 + sat_steps / LP_KNEE_SAT_STEPS)
-               + SECONDS_PER_SAT_STEP_TARGET * sat_steps * n_tg)
-    return Workload(n_steps, n_sat, n_gs, n_tg, n_modes, n_radios, memory, seconds)
+    n_links = n_gs * max(n_radios, 1)
+    sat_steps, sat_seconds = float(n_steps) * n_sat, horizon * n_sat
+    held = _held_bytes(sat_steps, sat_seconds, n_modes, n_links, n_tg)
+    geometry_s = sat_steps * (GEOMETRY_S_PER_SAT_STEP + GEOMETRY_S_PER_SAT_STEP_STATION * n_gs
+                              + GEOMETRY_S_PER_SAT_STEP_TARGET * n_tg)
+    build_s = BUILD_S_PER_SAT_SECOND * sat_seconds + BUILD_S_PER_SAT_STEP_STATION * sat_steps * n_gs
+    replay = sat_steps * n_modes
+    phases = [Phase("geometry", geometry_s, held), Phase("build", build_s, held),
+              _solve_phase(sat_steps, n_sat, n_modes, n_links, held, split),
+              Phase("step judge", REPLAY_S_PER_SAMPLE * replay, held + REPLAY_BYTES_PER_SAMPLE * replay)]
+    if judge == "fine":
+        seconds = sat_seconds * (FINE_S_PER_SAT_SECOND + FINE_S_PER_SAT_SECOND_STATION * n_gs)
+        one = horizon / FINE_STEP_S * (FINE_BYTES_PER_SECOND + FINE_BYTES_PER_SECOND_LINK * n_links)
+        phases.append(Phase("fine judge", seconds, held + one))
+    return Workload(n_steps, n_sat, n_gs, n_tg, n_modes, n_radios, tuple(phases))
 
 
 def _limit(name: str, default: float) -> float:
@@ -124,11 +219,39 @@ def work_limits() -> tuple[float, float]:
             _limit("SWARMSCHED_MAX_HOURS", DEFAULT_MAX_HOURS))
 
 
-def check_workload(scenario: Any, horizon_s: float | None = None, step_s: float | None = None) -> Workload:
-    """The estimate; InputError (one line: the sizes, the estimate, the limit, how to lift it) past a limit."""
-    work = estimate_workload(scenario, horizon_s, step_s)
+def check_workload(scenario: Any, horizon_s: float | None = None, step_s: float | None = None, *,
+                   phases: tuple = PHASES[:4], judge: str = "step") -> Workload:
+    """The estimate of ``phases`` (:data:`PHASES`; default: a plan judged by the step replay);
+    InputError (one line: the sizes, the estimate, the limit, how to lift it) past a limit."""
+    work = estimate_workload(scenario, horizon_s, step_s, judge=judge).only(*phases)
     _refuse(getattr(scenario, "path", None) or "scenario", work)
     return work
+
+
+def plan_judge(scenario: Any, horizon_s: float | None = None, step_s: float | None = None, *,
+               judge: str = "auto", split: bool = False) -> tuple[str, str]:
+    """The judge of a plan decided before any work: ``(judge, note)``.
+
+    ``judge`` is ``auto``, ``step`` or ``fine`` (:data:`swarmsched.judge.fine.JUDGES`).  The plan
+    judged by the step replay is checked first (InputError past a limit); ``fine`` is refused
+    (InputError) when the 1 s judge's phase is past a limit; ``auto`` stays ``auto`` (the 1 s
+    judge where it applies) when that phase fits, else becomes ``step`` with a one-line
+    ``note`` saying why.  ``split``: the plan is solved satellite by satellite (``decompose``).
+    """
+    file = getattr(scenario, "path", None) or "scenario"
+    work = estimate_workload(scenario, horizon_s, step_s, judge="step" if judge == "step" else "fine", split=split)
+    _refuse(file, work.only(*PHASES[:4]))
+    if judge == "step":
+        return "step", ""
+    fine = work.only("fine judge")
+    if judge == "fine":
+        _refuse(file, fine, " for the 1 s judge (--judge step replays the plan at its own step)")
+        return "fine", ""
+    max_gb, max_h = work_limits()
+    if fine.memory_bytes <= max_gb * 1e9 and fine.seconds <= max_h * 3600.0:
+        return "auto", ""
+    return "step", (f"judge: the step replay; the 1 s replay would take about {fine.memory_bytes / 1e9:.3g} GB "
+                    f"and {_duration(fine.seconds)}, past the limit of {max_gb:g} GB and {max_h:g} h")
 
 
 def _refuse(file, work: Workload, note: str = "") -> None:
@@ -181,9 +304,8 @@ def prescreen_text(file: str, text: str) -> list:
         ground_stations=[None] * _count("min_elevation_deg", text),
         targets=[None] * _count("radius_km", text))
     work = estimate_workload(counted)
-    parse = Workload(work.n_steps, work.n_satellites, work.n_stations, work.n_targets, work.n_modes, work.n_radios,
-                     work.memory_bytes + PARSE_BYTES_PER_BYTE * len(text),
-                     work.seconds + PARSE_SECONDS_PER_BYTE * len(text))
+    parse = replace(work, phases=(Phase("parse", PARSE_SECONDS_PER_BYTE * len(text),
+                                        BASE_BYTES + PARSE_BYTES_PER_BYTE * len(text)),) + work.phases)
     try:
         _refuse(file, parse, f" at the file's own horizon, parsing its {len(text) / 1e6:.0f} MB included")
     except InputError as error:

@@ -117,16 +117,21 @@ TLE_FILE_HELP = "TLE / 3LE or OMM (.json/.csv/.xml) file replacing every orbit o
 
 
 def _load_day(instance, horizon, step, f_dr, fidelity, start=None, state=None, state_max_age=None,
-              tle_file=None, keep=None, freeze=None, link_confidence=None, truncate_at_decay: bool = False):
+              tle_file=None, keep=None, freeze=None, link_confidence=None, truncate_at_decay: bool = False,
+              judge: str = "auto", split: bool = False):
     """The day's problem (:func:`swarmsched.ops.day.prepare_day`) from the command-line options;
-    a horizon cut at a decay is said on stderr."""
+    a horizon cut at a decay, and a judge that the work estimate turned to the step replay,
+    are said on stderr."""
     from swarmsched.ops.day import prepare_day
     day = prepare_day(instance, fidelity=fidelity, horizon_s=parse_duration(horizon) if horizon else None,
                       step_s=step, f_dr=f_dr, start_utc=parse_utc(start) if start else None, element_file=tle_file,
                       state_file=state, keep=keep, freeze_s=parse_duration(freeze, "--freeze") if freeze else None,
                       state_max_age_s=parse_duration(state_max_age, "--state-max-age") if state_max_age
-                      else STATE_MAX_AGE_S, link_confidence=link_confidence, truncate_at_decay=truncate_at_decay)
+                      else STATE_MAX_AGE_S, link_confidence=link_confidence, truncate_at_decay=truncate_at_decay,
+                      judge=judge, split=split)
     _say_truncation(day.built)
+    if day.judge_note:
+        print(day.judge_note, file=sys.stderr)
     return day
 
 
@@ -351,7 +356,7 @@ def solve(
         raise InputError.one("--export", "model file", export, "FILE.mps or FILE.lp with --method lp or milp")
     with phase("geometry, power and the problem's arrays"):
         day = _load_day(instance, horizon, step, f_dr, fidelity, start, state, state_max_age, tle_file, keep, freeze,
-                        link_confidence, truncate_at_decay)
+                        link_confidence, truncate_at_decay, judge, split=method == "decompose")
         built = day.built
     if export is not None:
         from swarmsched.solvers import export_model
@@ -369,7 +374,7 @@ def solve(
                                **({"mip_gap": mip_gap} if mip_gap is not None else {}),
                                **({"robust_passes": robust_passes} if robust_passes else {}))
     with phase("the judge's replay"):
-        fine = _fine(built, schedule, judge if schedule.status != "interrupted" else "step")
+        fine = _fine(built, schedule, day.judge if schedule.status != "interrupted" else "step")
     summ = _assumed(summary(instance, built, schedule, trace, judge="fine" if fine else "step", fine=fine), day,
                     schedule.perpetual)
     if robust_passes and schedule.has_plan:
@@ -437,12 +442,12 @@ def compare(
         check_output_path("--csv", csv_out)
     with phase("geometry, power and the problem's arrays"):
         day = _load_day(instance, horizon, step, f_dr, fidelity, start, state, state_max_age, tle_file,
-                        truncate_at_decay=truncate_at_decay)
+                        truncate_at_decay=truncate_at_decay, judge=judge)
         built = day.built
     with phase("every baseline and the optimum: build, solve and replay"):
         rows = compare_plans(built.problem, fidelity, time_limit_s=time_limit, mip_gap=mip_gap, orbits=orbits)
     with phase("replays and summaries"):
-        doc = _compare_json(instance, built, rows, judge)
+        doc = _compare_json(instance, built, rows, day.judge)
         used = "fine" if any("fine" in sm for sm in doc["rows"]) else "step"
         doc["assumptions"] = _assumed({"judge": used}, day, "per row")["assumptions"]
     if as_json:

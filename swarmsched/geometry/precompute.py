@@ -437,7 +437,7 @@ def compute_geometry(scenario: Any, progress: bool = True) -> Geometry:
     ``spacecraft[i].name`` and ``.orbit`` (tle | omm | elements), ``ground_stations`` and
     ``targets`` (see docs/architecture.md Sec. 7.1).
     """
-    check_workload(scenario)   # refuse a run that cannot finish before allocating for it
+    check_workload(scenario, phases=("geometry", "build"))   # refuse geometry that cannot finish before allocating
     grid = TimeGrid.from_horizon(scenario.start_utc, float(scenario.duration_s),
                                  float(scenario.step_s))
     problems = check_propagation(scenario)

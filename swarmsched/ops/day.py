@@ -21,6 +21,7 @@ from swarmsched.ops.keep import (
 from swarmsched.ops.state import STATE_MAX_AGE_S, StartState, apply_state, start_state
 from swarmsched.problem.build import build
 from swarmsched.solvers.compare import plan
+from swarmsched.workload import plan_judge
 
 __all__ = ["DayInputs", "prepare_day", "plan_day", "identity_inputs"]
 
@@ -34,6 +35,10 @@ class DayInputs:
     state: StartState | None = None
     frozen: Frozen | None = None
     element_file: str | None = None
+    #: The judge decided before any work (:func:`swarmsched.workload.plan_judge`) and the
+    #: line that says why ``auto`` became the step replay ("" when it did not).
+    judge: str = "auto"
+    judge_note: str = ""
 
 
 def prepare_day(instance: str, *, fidelity: str = "topological", horizon_s: float | None = None,
@@ -41,7 +46,7 @@ def prepare_day(instance: str, *, fidelity: str = "topological", horizon_s: floa
                 element_file: str | None = None, state_file: str | None = None,
                 state_max_age_s: float = STATE_MAX_AGE_S, keep: str | None = None,
                 freeze_s: float | None = None, link_confidence: float | None = None,
-                truncate_at_decay: bool = False) -> DayInputs:
+                truncate_at_decay: bool = False, judge: str = "auto", split: bool = False) -> DayInputs:
     """Load, build and set the start of one plan (every input checked before any solving).
 
     Parameters
@@ -56,6 +61,9 @@ def prepare_day(instance: str, *, fidelity: str = "topological", horizon_s: floa
     link_confidence : X/Ka-band links close with this probability (ITU-R P.618 rain fade,
         :func:`swarmsched.problem.build.build`); None: no rain margin
     truncate_at_decay : plan up to the last step sgp4 carries every satellite (``build``)
+    judge, split : the judge asked for and whether the plan is solved satellite by satellite;
+        the work of the plan and its judge is checked before the build
+        (:func:`swarmsched.workload.plan_judge`, refused with InputError past a limit)
     """
     if (keep is None) != (freeze_s is None):
         raise InputError.one("--keep" if keep is None else "--freeze", "kept plan", keep or freeze_s,
@@ -66,9 +74,10 @@ def prepare_day(instance: str, *, fidelity: str = "topological", horizon_s: floa
     scenario = load_plan_scenario(instance, start_utc=start_utc, horizon_s=horizon_s, element_file=element_file)
     if step_s is not None and step_s > float(scenario.duration_s):
         raise InputError.one("--step", "step", step_s, f"seconds in (0, horizon = {float(scenario.duration_s):g} s]")
+    judge, judge_note = plan_judge(scenario, step_s=step_s, judge=judge, split=split)
     built = build(scenario, fidelity=fidelity, step_s=step_s, f_dr=f_dr, link_confidence=link_confidence,
                   truncate_at_decay=truncate_at_decay)
-    day = DayInputs(built, scenario.start_utc, element_file=element_file)
+    day = DayInputs(built, scenario.start_utc, element_file=element_file, judge=judge, judge_note=judge_note)
     if state_file is not None:
         day.state = start_state(state_file, built.problem.satellite_names, scenario.start_utc, state_max_age_s)
         built.problem = apply_state(built.problem, day.state)

@@ -8,7 +8,8 @@ case's own.  The phases are those of ``swarmsched solve`` with its defaults (met
 rule ``sustain``): geometry (:func:`swarmsched.geometry.compute_geometry`), build (the
 problem's arrays from it), solve, the step replay and the 1 s replay (the fine judge).  For
 each the table prints the estimate of :func:`swarmsched.workload.estimate_workload` beside the
-measured wall time [s] and the peak resident memory at the phase's end [MB], and the ratio.
+measured wall time [s] and the peak resident memory at the phase's end [MB], and the ratio
+(the build is timed as ``solve`` runs it, geometry included, less the geometry's time).
 """
 from __future__ import annotations
 
@@ -52,11 +53,13 @@ def measure(path: str, horizon_s: float, method: str) -> dict:
     out = {"case": f"{Path(path).stem} {horizon_s / 86400:g} d {method}", "base_mb": _peak_mb(),
            "estimate": {ph.name: [ph.seconds, ph.memory_bytes / 1e6] for ph in work.phases}}
     t = time.perf_counter()
-    geometry = compute_geometry(scenario, progress=False)
-    out["geometry"] = [time.perf_counter() - t, _peak_mb()]
+    del_geometry = compute_geometry(scenario, progress=False)
+    geometry_s = time.perf_counter() - t
+    out["geometry"] = [geometry_s, _peak_mb()]
+    del del_geometry
     t = time.perf_counter()
-    built = build(scenario, geometry)
-    out["build"] = [time.perf_counter() - t, _peak_mb()]
+    built = build(scenario)          # as solve runs it: the geometry again, then the arrays
+    out["build"] = [time.perf_counter() - t - geometry_s, _peak_mb()]
     t = time.perf_counter()
     schedule = solve(built.problem, method)
     out["solve"] = [time.perf_counter() - t, _peak_mb()]

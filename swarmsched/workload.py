@@ -1,17 +1,22 @@
 """A work estimate before work: memory and time of a scenario's geometry and plan.
 
 The cost of a run grows with the number of samples: steps (horizon / step) times
-satellites, with terms per mode, per station and radio, and per target.  The
-coefficients below are fitted to the peak resident memory and wall time of
-``swarmsched solve --method lp`` on the shipped instances and on scenarios with
-many targets; the estimate is meant to be right within a factor of about two,
-enough to refuse a run that cannot finish before it starts allocating.
+satellites, with terms per mode, per station and radio, and per target, and with the
+seconds of the horizon (the build samples inside each step; the 1 s judge works on a 1 s
+grid).  It is estimated phase by phase (:data:`PHASES`: geometry, build, solve, the step
+replay and the 1 s judge); the coefficients below are fitted to the wall time and peak
+resident memory of each phase as ``benchmarks/estimates.py`` measures them on the shipped
+instances (one to fifty satellites, one hour to seven days, 1 s and 60 s steps), where the
+estimate is within a factor of about two to three, enough to refuse a run that cannot
+finish before it starts allocating.
 
-A run past :data:`DEFAULT_MAX_MEMORY_GB` or :data:`DEFAULT_MAX_HOURS` is refused
-(:func:`check_workload`, called by :func:`swarmsched.geometry.compute_geometry`, so
-every command that propagates checks it) with the numbers and the way to lift the
-limit: the environment variables ``SWARMSCHED_MAX_MEMORY_GB`` and
-``SWARMSCHED_MAX_HOURS``.
+A run past :data:`DEFAULT_MAX_MEMORY_GB` or :data:`DEFAULT_MAX_HOURS` is refused with the
+numbers and the way to lift the limit (the environment variables
+``SWARMSCHED_MAX_MEMORY_GB`` and ``SWARMSCHED_MAX_HOURS``): a scenario's own horizon when it
+is loaded (:func:`check_workload`), the geometry of every propagation
+(:func:`swarmsched.geometry.compute_geometry`), and a plan and its judge before its build
+(:func:`plan_judge`: the 1 s judge that does not fit is refused under ``--judge fine`` and
+replaced by the step replay, said in one line, under ``--judge auto``).
 """
 from __future__ import annotations
 
@@ -40,20 +45,19 @@ BYTES_PER_SAT_STEP = 1000.0
 #: ... and per mode (solar power per mode, duty cycles) ...
 BYTES_PER_SAT_STEP_MODE = 300.0
 #: ... and per station and radio (look angles, visibility, rate caps) ...
-BYTES_PER_SAT_STEP_LINK = 150.0
+BYTES_PER_SAT_STEP_LINK = 30.0
 #: ... and per target (distance, zone flags, crossing search) [bytes].
 BYTES_PER_SAT_STEP_TARGET = 48.0
-#: Bytes per satellite-second of horizon: the build samples power and visibility inside each
-#: step (eclipse entries and exits, pass edges), whatever the step.
-BYTES_PER_SAT_SECOND = 500.0
+#: Bytes per second of horizon of the satellite being built: the build samples power and
+#: visibility inside each step (eclipse entries and exits, pass edges), whatever the step,
+#: one satellite at a time.
+BYTES_PER_SECOND = 500.0
 #: Seconds of geometry per satellite-sample, and per station and per target on top.
 GEOMETRY_S_PER_SAT_STEP = 2e-5
-GEOMETRY_S_PER_SAT_STEP_STATION = 2e-6
+GEOMETRY_S_PER_SAT_STEP_STATION = 5e-6
 GEOMETRY_S_PER_SAT_STEP_TARGET = 2.5e-7
-#: Seconds of the problem's build per satellite-second of horizon and per satellite-sample
-#: and station.
+#: Seconds of the problem's build per satellite-second of horizon.
 BUILD_S_PER_SAT_SECOND = 1e-5
-BUILD_S_PER_SAT_STEP_STATION = 2e-5
 #: The program (LP / MILP) has per satellite-sample a column per mode, a few state columns
 #: (:data:`STATE_COLUMNS`) and link columns where a station is in view, about
 #: :data:`LINK_IN_VIEW` of the samples of each station and radio (a low orbit at 10 deg).
@@ -73,7 +77,7 @@ REPLAY_BYTES_PER_SAMPLE = 100.0
 #: Seconds per satellite-second of the 1 s judge (its 1 s geometry and build of one satellite
 #: and its replay), and per station on top.
 FINE_S_PER_SAT_SECOND = 1.5e-5
-FINE_S_PER_SAT_SECOND_STATION = 1e-6
+FINE_S_PER_SAT_SECOND_STATION = 3e-6
 #: Bytes per second of the 1 s judge's one satellite, and per station and radio on top.
 FINE_BYTES_PER_SECOND = 400.0
 FINE_BYTES_PER_SECOND_LINK = 40.0
@@ -138,9 +142,9 @@ def _duration(seconds: float) -> str:
     return f"{seconds / 3600:.3g} h"
 
 
-def _held_bytes(sat_steps: float, sat_seconds: float, n_modes: int, n_links: int, n_tg: int) -> float:
-    """Bytes the geometry and the problem's arrays hold (``sat_steps`` samples over ``sat_seconds``)."""
-    return (BASE_BYTES + BYTES_PER_SAT_SECOND * sat_seconds
+def _held_bytes(sat_steps: float, horizon_s: float, n_modes: int, n_links: int, n_tg: int) -> float:
+    """Bytes the geometry and the problem's arrays hold (``sat_steps`` samples over ``horizon_s``)."""
+    return (BASE_BYTES + BYTES_PER_SECOND * horizon_s
             + sat_steps * (BYTES_PER_SAT_STEP + BYTES_PER_SAT_STEP_MODE * n_modes
                            + BYTES_PER_SAT_STEP_LINK * n_links + BYTES_PER_SAT_STEP_TARGET * n_tg))
 
@@ -185,10 +189,10 @@ def estimate_workload(scenario: Any, horizon_s: float | None = None, step_s: flo
     n_radios = max((len(m.radios) for m in models if hasattr(m, "radios")), default=1)
     n_links = n_gs * max(n_radios, 1)
     sat_steps, sat_seconds = float(n_steps) * n_sat, horizon * n_sat
-    held = _held_bytes(sat_steps, sat_seconds, n_modes, n_links, n_tg)
+    held = _held_bytes(sat_steps, horizon, n_modes, n_links, n_tg)
     geometry_s = sat_steps * (GEOMETRY_S_PER_SAT_STEP + GEOMETRY_S_PER_SAT_STEP_STATION * n_gs
                               + GEOMETRY_S_PER_SAT_STEP_TARGET * n_tg)
-    build_s = BUILD_S_PER_SAT_SECOND * sat_seconds + BUILD_S_PER_SAT_STEP_STATION * sat_steps * n_gs
+    build_s = BUILD_S_PER_SAT_SECOND * sat_seconds
     replay = sat_steps * n_modes
     phases = [Phase("geometry", geometry_s, held), Phase("build", build_s, held),
               _solve_phase(sat_steps, n_sat, n_modes, n_links, held, split),

@@ -1,0 +1,70 @@
+"""The work estimate by phase and the judge it decides before any work.
+
+The measured figures quoted come from ``python benchmarks/estimates.py`` on a 2-core
+machine (peak resident memory and wall time of each phase).
+"""
+from __future__ import annotations
+
+from pathlib import Path
+
+import pytest
+
+import swarmsched.cli
+from swarmsched.errors import InputError
+from swarmsched.scenario import load_scenario
+from swarmsched.workload import PHASES, estimate_workload, plan_judge
+
+ROOT = Path(__file__).resolve().parent.parent
+WEEK_S = 7 * 86400.0
+
+
+@pytest.fixture(scope="module")
+def cubesat():
+    return load_scenario(ROOT / "instances/cubesat-3u-day.yaml")
+
+
+def test_every_phase_is_estimated_and_the_peak_is_the_largest_phase(cubesat):
+    work = estimate_workload(cubesat, WEEK_S, judge="fine")
+    assert tuple(ph.name for ph in work.phases) == PHASES
+    assert work.memory_bytes == max(ph.memory_bytes for ph in work.phases)
+    assert work.seconds == pytest.approx(sum(ph.seconds for ph in work.phases))
+
+
+def test_the_week_of_one_cubesat_is_estimated_near_what_it_measures(cubesat):
+    """Measured: the 1 s judge of the 3U week 3.9-12.8 s and 693 MB peak; the whole run 445-505 MB."""
+    work = estimate_workload(cubesat, WEEK_S, judge="fine")
+    fine = work.phase("fine judge")
+    assert 3.9 / 3 <= fine.seconds <= 12.8 * 3
+    assert 693e6 / 3 <= fine.memory_bytes <= 693e6 * 3
+    assert plan_judge(cubesat, WEEK_S) == ("auto", "")
+
+
+def test_auto_turns_to_the_step_replay_in_one_line_where_the_1s_judge_does_not_fit(cubesat, monkeypatch):
+    work = estimate_workload(cubesat, WEEK_S, judge="fine")
+    plan_peak = work.only(*PHASES[:4]).memory_bytes
+    fine_peak = work.phase("fine judge").memory_bytes
+    assert plan_peak < fine_peak
+    monkeypatch.setenv("SWARMSCHED_MAX_MEMORY_GB", str((plan_peak + fine_peak) / 2e9))
+    judge, note = plan_judge(cubesat, WEEK_S, judge="auto")
+    assert judge == "step" and "\n" not in note and "1 s replay" in note and "GB" in note
+    with pytest.raises(InputError, match="--judge step"):
+        plan_judge(cubesat, WEEK_S, judge="fine")
+    assert plan_judge(cubesat, WEEK_S, judge="step") == ("step", "")
+
+
+def test_a_judge_that_cannot_fit_is_refused_before_any_work(cubesat, capsys, monkeypatch):
+    """--judge fine past the limit exits 2 in one line before the geometry is computed."""
+    import swarmsched.ops.day as day
+
+    work = estimate_workload(cubesat, WEEK_S, judge="fine")
+    limit_gb = (work.only(*PHASES[:4]).memory_bytes + work.phase("fine judge").memory_bytes) / 2e9
+
+    def no_build(*args, **kwargs):
+        raise AssertionError("built before the judge was checked")
+
+    monkeypatch.setattr(day, "build", no_build)
+    monkeypatch.setenv("SWARMSCHED_MAX_MEMORY_GB", str(limit_gb))
+    code = swarmsched.cli.main(["solve", str(ROOT / "instances/cubesat-3u-day.yaml"), "--horizon", "7d",
+                                "--judge", "fine", "--method", "greedy"])
+    err = capsys.readouterr().err
+    assert code == 2 and len(err.strip().splitlines()) == 1 and "--judge step" in err

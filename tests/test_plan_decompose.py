@@ -28,6 +28,17 @@ def test_two_satellites_dual_bound_is_the_lp_optimum_and_the_plan_the_milp_optim
     assert not simulate(p, d).violations
 
 
+def test_two_satellites_under_the_default_rule_keep_the_hand_optimum(two_satellites_one_station):
+    """sustain (the default rule): each satellite ends at least at the lower of its start energy
+    and its own steady-state level; with energy to spare the hand optimum (240 kbit) stands."""
+    p = two_satellites_one_station
+    d = solve(p, "decompose", fidelity="actualized", workers=0)
+    assert d.perpetual == "sustain" and d.status == "optimal"
+    assert d.objective_bits == pytest.approx(2 * 60.0 * 2000.0, rel=1e-9)
+    assert d.end_energy_j is not None and np.all(d.end_energy_j <= p.battery_initial_j + 1e-9)
+    assert not simulate(p, d).violations
+
+
 @pytest.fixture(scope="module")
 def small_fleet():
     """Four satellites of the QB50-class instance that share passes (release phases

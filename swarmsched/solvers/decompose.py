@@ -47,7 +47,7 @@ from swarmsched.problem.fidelity import at_fidelity
 from swarmsched.problem.problem import ScheduleProblem, link_support
 from swarmsched.problem.schedule import Schedule
 from swarmsched.solvers.model import HighsResult, _highs_lp, _quiet_stdout, solve_highs
-from swarmsched.solvers.optimal import _schedule_from
+from swarmsched.solvers.optimal import _schedule_from, steady_state_energy_j, sustain_end_energy_j
 from swarmsched.solvers.program import MBIT, build_program
 
 __all__ = ["decompose", "contested_cells", "DualState", "Master", "aggregate_prices"]
@@ -533,6 +533,21 @@ def _priced_round(run, key, price, S, master: Master, state: DualState) -> tuple
 
 
 # ---------------------------------------------------------------------- entry point
+def sustain_levels_j(problem: ScheduleProblem, fidelity: str, end_energy_j=None) -> np.ndarray:
+    """(S,) [J] each satellite of a ``sustain`` fleet plan ends with: the lower of its start
+    energy and its steady-state level, the start energy of its own ``cyclic`` LP optimum
+    (the satellite alone, no station sharing: one small LP per satellite), at least
+    ``end_energy_j``; the start energy where a satellite's cyclic LP has no plan."""
+    p = at_fidelity(problem, fidelity)
+    start = np.asarray(p.battery_initial_j, float)
+    steady = start.copy()
+    for s in range(p.n_sat):
+        level = steady_state_energy_j(problem.select([s]), "lp", fidelity=fidelity)
+        if level is not None:
+            steady[s] = float(level[0])
+    return sustain_end_energy_j(p, steady, end_energy_j)
+
+
 def decompose(problem: ScheduleProblem, *, fidelity: str = "actualized", perpetual: str = "cyclic",
               end_energy_j=None, time_limit_s: float | None = None, mip_gap: float = 1e-3,
               iterations: int = 60, scheduler_address: str | None = None, workers: int | None = None,
@@ -557,6 +572,9 @@ def decompose(problem: ScheduleProblem, *, fidelity: str = "actualized", perpetu
     t0 = time.perf_counter()
     p = at_fidelity(problem, fidelity)
     S = p.n_sat
+    rule = perpetual
+    if perpetual == "sustain":
+        end_energy_j, perpetual = sustain_levels_j(problem, fidelity, end_energy_j), "off"
     contested = contested_cells(p)
     cell_id = np.full(contested.size, -1, np.int64)
     n_cells = int(contested.sum())
@@ -629,8 +647,11 @@ def decompose(problem: ScheduleProblem, *, fidelity: str = "actualized", perpetu
         finally:
             with contextlib.suppress(Exception):
                 run.broadcast(task_release, key)
-    return _fleet_schedule(p, best[0], state, best[1], n_iter, n_cells, build_s,
-                           time.perf_counter() - t0, fidelity, perpetual, run.n_workers, mip_gap)
+    sched = _fleet_schedule(p, best[0], state, best[1], n_iter, n_cells, build_s,
+                            time.perf_counter() - t0, fidelity, rule, run.n_workers, mip_gap)
+    if end is not None:
+        sched.end_energy_j = np.asarray(end, float).copy()
+    return sched
 
 
 def _sub_limit(left_s: float, n_workers: int, n_sat: int) -> float | None:

@@ -74,10 +74,8 @@ def solve(problem: ScheduleProblem, method: str = "milp", *, fidelity: str = "to
 
 def _decompose(problem, fidelity, perpetual, end_energy_j, time_limit_s, mip_gap, options) -> Schedule:
     """``decompose``: the energy budget check first, then :func:`swarmsched.solvers.decompose.decompose`."""
-    if perpetual == "sustain":   # per satellite the steady state is not known: end with the start energy
-        perpetual = "from-start"
-    p = at_fidelity(problem, fidelity)
-    reason = infeasibility_reason(p, end_energy_j, perpetual=perpetual)
+    p = at_fidelity(problem, fidelity)   # sustain ends at most at the start energy: "off" is its energy check
+    reason = infeasibility_reason(p, end_energy_j, perpetual="off" if perpetual == "sustain" else perpetual)
     if reason is not None:
         return Schedule.idle(p, "decompose", "infeasible", reason=reason, fidelity=fidelity, perpetual=perpetual)
     return decompose(problem, fidelity=fidelity, perpetual=perpetual, end_energy_j=end_energy_j,

@@ -68,3 +68,23 @@ def test_a_judge_that_cannot_fit_is_refused_before_any_work(cubesat, capsys, mon
                                 "--judge", "fine", "--method", "greedy"])
     err = capsys.readouterr().err
     assert code == 2 and len(err.strip().splitlines()) == 1 and "--judge step" in err
+
+
+def test_a_fleet_s_assumptions_are_counted_on_the_console_and_listed_in_the_report():
+    """Eight satellites from one TLE file, ages 0.5-1.2 d at the start (hand-made block)."""
+    from swarmsched.ops.assumptions import FLEET_LINES, assumption_lines
+
+    ages = [0.5 + 0.1 * i for i in range(8)]
+    sets = [{"satellite": f"S{i}", "kind": "tle", "source": "fleet.tle", "epoch_utc": "2025-03-19T00:00:00Z",
+             "age_at_start_days": a, "age_at_end_days": a + 1.0, "beyond_propagation_span": False}
+            for i, a in enumerate(ages)]
+    block = {"element_sets": sets, "allow_stale": False, "frozen": None, "warnings": [],
+             "start_state": {"source": "scenario", "initial_soc": {f"S{i}": 0.8 + 0.02 * i for i in range(8)}},
+             "perpetuity": {"rule": "sustain", "meaning": "m"}, "judge": "step"}
+    assert len(sets) > FLEET_LINES
+    lines = assumption_lines(block)
+    assert lines[0] == ("element sets: 8 satellites, tle (fleet.tle), age 0.50-1.20 d at start, "
+                        "up to 2.20 d at end (each in summary.json)")
+    assert lines[1] == "start state: 8 satellites, SoC 80.0-94.0 % (scenario; each in summary.json)"
+    assert len(lines) == 3
+    assert len(assumption_lines(block, per_satellite=True)) == 8 + 2

@@ -167,6 +167,13 @@ def _pct(x) -> str:
     return fixed(None if x is None else 100.0 * x, 2)
 
 
+#: A fleet of more satellites than this shows on the console its :data:`FLEET_TABLE_LOWEST`
+#: satellites of lowest state of charge and a row for the whole fleet (every satellite in
+#: summary.json and the tables of --out).
+FLEET_TABLE_ROWS = 12
+FLEET_TABLE_LOWEST = 5
+
+
 def _print_summary(summ: dict, schedule, trace, built, out_dir=None, written=None) -> None:
     from rich.markup import escape
 
@@ -177,12 +184,22 @@ def _print_summary(summ: dict, schedule, trace, built, out_dir=None, written=Non
     kind = " (relaxation: a bound, not a plan to fly)" if summ.get("relaxation") else ""
     passes = pass_rows(built, schedule, trace)
     cells = []
-    for name, v in summ["per_satellite"].items():
+    sats = summ["per_satellite"]
+    shown = sats if len(sats) <= FLEET_TABLE_ROWS else dict(
+        sorted(sats.items(), key=lambda kv: kv[1]["min_soc"])[:FLEET_TABLE_LOWEST])
+    for name, v in shown.items():
         n_used = sum(1 for r in passes if r["satellite"] == name and r["used"])
         n_all = sum(1 for r in passes if r["satellite"] == name)
         cells.append([name, fixed(v["downlinked_bits"] / 1e6), fixed(v["collected_bits"] / 1e6),
                       fixed(v["onboard_end_bits"] / 1e6), _pct(v["initial_soc"]), _pct(v["min_soc"]),
                       _pct(v["final_soc"]), f"{n_used}/{n_all}"])
+    if len(shown) < len(sats):
+        vals = list(sats.values())
+        total = lambda key: fixed(sum(v[key] for v in vals) / 1e6)
+        low = lambda key: _pct(min(v[key] for v in vals))
+        cells.append([f"all {len(vals)} (lowest SoC)", total("downlinked_bits"), total("collected_bits"),
+                      total("onboard_end_bits"), low("initial_soc"), low("min_soc"), low("final_soc"),
+                      f"{sum(1 for r in passes if r['used'])}/{len(passes)}"])
     t = fitted_table(f"{summ['instance']}: {summ['method']}{kind} / {summ['fidelity']} / {summ['perpetual_label']} "
                      f"-> {summ['status']}", ["satellite", "downlinked\n[Mbit]", "collected\n[Mbit]",
                                               "on board at\nend [Mbit]", "start\nSoC [%]", "min\nSoC [%]",

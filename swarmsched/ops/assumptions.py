@@ -19,7 +19,7 @@ from swarmsched.scenario.orbit_spec import (
     element_set_epoch,
 )
 
-__all__ = ["PROPAGATION_SPAN_DAYS", "PERPETUITY_MEANING", "element_set_ages", "plan_assumptions",
+__all__ = ["PROPAGATION_SPAN_DAYS", "PERPETUITY_MEANING", "FLEET_LINES", "element_set_ages", "plan_assumptions",
            "assumption_lines"]
 
 #: Span from the epoch over which an SGP4 element set of a LEO satellite is trusted [day]:
@@ -90,16 +90,48 @@ def plan_assumptions(scenario, *, perpetual: str, judge: str, state=None, frozen
             "judge": judge, "warnings": warnings}
 
 
-def assumption_lines(a: dict) -> list[str]:
-    """The assumptions as short lines for the console and the report."""
+#: A fleet of more satellites than this is summarised on the console: counts and ranges,
+#: each satellite's line in ``summary.json``.
+FLEET_LINES = 6
+
+
+def _element_set_lines(sets: list[dict]) -> list[str]:
     lines = []
-    for r in a["element_sets"]:
+    for r in sets:
         if r["age_at_start_days"] is None:
             lines.append(f"{r['satellite']}: {r['kind']} ({r['source']})")
         else:
             lines.append(f"{r['satellite']}: {r['kind']} ({r['source']}), epoch {r['epoch_utc']}, age "
                          f"{r['age_at_start_days']:.2f} d at start, {r['age_at_end_days']:.2f} d at end"
                          + (" - PAST THE PROPAGATION SPAN" if r["beyond_propagation_span"] else ""))
+    return lines
+
+
+def _fleet_element_set_lines(sets: list[dict]) -> list[str]:
+    """One line per kind and source of element set: how many, their ages, how many past the span."""
+    groups: dict = {}
+    for r in sets:
+        groups.setdefault((r["kind"], r["source"]), []).append(r)
+    lines = []
+    for (kind, source), rows in groups.items():
+        ages = [(r["age_at_start_days"], r["age_at_end_days"]) for r in rows if r["age_at_start_days"] is not None]
+        text = f"element sets: {len(rows)} satellites, {kind} ({source})"
+        if ages:
+            text += (f", age {min(a for a, _ in ages):.2f}-{max(a for a, _ in ages):.2f} d at start, "
+                     f"up to {max(b for _, b in ages):.2f} d at end")
+        past = sum(r["beyond_propagation_span"] for r in rows)
+        lines.append(text + (f" - {past} PAST THE PROPAGATION SPAN" if past else "") + " (each in summary.json)")
+    return lines
+
+
+def assumption_lines(a: dict, *, per_satellite: bool | None = None) -> list[str]:
+    """The assumptions as short lines for the console and the report; ``per_satellite``
+    (default: at most :data:`FLEET_LINES` satellites) gives a line per satellite, else a
+    fleet's counts and ranges."""
+    sets = a["element_sets"]
+    if per_satellite is None:
+        per_satellite = len(sets) <= FLEET_LINES
+    lines = _element_set_lines(sets) if per_satellite else _fleet_element_set_lines(sets)
     if a["allow_stale"]:
         lines.append("--allow-stale: element sets past the age limit were accepted")
     st = a["start_state"]
@@ -108,13 +140,22 @@ def assumption_lines(a: dict) -> list[str]:
                      f"the start; limit {st['max_age_s'] / 3600:g} h)")
     elif st["source"] == "kept plan's prediction":
         lines.append(f"start state: the prediction of the kept plan {st['file']}")
-    else:
+    elif per_satellite or not st["initial_soc"]:
         lines.append("start state: " + ", ".join(f"{k} SoC {100 * v:.1f} %" for k, v in st["initial_soc"].items())
                      + f" ({st['source']})")
+    else:
+        soc = list(st["initial_soc"].values())
+        lines.append(f"start state: {len(soc)} satellites, SoC {100 * min(soc):.1f}-{100 * max(soc):.1f} % "
+                     f"({st['source']}; each in summary.json)")
     if a["frozen"]:
         f = a["frozen"]
         lines.append(f"frozen span: {f['start_utc']} to {f['end_utc']} ({f['steps']} steps) flies the commands of "
                      f"{f['from']} unchanged (hatched in the report's figures)")
     lines.append(f"perpetuity: {a['perpetuity']['rule']} ({a['perpetuity']['meaning']}); judge: {a['judge']} replay")
-    lines += [f"WARNING: {w}" for w in a["warnings"]]
+    warnings = a["warnings"]
+    if per_satellite or len(warnings) <= FLEET_LINES:
+        lines += [f"WARNING: {w}" for w in warnings]
+    else:
+        lines += [f"WARNING: {w}" for w in warnings[:FLEET_LINES]]
+        lines.append(f"WARNING: and {len(warnings) - FLEET_LINES} more (each in summary.json)")
     return lines

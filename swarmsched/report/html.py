@@ -130,7 +130,7 @@ def _assumptions_section(summ: dict) -> str:
     if not a:
         return ""
     items = "".join((f"<li><strong>{_esc(x)}</strong></li>" if x.startswith("WARNING") or "PAST THE" in x
-                     else f"<li>{_esc(x)}</li>") for x in assumption_lines(a))
+                     else f"<li>{_esc(x)}</li>") for x in assumption_lines(a, per_satellite=True))
     return f"<h2>What this plan assumed</h2><ul class='notes'>{items}</ul>"
 
 

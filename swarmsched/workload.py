@@ -152,10 +152,10 @@ def _held_bytes(sat_steps: float, horizon_s: float, n_modes: int, n_links: int, 
 def _solve_phase(sat_steps: float, n_sat: int, n_modes: int, n_links: int, held: float, split: bool) -> Phase:
     """The program's solve: one program, or ``SPLIT_ROUNDS`` rounds of one per satellite."""
     columns = sat_steps * (n_modes + STATE_COLUMNS + LINK_IN_VIEW * n_links)
-    if split and n_sat > 1:
+    if split and n_sat > 1:    # the coordinator keeps every satellite's program and plans
         one = columns / n_sat
         return Phase("solve", SPLIT_ROUNDS * n_sat * SOLVE_S_PER_COLUMN * one * (1.0 + one / SOLVE_KNEE_COLUMNS),
-                     held + SOLVE_BYTES_PER_COLUMN * one)
+                     held + SOLVE_BYTES_PER_COLUMN * columns)
     return Phase("solve", SOLVE_S_PER_COLUMN * columns * (1.0 + columns / SOLVE_KNEE_COLUMNS),
                  held + SOLVE_BYTES_PER_COLUMN * columns)
 
@@ -174,8 +174,8 @@ def estimate_workload(scenario: Any, horizon_s: float | None = None, step_s: flo
         The judge whose phase is estimated beside the step replay: ``fine`` adds the 1 s
         replay (its 1 s geometry and build, one satellite at a time, and its replay).
     split : bool
-        The program is solved satellite by satellite (``decompose``): its memory is one
-        satellite's and its time :data:`SPLIT_ROUNDS` rounds over the satellites.
+        The program is solved satellite by satellite (``decompose``): its time is
+        :data:`SPLIT_ROUNDS` rounds over the satellites.
     """
     horizon = float(horizon_s if horizon_s is not None else scenario.duration_s)
     step = float(step_s if step_s is not None else scenario.step_s)

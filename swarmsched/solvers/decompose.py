@@ -82,9 +82,12 @@ class SatelliteProgram:
                  fidelity: str = "actualized"):
         import highspy
         self.p = problem
+        t0 = time.perf_counter()
+        if perpetual == "sustain":     # the satellite's own steady state, on the worker that holds it
+            end_energy_j, perpetual = sustain_levels_j(problem, fidelity, end_energy_j), "off"
+        self.end_energy_j = None if end_energy_j is None else np.asarray(end_energy_j, float).reshape(-1)
         self.perpetual = perpetual
         self.fidelity = fidelity
-        t0 = time.perf_counter()
         self.model, self.ix = build_program(problem, "milp", exclusive=False, perpetual=perpetual,
                                             end_energy_j=end_energy_j)
         self.build_s = time.perf_counter() - t0
@@ -160,7 +163,9 @@ class SatelliteProgram:
         res = self._rounded(m, closed)
         if res is None or res.status != "optimal":
             res = solve_highs(m, time_limit_s=time_limit_s, mip_gap=mip_gap)
-        return _schedule_from(self.p, m, self.ix, res, "milp", self.fidelity, self.perpetual, self.build_s, None)
+        sched = _schedule_from(self.p, m, self.ix, res, "milp", self.fidelity, self.perpetual, self.build_s, None)
+        sched.end_energy_j = self.end_energy_j
+        return sched
 
     def _rounded(self, m, closed: np.ndarray) -> HighsResult | None:
         """The relaxation with ``closed`` shut, its integer columns rounded and fixed, the
@@ -558,6 +563,9 @@ def decompose(problem: ScheduleProblem, *, fidelity: str = "actualized", perpetu
     ----------
     fidelity : topological | actualized (maximum-model problems go through too);
         exclusivity is what is decomposed, and is enforced at every fidelity
+    perpetual : cyclic | from-start | off, or sustain: each satellite ends at least at the
+        lower of its start energy and its own steady-state level (:func:`sustain_levels_j`,
+        computed where its program is built)
     time_limit_s : wall-clock budget [s] of the whole run (iterations stop early, the
         last repair gets what is left)
     mip_gap : relative gap at which the iterations stop (bound against the best plan)
@@ -572,9 +580,6 @@ def decompose(problem: ScheduleProblem, *, fidelity: str = "actualized", perpetu
     t0 = time.perf_counter()
     p = at_fidelity(problem, fidelity)
     S = p.n_sat
-    rule = perpetual
-    if perpetual == "sustain":
-        end_energy_j, perpetual = sustain_levels_j(problem, fidelity, end_energy_j), "off"
     contested = contested_cells(p)
     cell_id = np.full(contested.size, -1, np.int64)
     n_cells = int(contested.sum())
@@ -647,11 +652,8 @@ def decompose(problem: ScheduleProblem, *, fidelity: str = "actualized", perpetu
         finally:
             with contextlib.suppress(Exception):
                 run.broadcast(task_release, key)
-    sched = _fleet_schedule(p, best[0], state, best[1], n_iter, n_cells, build_s,
-                            time.perf_counter() - t0, fidelity, rule, run.n_workers, mip_gap)
-    if end is not None:
-        sched.end_energy_j = np.asarray(end, float).copy()
-    return sched
+    return _fleet_schedule(p, best[0], state, best[1], n_iter, n_cells, build_s,
+                           time.perf_counter() - t0, fidelity, perpetual, run.n_workers, mip_gap)
 
 
 def _sub_limit(left_s: float, n_workers: int, n_sat: int) -> float | None:
@@ -676,7 +678,7 @@ def _fleet_schedule(p, plans, state: DualState, value_mbit, n_iter, n_cells, bui
     arrays = {name: stack(name) for name in (
         "duty", "tx_time", "bits", "processed_bits", "collected_bits", "pass_used", "tx_energy_j",
         "mode_processed_bits", "mode_collected_bits", "initial_energy_j", "initial_raw_bits",
-        "initial_downlink_bits")}
+        "initial_downlink_bits", "end_energy_j")}
     gap = max(bound_bits - value_mbit * MBIT, 0.0) / max(bound_bits, 1e-12)
     status = "optimal" if gap <= mip_gap else "time_limit"
     return Schedule(method="decompose", status=status, objective_bits=float(arrays["bits"].sum()),

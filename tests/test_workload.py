@@ -88,3 +88,20 @@ def test_a_fleet_s_assumptions_are_counted_on_the_console_and_listed_in_the_repo
     assert lines[1] == "start state: 8 satellites, SoC 80.0-94.0 % (scenario; each in summary.json)"
     assert len(lines) == 3
     assert len(assumption_lines(block, per_satellite=True)) == 8 + 2
+
+
+def test_progress_lines_say_incumbent_bound_and_gap_and_are_quiet_outside_a_block():
+    """Incumbent 97, bound 100: a 3.00 % gap (by hand)."""
+    import io
+
+    from swarmsched.solvers.model import _progress_line, progress_lines, say_progress
+
+    assert _progress_line("round 2", 97.0, 100.0) == "round 2: incumbent 97.000, bound 100.000, gap 3.00 %"
+    assert _progress_line("HiGHS 4 s", float("inf"), float("inf")).endswith("incumbent none yet, bound none yet, gap -")
+    loud, quiet = io.StringIO(), io.StringIO()
+    with progress_lines(True, loud):
+        say_progress("a")
+    with progress_lines(False, quiet):
+        say_progress("b")
+    say_progress("c")
+    assert loud.getvalue() == "a\n" and quiet.getvalue() == ""

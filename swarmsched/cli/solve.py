@@ -380,9 +380,9 @@ def solve(
         export_model(built.problem, export, method, fidelity=fidelity, perpetual=perpetual,
                      one_mode_per_step=one_mode_per_step, exclusivity=exclusivity)
     t0 = time.perf_counter()   # the time limit covers the program's build, the solve and the replay
-    from swarmsched.solvers.model import keep_interrupted
+    from swarmsched.solvers.model import keep_interrupted, progress_lines
     keep_plan = keep_interrupted() if method in ("lp", "milp") else contextlib.nullcontext()
-    with phase(f"{method}: build, solve and replay"), keep_plan:   # Ctrl-C in HiGHS: the plan so far
+    with phase(f"{method}: build, solve and replay"), keep_plan, progress_lines(not as_json):   # Ctrl-C in HiGHS: the plan so far
         schedule, trace = plan_day(day, method, fidelity=fidelity, perpetual=perpetual,
                                time_limit_s=_remaining(time_limit, t0), one_mode_per_step=one_mode_per_step,
                                **({"orbits": orbits} if method == "rolling" else {}),

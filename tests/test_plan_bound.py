@@ -82,3 +82,25 @@ def test_topological_is_below_maximum():
     assert top.status == "optimal"
     assert top.objective_bits <= max(v[0] for v in cmax_bits(p)["radios"].values())
     assert simulate(p, top).violations == []
+
+
+def test_link_bound_is_the_hand_optimum_where_energy_binds():
+    """No sunlight, 200 J stored, idle 1 W, the radio 2 W more at 1000 bit/s, two 60 s steps in
+    view.  By hand: idling costs 120 J, the 80 J left buy 40 s of transmit: 40 kbit, which is
+    also the LP's optimum."""
+    from swarmsched import solve
+    from swarmsched.problem.bound import link_bound_bits
+    from swarmsched.problem.problem import ScheduleProblem
+
+    p = ScheduleProblem.tiny([0.0, 0.0], [1.0, 1.0], idle_load_w=1.0, tx_power_w=2.0, rate_bps=1000.0,
+                             capacity_j=200.0, min_j=0.0, initial_j=200.0)
+    assert link_bound_bits(p) == pytest.approx(40e3, rel=1e-12)
+    assert solve(p, "lp", perpetual="off").objective_bits == pytest.approx(40e3, rel=1e-6)
+
+
+def test_link_bound_counts_every_satellite_s_links_where_energy_is_spare(two_satellites_one_station):
+    """Energy to spare: 2 steps x 60 s at 1000 and at 2000 bit/s = 360 kbit, above the shared
+    station's hand optimum of 240 kbit."""
+    from swarmsched.problem.bound import link_bound_bits
+
+    assert link_bound_bits(two_satellites_one_station) == pytest.approx(360e3, rel=1e-12)

@@ -28,7 +28,7 @@ import numpy as np
 from swarmsched.problem.fidelity import maximum_model
 from swarmsched.problem.problem import ScheduleProblem
 
-__all__ = ["eq16_cmax_bits", "cmax_bits", "implied_net_power_w"]
+__all__ = ["eq16_cmax_bits", "cmax_bits", "implied_net_power_w", "link_bound_bits"]
 
 
 def eq16_cmax_bits(net_power_w, horizon_s, k_pr_j_per_bit, alpha_bpj):
@@ -76,3 +76,53 @@ def cmax_bits(problem: ScheduleProblem) -> dict:
         out[name] = eq16_cmax_bits(idle_net, mp.horizon_s, mp.processing_j_per_bit, alpha)
         alphas[name] = alpha
     return {"radios": out, "horizon_s": mp.horizon_s, "net_power_w": idle_net, "alpha_bpj": alphas}
+
+
+def _knapsack_bits(bits: np.ndarray, cost_j: np.ndarray, budget_j: float) -> float:
+    """Most bits of items taken in fractions, each at most whole, for at most ``budget_j`` of cost."""
+    free = cost_j <= 0
+    total = float(bits[free].sum())
+    bits, cost_j = bits[~free], cost_j[~free]
+    order = np.argsort(-bits / cost_j)
+    spent = np.cumsum(cost_j[order])
+    whole = spent <= budget_j
+    total += float(bits[order][whole].sum())
+    k = int(whole.sum())
+    if k < order.size:
+        left = budget_j - (spent[k - 1] if k else 0.0)
+        total += float(bits[order[k]] * max(left, 0.0) / cost_j[order[k]])
+    return total
+
+
+def link_bound_bits(problem: ScheduleProblem) -> float:
+    """A bound on what any plan of ``problem`` downlinks [bit], known before any solve.
+
+    Per satellite the lower of two bounds (apply :func:`~swarmsched.problem.fidelity.at_fidelity`
+    first for a fidelity):
+
+    * the links: per step and radio, the best station's rate cap (link efficiency included)
+      for the part of the step it is in view (a radio sends to one station at a time);
+    * the energy: each step flies the mode of best net power (array power less load) but
+      for a share given to a mode that keys radios, which carries that step's link bits and
+      costs the difference in net power; the shares are bought, best bits per joule first,
+      with the energy of those best-power steps plus the whole usable battery (capacity
+      less floor).
+
+    Both ignore storage losses and the battery's top (every surplus joule is kept),
+    processing, set-up and station sharing, so both only over-count.
+    """
+    p = problem
+    dt = float(p.step_s)
+    sent = (p.rate_cap_bps(with_eta=True) * np.asarray(p.visible, float)[..., None]).max(axis=2)  # (S, T, K) bit/s
+    net = np.where(p.mode_allowed, p.solar_w - np.broadcast_to(p.load_stm_w, p.solar_w.shape), -np.inf)
+    best = net.max(axis=2)                                                                     # (S, T) [W]
+    mode_bits = dt * np.einsum("stk,smk->stm", sent, p.mode_radio.astype(float))               # (S, T, M)
+    total = 0.0
+    for s in range(p.n_sat):
+        use = np.isfinite(net[s]) & (mode_bits[s] > 0) & np.isfinite(best[s])[:, None]
+        cost = dt * (best[s][:, None] - net[s])
+        budget = float(p.battery_capacity_j[s] - p.battery_min_j[s]) + dt * float(np.where(
+            np.isfinite(best[s]), best[s], 0.0).sum())
+        energy = _knapsack_bits(mode_bits[s][use], cost[use], max(budget, 0.0))
+        total += min(energy, float(sent[s].sum() * dt))
+    return total

@@ -20,6 +20,7 @@ import numpy as np
 from swarmsched.heuristics.greedy import greedy_keeping
 from swarmsched.judge.simulate import simulate
 from swarmsched.judge.status import map_status
+from swarmsched.problem.bound import link_bound_bits
 from swarmsched.problem.fidelity import at_fidelity, is_exclusive
 from swarmsched.problem.infeasibility import infeasibility_reason
 from swarmsched.problem.problem import ScheduleProblem
@@ -179,8 +180,8 @@ def solve_optimal(problem: ScheduleProblem, method: str = "milp", *, fidelity: s
         start = fallback if start is None else start
     budget = None if time_limit_s is None else float(time_limit_s) * (1 - _REPLAY_SHARE)
     if budget is not None and fallback is not None and time.perf_counter() - t0 >= budget - _SOLVER_SHARE * time_limit_s:
-        return _out_of_time(fallback, method, fidelity, time.perf_counter() - t0,
-                            "its start plan left too little of the budget for the solver")
+        return _with_link_bound(problem, p, _out_of_time(fallback, method, fidelity, time.perf_counter() - t0,
+                                                         "its start plan left too little of the budget for the solver"))
     model, ix = build_program(p, method, exclusive=is_exclusive(fidelity), perpetual=perpetual,
                               end_energy_j=end_energy_j, one_mode_per_step=one_mode_per_step,
                               station_price=station_price, robust_passes=robust_passes,
@@ -188,7 +189,8 @@ def solve_optimal(problem: ScheduleProblem, method: str = "milp", *, fidelity: s
                               exclusivity=exclusivity)
     build_s = time.perf_counter() - t0
     if budget is not None and fallback is not None and build_s >= budget:
-        return _out_of_time(fallback, method, fidelity, build_s, "the program's build took the budget")
+        return _with_link_bound(problem, p, _out_of_time(fallback, method, fidelity, build_s,
+                                                         "the program's build took the budget"))
     left = None if budget is None else max(budget - build_s, 1e-3)
     if method == "conic" or backend == "cvxpy":
         res = _solve_cvxpy(model, method, left, mip_gap, verbose, ix.bits_ub_mbit)
@@ -212,10 +214,25 @@ def solve_optimal(problem: ScheduleProblem, method: str = "milp", *, fidelity: s
                 f"{perpetual}): the start plan, {_bound_words(sched.bound_bits)}"), fidelity=fidelity,
                 build_seconds=build_s, solve_seconds=res.seconds)
             sched.bound_bits = bound
+    if method == "milp" and res.status in _STOPPED and not robust_passes:
+        sched = _with_link_bound(problem, p, sched)
     if method == "milp" and res.status in _STOPPED:
         sched.mip_gap = _gap(problem, sched, robust_passes)
         if sched.info.get("cut_at_step") is not None and not np.any(sched.bits):
             return _out_of_time(sched, method, fidelity, time.perf_counter() - t0, "the solver found nothing better")
+    return sched
+
+
+def _with_link_bound(problem: ScheduleProblem, p: ScheduleProblem, sched: Schedule) -> Schedule:
+    """A stopped plan without a bound of its own gets the links' (:func:`swarmsched.problem.bound.link_bound_bits`
+    of ``p``, the problem at the plan's fidelity) and its gap against it."""
+    if sched.has_plan and sched.bound_bits is None:
+        sched.bound_bits = link_bound_bits(p)
+        sched.info["bound_from"] = "link capacity (best station's rate cap while in view; no energy or sharing)"
+        sched.mip_gap = _gap(problem, sched)
+        if sched.reason:
+            sched.reason = sched.reason.replace(", no bound", ", bounded by the links' capacity").replace(
+                _bound_words(None), "the links' capacity as bound (the solver had not finished its root relaxation)")
     return sched
 
 

@@ -181,7 +181,7 @@ def solve_optimal(problem: ScheduleProblem, method: str = "milp", *, fidelity: s
     budget = None if time_limit_s is None else float(time_limit_s) * (1 - _REPLAY_SHARE)
     if budget is not None and fallback is not None and time.perf_counter() - t0 >= budget - _SOLVER_SHARE * time_limit_s:
         return _with_link_bound(problem, p, _out_of_time(fallback, method, fidelity, time.perf_counter() - t0,
-                                                         "its start plan left too little of the budget for the solver"))
+                                "its start plan left too little of the budget for the solver"))
     model, ix = build_program(p, method, exclusive=is_exclusive(fidelity), perpetual=perpetual,
                               end_energy_j=end_energy_j, one_mode_per_step=one_mode_per_step,
                               station_price=station_price, robust_passes=robust_passes,
@@ -189,8 +189,8 @@ def solve_optimal(problem: ScheduleProblem, method: str = "milp", *, fidelity: s
                               exclusivity=exclusivity)
     build_s = time.perf_counter() - t0
     if budget is not None and fallback is not None and build_s >= budget:
-        return _with_link_bound(problem, p, _out_of_time(fallback, method, fidelity, build_s,
-                                                         "the program's build took the budget"))
+        late = _out_of_time(fallback, method, fidelity, build_s, "the program's build took the budget")
+        return _with_link_bound(problem, p, late)
     left = None if budget is None else max(budget - build_s, 1e-3)
     if method == "conic" or backend == "cvxpy":
         res = _solve_cvxpy(model, method, left, mip_gap, verbose, ix.bits_ub_mbit)
@@ -214,10 +214,8 @@ def solve_optimal(problem: ScheduleProblem, method: str = "milp", *, fidelity: s
                 f"{perpetual}): the start plan, {_bound_words(sched.bound_bits)}"), fidelity=fidelity,
                 build_seconds=build_s, solve_seconds=res.seconds)
             sched.bound_bits = bound
-    if method == "milp" and res.status in _STOPPED and not robust_passes:
-        sched = _with_link_bound(problem, p, sched)
     if method == "milp" and res.status in _STOPPED:
-        sched.mip_gap = _gap(problem, sched, robust_passes)
+        sched.mip_gap = _gap(problem, sched if robust_passes else _with_link_bound(problem, p, sched), robust_passes)
         if sched.info.get("cut_at_step") is not None and not np.any(sched.bits):
             return _out_of_time(sched, method, fidelity, time.perf_counter() - t0, "the solver found nothing better")
     return sched

@@ -105,3 +105,11 @@ def test_progress_lines_say_incumbent_bound_and_gap_and_are_quiet_outside_a_bloc
         say_progress("b")
     say_progress("c")
     assert loud.getvalue() == "a\n" and quiet.getvalue() == ""
+
+
+def test_a_fleet_s_reason_is_cut_to_a_count_on_the_console():
+    from swarmsched.cli.solve import _counted
+
+    parts = [f"perpetuity impossible for S{i}: loses 1.0 Wh" for i in range(50)]
+    assert _counted("; ".join(parts)) == "; ".join(parts[:2]) + "; and 48 more (each in summary.json)"
+    assert _counted("; ".join(parts[:3])) == "; ".join(parts[:3])

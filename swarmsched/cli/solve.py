@@ -174,6 +174,15 @@ FLEET_TABLE_ROWS = 12
 FLEET_TABLE_LOWEST = 5
 
 
+def _counted(reason: str, shown: int = 2) -> str:
+    """A reason made of many "; "-joined parts (one per satellite) cut to its first ``shown``
+    and a count of the rest (the whole reason is in summary.json)."""
+    parts = reason.split("; ")
+    if len(parts) <= shown + 1:
+        return reason
+    return "; ".join(parts[:shown]) + f"; and {len(parts) - shown} more (each in summary.json)"
+
+
 def _print_summary(summ: dict, schedule, trace, built, out_dir=None, written=None) -> None:
     from rich.markup import escape
 
@@ -227,7 +236,7 @@ def _print_summary(summ: dict, schedule, trace, built, out_dir=None, written=Non
     for v in summ["violation_list"][:10]:
         con.print(escape(f"  {v['kind']}: {v['satellite']} {v['utc']}: {v['amount']:.6g} {v['unit']}"))
     if schedule.reason:
-        con.print(escape(f"reason: {schedule.reason}"))
+        con.print(escape(f"reason: {_counted(schedule.reason)}"))
     for note in built.notes:
         if note.startswith("horizon truncated"):
             con.print(escape(f"note: {note}"))

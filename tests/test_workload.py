@@ -113,3 +113,12 @@ def test_a_fleet_s_reason_is_cut_to_a_count_on_the_console():
     parts = [f"perpetuity impossible for S{i}: loses 1.0 Wh" for i in range(50)]
     assert _counted("; ".join(parts)) == "; ".join(parts[:2]) + "; and 48 more (each in summary.json)"
     assert _counted("; ".join(parts[:3])) == "; ".join(parts[:3])
+
+
+@pytest.mark.slow
+def test_a_user_s_week_of_one_cubesat_flies_with_the_default_options(capsys):
+    """issue 27: ``solve cubesat-3u-day --horizon 7d`` was refused (5.02 GB, 2.62 h) though it
+    takes seconds; with the default options it exits 0 with the 1 s judge."""
+    code = swarmsched.cli.main(["solve", str(ROOT / "instances/cubesat-3u-day.yaml"), "--horizon", "7d"])
+    out = capsys.readouterr().out
+    assert code == 0 and "judge: fine replay" in out

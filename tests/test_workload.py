@@ -94,10 +94,10 @@ def test_progress_lines_say_incumbent_bound_and_gap_and_are_quiet_outside_a_bloc
     """Incumbent 97, bound 100: a 3.00 % gap (by hand)."""
     import io
 
-    from swarmsched.solvers.model import _progress_line, progress_lines, say_progress
+    from swarmsched.progress import progress_line, progress_lines, say_progress
 
-    assert _progress_line("round 2", 97.0, 100.0) == "round 2: incumbent 97.000, bound 100.000, gap 3.00 %"
-    assert _progress_line("HiGHS 4 s", float("inf"), float("inf")).endswith("incumbent none yet, bound none yet, gap -")
+    assert progress_line("round 2", 97.0, 100.0) == "round 2: incumbent 97.000, bound 100.000, gap 3.00 %"
+    assert progress_line("HiGHS 4 s", float("inf"), float("inf")).endswith("incumbent none yet, bound none yet, gap -")
     loud, quiet = io.StringIO(), io.StringIO()
     with progress_lines(True, loud):
         say_progress("a")

@@ -389,7 +389,8 @@ def solve(
         export_model(built.problem, export, method, fidelity=fidelity, perpetual=perpetual,
                      one_mode_per_step=one_mode_per_step, exclusivity=exclusivity)
     t0 = time.perf_counter()   # the time limit covers the program's build, the solve and the replay
-    from swarmsched.solvers.model import keep_interrupted, progress_lines
+    from swarmsched.progress import progress_lines
+    from swarmsched.solvers.model import keep_interrupted
     keep_plan = keep_interrupted() if method in ("lp", "milp") else contextlib.nullcontext()
     with phase(f"{method}: build, solve and replay"), keep_plan, progress_lines(not as_json):   # Ctrl-C in HiGHS: the plan so far
         schedule, trace = plan_day(day, method, fidelity=fidelity, perpetual=perpetual,

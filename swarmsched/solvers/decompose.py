@@ -46,7 +46,8 @@ from swarmsched.cluster import dask_client
 from swarmsched.problem.fidelity import at_fidelity
 from swarmsched.problem.problem import ScheduleProblem, link_support
 from swarmsched.problem.schedule import Schedule
-from swarmsched.solvers.model import HighsResult, _highs_lp, _progress_line, _quiet_stdout, say_progress, solve_highs
+from swarmsched.progress import progress_line, say_progress
+from swarmsched.solvers.model import HighsResult, _highs_lp, _quiet_stdout, solve_highs
 from swarmsched.solvers.optimal import _schedule_from, steady_state_energy_j, sustain_end_energy_j
 from swarmsched.solvers.program import MBIT, build_program
 
@@ -608,7 +609,7 @@ def decompose(problem: ScheduleProblem, *, fidelity: str = "actualized", perpetu
                 if verbose:
                     print(f"priced round {len(state.history)}: L {bound:.3f} best bound {state.best_bound:.3f} "
                           f"({clock['priced']:.1f} s)", flush=True)
-                say_progress(_progress_line(f"decompose round {len(state.history)} "
+                say_progress(progress_line(f"decompose round {len(state.history)} "
                                             f"({time.perf_counter() - t0:.0f} s, Mbit)", best[1], state.best_bound))
                 return bound, results
 

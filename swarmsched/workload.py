@@ -233,7 +233,7 @@ def check_workload(scenario: Any, horizon_s: float | None = None, step_s: float 
 
 
 def plan_judge(scenario: Any, horizon_s: float | None = None, step_s: float | None = None, *,
-               judge: str = "auto", split: bool = False) -> tuple[str, str]:
+               judge: str = "auto", split: bool = False, max_fine_samples: float = math.inf) -> tuple[str, str]:
     """The judge of a plan decided before any work: ``(judge, note)``.
 
     ``judge`` is ``auto``, ``step`` or ``fine`` (:data:`swarmsched.judge.fine.JUDGES`).  The plan
@@ -241,6 +241,8 @@ def plan_judge(scenario: Any, horizon_s: float | None = None, step_s: float | No
     (InputError) when the 1 s judge's phase is past a limit; ``auto`` stays ``auto`` (the 1 s
     judge where it applies) when that phase fits, else becomes ``step`` with a one-line
     ``note`` saying why.  ``split``: the plan is solved satellite by satellite (``decompose``).
+    ``max_fine_samples``: the 1 s judge's own limit of seconds x satellites x modes
+    (:data:`swarmsched.judge.fine.MAX_FINE_SAMPLES`), checked the same way.
     """
     file = getattr(scenario, "path", None) or "scenario"
     work = estimate_workload(scenario, horizon_s, step_s, judge="step" if judge == "step" else "fine", split=split)
@@ -248,10 +250,19 @@ def plan_judge(scenario: Any, horizon_s: float | None = None, step_s: float | No
     if judge == "step":
         return "step", ""
     fine = work.only("fine judge")
+    samples = math.ceil(float(horizon_s if horizon_s is not None else scenario.duration_s) / FINE_STEP_S) \
+        * work.n_satellites * work.n_modes
     if judge == "fine":
         _refuse(file, fine, " for the 1 s judge (--judge step replays the plan at its own step)")
+        if samples > max_fine_samples:
+            raise InputError.one(str(file), "duration_s", f"{samples} samples (1 s steps x satellites x modes)",
+                                 f"at most {max_fine_samples:.0f} for the 1 s judge (--judge step replays the "
+                                 "plan at its own step)")
         return "fine", ""
     max_gb, max_h = work_limits()
+    if samples > max_fine_samples:
+        return "step", (f"judge: the step replay; the 1 s replay's {samples} samples (1 s steps x satellites x "
+                        f"modes) are past its limit of {max_fine_samples:.0f}")
     if fine.memory_bytes <= max_gb * 1e9 and fine.seconds <= max_h * 3600.0:
         return "auto", ""
     return "step", (f"judge: the step replay; the 1 s replay would take about {fine.memory_bytes / 1e9:.3g} GB "

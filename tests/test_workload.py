@@ -122,3 +122,14 @@ def test_a_user_s_week_of_one_cubesat_flies_with_the_default_options(capsys):
     code = swarmsched.cli.main(["solve", str(ROOT / "instances/cubesat-3u-day.yaml"), "--horizon", "7d"])
     out = capsys.readouterr().out
     assert code == 0 and "judge: fine replay" in out
+
+
+def test_the_1s_judge_s_own_sample_limit_is_checked_before_any_work(cubesat):
+    """The 3U week: 604800 s x 1 satellite x its modes; a limit one below that turns auto to step
+    and refuses fine."""
+    n_modes = estimate_workload(cubesat, WEEK_S).n_modes
+    limit = 604800 * n_modes - 1
+    judge, note = plan_judge(cubesat, WEEK_S, max_fine_samples=limit)
+    assert judge == "step" and f"{604800 * n_modes} samples" in note
+    with pytest.raises(InputError, match="--judge step"):
+        plan_judge(cubesat, WEEK_S, judge="fine", max_fine_samples=limit)

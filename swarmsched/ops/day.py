@@ -10,6 +10,7 @@ from pathlib import Path
 
 from swarmsched.errors import InputError
 from swarmsched.geometry.timegrid import iso_utc
+from swarmsched.judge.fine import MAX_FINE_SAMPLES
 from swarmsched.ops.inputs import load_plan_scenario
 from swarmsched.ops.keep import (
     Frozen,
@@ -74,7 +75,7 @@ def prepare_day(instance: str, *, fidelity: str = "topological", horizon_s: floa
     scenario = load_plan_scenario(instance, start_utc=start_utc, horizon_s=horizon_s, element_file=element_file)
     if step_s is not None and step_s > float(scenario.duration_s):
         raise InputError.one("--step", "step", step_s, f"seconds in (0, horizon = {float(scenario.duration_s):g} s]")
-    judge, judge_note = plan_judge(scenario, step_s=step_s, judge=judge, split=split)
+    judge, judge_note = plan_judge(scenario, step_s=step_s, judge=judge, split=split, max_fine_samples=MAX_FINE_SAMPLES)
     built = build(scenario, fidelity=fidelity, step_s=step_s, f_dr=f_dr, link_confidence=link_confidence,
                   truncate_at_decay=truncate_at_decay)
     day = DayInputs(built, scenario.start_utc, element_file=element_file, judge=judge, judge_note=judge_note)

@@ -117,16 +117,21 @@ TLE_FILE_HELP = "TLE / 3LE or OMM (.json/.csv/.xml) file replacing every orbit o
 
 
 def _load_day(instance, horizon, step, f_dr, fidelity, start=None, state=None, state_max_age=None,
-              tle_file=None, keep=None, freeze=None, link_confidence=None, truncate_at_decay: bool = False):
+              tle_file=None, keep=None, freeze=None, link_confidence=None, truncate_at_decay: bool = False,
+              judge: str = "auto", split: bool = False):
     """The day's problem (:func:`swarmsched.ops.day.prepare_day`) from the command-line options;
-    a horizon cut at a decay is said on stderr."""
+    a horizon cut at a decay, and a judge that the work estimate turned to the step replay,
+    are said on stderr."""
     from swarmsched.ops.day import prepare_day
     day = prepare_day(instance, fidelity=fidelity, horizon_s=parse_duration(horizon) if horizon else None,
                       step_s=step, f_dr=f_dr, start_utc=parse_utc(start) if start else None, element_file=tle_file,
                       state_file=state, keep=keep, freeze_s=parse_duration(freeze, "--freeze") if freeze else None,
                       state_max_age_s=parse_duration(state_max_age, "--state-max-age") if state_max_age
-                      else STATE_MAX_AGE_S, link_confidence=link_confidence, truncate_at_decay=truncate_at_decay)
+                      else STATE_MAX_AGE_S, link_confidence=link_confidence, truncate_at_decay=truncate_at_decay,
+                      judge=judge, split=split)
     _say_truncation(day.built)
+    if day.judge_note:
+        print(day.judge_note, file=sys.stderr)
     return day
 
 
@@ -162,6 +167,22 @@ def _pct(x) -> str:
     return fixed(None if x is None else 100.0 * x, 2)
 
 
+#: A fleet of more satellites than this shows on the console its :data:`FLEET_TABLE_LOWEST`
+#: satellites of lowest state of charge and a row for the whole fleet (every satellite in
+#: summary.json and the tables of --out).
+FLEET_TABLE_ROWS = 12
+FLEET_TABLE_LOWEST = 5
+
+
+def _counted(reason: str, shown: int = 2) -> str:
+    """A reason made of many "; "-joined parts (one per satellite) cut to its first ``shown``
+    and a count of the rest (the whole reason is in summary.json)."""
+    parts = reason.split("; ")
+    if len(parts) <= shown + 1:
+        return reason
+    return "; ".join(parts[:shown]) + f"; and {len(parts) - shown} more (each in summary.json)"
+
+
 def _print_summary(summ: dict, schedule, trace, built, out_dir=None, written=None) -> None:
     from rich.markup import escape
 
@@ -171,12 +192,22 @@ def _print_summary(summ: dict, schedule, trace, built, out_dir=None, written=Non
     kind = " (relaxation: a bound, not a plan to fly)" if summ.get("relaxation") else ""
     passes = pass_rows(built, schedule, trace)
     cells = []
-    for name, v in summ["per_satellite"].items():
+    sats = summ["per_satellite"]
+    shown = sats if len(sats) <= FLEET_TABLE_ROWS else dict(
+        sorted(sats.items(), key=lambda kv: kv[1]["min_soc"])[:FLEET_TABLE_LOWEST])
+    for name, v in shown.items():
         n_used = sum(1 for r in passes if r["satellite"] == name and r["used"])
         n_all = sum(1 for r in passes if r["satellite"] == name)
         cells.append([name, fixed(v["downlinked_bits"] / 1e6), fixed(v["collected_bits"] / 1e6),
                       fixed(v["onboard_end_bits"] / 1e6), _pct(v["initial_soc"]), _pct(v["min_soc"]),
                       _pct(v["final_soc"]), f"{n_used}/{n_all}"])
+    if len(shown) < len(sats):
+        vals = list(sats.values())
+        total = lambda key: fixed(sum(v[key] for v in vals) / 1e6)
+        low = lambda key: _pct(min(v[key] for v in vals))
+        cells.append([f"all {len(vals)} (lowest SoC)", total("downlinked_bits"), total("collected_bits"),
+                      total("onboard_end_bits"), low("initial_soc"), low("min_soc"), low("final_soc"),
+                      f"{sum(1 for r in passes if r['used'])}/{len(passes)}"])
     t = fitted_table(f"{summ['instance']}: {summ['method']}{kind} / {summ['fidelity']} / {summ['perpetual_label']} "
                      f"-> {summ['status']}", ["satellite", "downlinked\n[Mbit]", "collected\n[Mbit]",
                                               "on board at\nend [Mbit]", "start\nSoC [%]", "min\nSoC [%]",
@@ -204,7 +235,7 @@ def _print_summary(summ: dict, schedule, trace, built, out_dir=None, written=Non
     for v in summ["violation_list"][:10]:
         con.print(escape(f"  {v['kind']}: {v['satellite']} {v['utc']}: {v['amount']:.6g} {v['unit']}"))
     if schedule.reason:
-        con.print(escape(f"reason: {schedule.reason}"))
+        con.print(escape(f"reason: {_counted(schedule.reason)}"))
     for note in built.notes:
         if note.startswith("horizon truncated"):
             con.print(escape(f"note: {note}"))
@@ -347,19 +378,20 @@ def solve(
         exported_before = Path(export).stat().st_mtime_ns if Path(export).is_file() else None
     with phase("geometry, power and the problem's arrays"):
         day = _load_day(instance, horizon, step, f_dr, fidelity, start, state, state_max_age, tle_file, keep, freeze,
-                        link_confidence, truncate_at_decay)
+                        link_confidence, truncate_at_decay, judge, split=method == "decompose")
         built = day.built
     t0 = time.perf_counter()   # the time limit covers the program's build, the solve and the replay
     from swarmsched.program.model import keep_interrupted
+    from swarmsched.progress import progress_lines
     keep_plan = keep_interrupted() if method in ("lp", "milp") else contextlib.nullcontext()
-    with phase(f"{method}: build, solve and replay"), keep_plan:   # Ctrl-C in HiGHS: the plan so far
+    with phase(f"{method}: build, solve and replay"), keep_plan, progress_lines(not as_json):   # Ctrl-C in HiGHS: the plan so far
         # --export: the program solved, after every reduction, written by the solve itself
         schedule, trace = plan_day(day, method, replace(options, time_limit_s=_remaining(time_limit, t0)))
     if export is not None and (not Path(export).is_file() or Path(export).stat().st_mtime_ns == exported_before):
         print(f"warning: --export: no program was built to write to {export} (the time limit ran out first)",
               file=sys.stderr)
     with phase("the judge's replay"):
-        fine = _fine(built, schedule, judge if schedule.status != "interrupted" else "step")
+        fine = _fine(built, schedule, day.judge if schedule.status != "interrupted" else "step")
     summ = _assumed(summary(instance, built, schedule, trace, judge="fine" if fine else "step", fine=fine), day,
                     schedule.perpetual)
     if robust_passes and has_plan(schedule):
@@ -428,12 +460,12 @@ def compare(
         check_output_path("--csv", csv_out)
     with phase("geometry, power and the problem's arrays"):
         day = _load_day(instance, horizon, step, f_dr, fidelity, start, state, state_max_age, tle_file,
-                        truncate_at_decay=truncate_at_decay)
+                        truncate_at_decay=truncate_at_decay, judge=judge)
         built = day.built
     with phase("every baseline and the optimum: build, solve and replay"):
         rows = compare_plans(built.problem, fidelity, time_limit_s=time_limit, mip_gap=mip_gap, orbits=orbits)
     with phase("replays and summaries"):
-        doc = _compare_json(instance, built, rows, judge)
+        doc = _compare_json(instance, built, rows, day.judge)
         used = "fine" if any("fine" in sm for sm in doc["rows"]) else "step"
         doc["assumptions"] = _assumed({"judge": used}, day, "per row")["assumptions"]
     if as_json:

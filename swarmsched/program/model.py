@@ -27,6 +27,7 @@ import numpy as np
 import scipy.sparse as sp
 
 from swarmsched.judge.status import map_highs_status
+from swarmsched.progress import watch_mip
 
 __all__ = ["VarBlock", "LinearModel", "HighsResult", "solve_highs", "keep_interrupted", "to_cvxpy", "write_model"]
 
@@ -305,6 +306,8 @@ def solve_highs(model: LinearModel, *, time_limit_s: float | None = None, mip_ga
             if idx:
                 h.setSolution(int(sum(i.size for i in idx)), np.concatenate(idx).astype(np.int32),
                               np.concatenate(val))
+        if is_mip:
+            watch_mip(h)
         interrupted = _run_interruptible(h)
     seconds = _time.perf_counter() - t0
     text = h.modelStatusToString(h.getModelStatus())

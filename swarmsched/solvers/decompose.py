@@ -47,9 +47,11 @@ from swarmsched.judge.status import has_plan
 from swarmsched.problem.fidelity import at_fidelity
 from swarmsched.problem.problem import ScheduleProblem, link_support
 from swarmsched.problem.schedule import Schedule
-from swarmsched.program.model import HighsResult, _highs_lp, _quiet_stdout, solve_highs
-from swarmsched.solvers.optimal import _schedule_from
+from swarmsched.progress import progress_line, say_progress
 from swarmsched.program.families import MBIT, build_program
+from swarmsched.program.model import HighsResult, _highs_lp, _quiet_stdout, solve_highs
+from swarmsched.solvers.optimal import _schedule_from, steady_state_energy_j
+from swarmsched.solvers.reductions import sustain_end_energy_j
 
 __all__ = ["decompose", "contested_cells", "DualState", "Master", "aggregate_prices"]
 
@@ -83,9 +85,12 @@ class SatelliteProgram:
                  fidelity: str = "actualized"):
         import highspy
         self.p = problem
+        t0 = time.perf_counter()
+        if perpetual == "sustain":     # the satellite's own steady state, on the worker that holds it
+            end_energy_j, perpetual = sustain_levels_j(problem, fidelity, end_energy_j), "off"
+        self.end_energy_j = None if end_energy_j is None else np.asarray(end_energy_j, float).reshape(-1)
         self.perpetual = perpetual
         self.fidelity = fidelity
-        t0 = time.perf_counter()
         self.model, self.ix = build_program(problem, "milp", exclusive=False, perpetual=perpetual,
                                             end_energy_j=end_energy_j)
         self.build_s = time.perf_counter() - t0
@@ -161,7 +166,9 @@ class SatelliteProgram:
         res = self._rounded(m, closed)
         if res is None or res.status != "optimal":
             res = solve_highs(m, time_limit_s=time_limit_s, mip_gap=mip_gap)
-        return _schedule_from(self.p, m, self.ix, res, "milp", self.fidelity, self.perpetual, self.build_s, None)
+        sched = _schedule_from(self.p, m, self.ix, res, "milp", self.fidelity, self.perpetual, self.build_s, None)
+        sched.end_energy_j = self.end_energy_j
+        return sched
 
     def _rounded(self, m, closed: np.ndarray) -> HighsResult | None:
         """The relaxation with ``closed`` shut, its integer columns rounded and fixed, the
@@ -534,6 +541,21 @@ def _priced_round(run, key, price, S, master: Master, state: DualState) -> tuple
 
 
 # ---------------------------------------------------------------------- entry point
+def sustain_levels_j(problem: ScheduleProblem, fidelity: str, end_energy_j=None) -> np.ndarray:
+    """(S,) [J] each satellite of a ``sustain`` fleet plan ends with: the lower of its start
+    energy and its steady-state level, the start energy of its own ``cyclic`` LP optimum
+    (the satellite alone, no station sharing: one small LP per satellite), at least
+    ``end_energy_j``; the start energy where a satellite's cyclic LP has no plan."""
+    p = at_fidelity(problem, fidelity)
+    start = np.asarray(p.battery_initial_j, float)
+    steady = start.copy()
+    for s in range(p.n_sat):
+        level = steady_state_energy_j(problem.select([s]), "lp", fidelity=fidelity)
+        if level is not None:
+            steady[s] = float(level[0])
+    return sustain_end_energy_j(p, steady, end_energy_j)
+
+
 def decompose(problem: ScheduleProblem, *, fidelity: str = "actualized", perpetual: str = "cyclic",
               end_energy_j=None, time_limit_s: float | None = None, mip_gap: float = 1e-3,
               iterations: int = 60, scheduler_address: str | None = None, workers: int | None = None,
@@ -544,6 +566,9 @@ def decompose(problem: ScheduleProblem, *, fidelity: str = "actualized", perpetu
     ----------
     fidelity : topological | actualized (maximum-model problems go through too);
         exclusivity is what is decomposed, and is enforced at every fidelity
+    perpetual : cyclic | from-start | off, or sustain: each satellite ends at least at the
+        lower of its start energy and its own steady-state level (:func:`sustain_levels_j`,
+        computed where its program is built)
     time_limit_s : wall-clock budget [s] of the whole run (iterations stop early, the
         last repair gets what is left)
     mip_gap : relative gap at which the iterations stop (bound against the best plan)
@@ -586,6 +611,8 @@ def decompose(problem: ScheduleProblem, *, fidelity: str = "actualized", perpetu
                 if verbose:
                     print(f"priced round {len(state.history)}: L {bound:.3f} best bound {state.best_bound:.3f} "
                           f"({clock['priced']:.1f} s)", flush=True)
+                say_progress(progress_line(f"decompose round {len(state.history)} "
+                                            f"({time.perf_counter() - t0:.0f} s, Mbit)", best[1], state.best_bound))
                 return bound, results
 
             def repair(share):
@@ -662,7 +689,7 @@ def _fleet_schedule(p, plans, state: DualState, value_mbit, rounds, n_cells, bui
     arrays = {name: stack(name) for name in (
         "duty", "tx_time", "bits", "processed_bits", "collected_bits", "pass_used", "tx_energy_j",
         "mode_processed_bits", "mode_collected_bits", "initial_energy_j", "initial_raw_bits",
-        "initial_downlink_bits")}
+        "initial_downlink_bits", "end_energy_j")}
     gap = max(bound_bits - value_mbit * MBIT, 0.0) / max(bound_bits, 1e-12)
     status, reason = ("optimal", "") if gap <= mip_gap else (
         stopped[0], f"{stopped[1]} at a gap of {gap:.3g} (above the mip_gap {mip_gap:g})")

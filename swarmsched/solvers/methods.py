@@ -64,10 +64,9 @@ def solve(problem: ScheduleProblem, method: str = "milp", options: SolveOptions 
 
 def _decompose(problem: ScheduleProblem, o: SolveOptions) -> Schedule:
     """``decompose``: the energy budget check first, then :func:`swarmsched.solvers.decompose.decompose`."""
-    # per satellite the steady state is not known: sustain ends with the start energy
-    perpetual = "from-start" if o.perpetual == "sustain" else o.perpetual
-    p = at_fidelity(problem, o.fidelity)
-    reason = infeasibility_reason(p, o.end_energy_j, perpetual=perpetual)
+    perpetual = o.perpetual
+    p = at_fidelity(problem, o.fidelity)   # sustain ends at most at the start energy: "off" is its energy check
+    reason = infeasibility_reason(p, o.end_energy_j, perpetual="off" if perpetual == "sustain" else perpetual)
     if reason is not None:
         return Schedule.idle(p, "decompose", "infeasible", reason=reason, fidelity=o.fidelity, perpetual=perpetual)
     return decompose(problem, fidelity=o.fidelity, perpetual=perpetual, end_energy_j=o.end_energy_j,

@@ -1,5 +1,6 @@
 """``swarmsched check PLAN_DIR``: is a command file flyable?  A thin layer over
-:mod:`swarmsched.judge.check` (exit 0 flyable, 1 not flyable, 2 bad input)."""
+:mod:`swarmsched.ops.planfolder` and :mod:`swarmsched.judge.check` (exit 0 flyable, 1 not flyable, 2 bad
+input)."""
 from __future__ import annotations
 
 from typing import Optional
@@ -19,10 +20,10 @@ def check(
     as_json: bool = typer.Option(False, "--json", help="print the verdict as JSON (docs/json-schema/check.json)"),
 ) -> None:
     """Re-check commands.csv against its scenario at 1 s, without the optimiser: rates, set-up,
-    minimum pass, AOS..LOS, one radio and one satellite per station, battery."""
+    dwell, slews, minimum pass, AOS..LOS, one radio and one satellite per station, battery."""
     from rich.markup import escape
 
-    from swarmsched.judge.check import check_plan
+    from swarmsched.ops.planfolder import check_plan
     result = check_plan(plan_dir, scenario=scenario,
                         loader=lambda path, **kw: load_plan_scenario(path, allow_stale=True, **kw))
     doc = result.as_dict()
@@ -33,6 +34,8 @@ def check(
         verdict = "flyable" if result.flyable else f"NOT flyable: {len(result.violations)} violation(s)"
         con.print(escape(f"{plan_dir}: {result.commands} commands against {result.scenario} "
                          f"({result.fidelity}, 1 s): {verdict}"))
+        for note in result.notes:
+            con.print(escape(f"  note: {note}"))
         for v in result.violations:
             where = f"line {v['line']}" if v["line"] is not None else v["satellite"]
             con.print(escape(f"  commands.csv {where}: {v['rule']}: {v['detail']}"))

@@ -194,3 +194,113 @@ def test_check_rebuilds_the_plan_at_its_own_start(tmp_path, capsys):
     (out / "summary.json").write_text(json.dumps(summary))
     code, doc = _check_json(capsys, out)
     assert code == 1 and any(v["rule"] == "outside_view" for v in doc["violations"])
+
+
+# ----------------------------------------------------------------------------- dwell, slews, set-up
+CUBE = str(ROOT / "instances" / "cubesat-3u-day.yaml")
+TRACK = "gs-track(axis=sband)"
+#: A hand-written contract file for the 3U over 11:30-12:00 (the munich pass 11:41:15-11:46:01,
+#: S-band set-up 30 s): idle in sun, a 60 s slew to the station, the 30 s set-up keyed without
+#: data, 250 s of data at 1 Mbit/s inside the view, a 60 s slew back to sun, idle.
+CONTRACT_ROWS = [
+    ("11:30:00.000", "11:40:16.000", "idle", "sun", "", "", 0.0, "", 0),
+    ("11:40:16.000", "11:41:16.000", "slew", f"sun->{TRACK}", "", "", 0.0, "", 0),
+    ("11:41:16.000", "11:41:46.000", "s-pass", TRACK, "sband", "munich", 0.0, "", 0),
+    ("11:41:46.000", "11:45:56.000", "s-pass", TRACK, "sband", "munich", 250.0, "1000000.0", 250000000),
+    ("11:45:56.000", "11:46:56.000", "slew", f"{TRACK}->sun", "", "", 0.0, "", 0),
+    ("11:46:56.000", "12:00:00.000", "idle", "sun", "", "", 0.0, "", 0),
+]
+
+
+def _contract_folder(tmp_path, rows=CONTRACT_ROWS):
+    """A plan folder with the contract's commands.csv (``rows``: start, end, mode, attitude, radios,
+    stations, tx_s, rate_bps, bits) and the summary.json that names the 3U day at 11:30 for 30 min."""
+    from swarmsched.problem.commands import COMMAND_COLUMNS
+    folder = tmp_path / "contract"
+    folder.mkdir()
+    day = "2025-03-20T"
+    lines = [",".join(COMMAND_COLUMNS)]
+    for a, b, mode, att, radios, stations, tx, rate, bits in rows:
+        dur = (_utc(day + b + "Z") - _utc(day + a + "Z")).total_seconds()
+        lines.append(",".join(["CUBE-1", f"{day}{a}Z", f"{day}{b}Z", f"{dur:.3f}", mode, att, radios, stations,
+                               f"{tx}", rate, f"{bits}", "0"]))
+    (folder / "commands.csv").write_text("\n".join(lines) + "\n")
+    (folder / "summary.json").write_text(json.dumps({
+        "instance": CUBE, "fidelity": "topological",
+        "identity": {"horizon_s": 1800.0, "options": {"start": "2025-03-20T11:30:00Z"}}}))
+    return folder
+
+
+def test_contract_file_written_by_hand_is_flyable(tmp_path, capsys):
+    code, doc = _check_json(capsys, _contract_folder(tmp_path))
+    assert code == 0, doc["violations"]
+    assert doc["flyable"] and doc["commands"] == 6 and doc["notes"] == []
+
+
+def _rules_at(doc, line):
+    return {v["rule"] for v in doc["violations"] if v["line"] == line}
+
+
+def test_five_seconds_of_another_mode_break_min_dwell(tmp_path, capsys):
+    rows = list(CONTRACT_ROWS)
+    rows[0:1] = [("11:30:00.000", "11:35:00.000", "idle", "sun", "", "", 0.0, "", 0),
+                 ("11:35:00.000", "11:35:05.000", "process", "sun", "", "", 0.0, "", 0),
+                 ("11:35:05.000", "11:40:16.000", "idle", "sun", "", "", 0.0, "", 0)]
+    code = main(["check", str(_contract_folder(tmp_path, rows))])
+    out = capsys.readouterr().out
+    assert code == 1
+    # line 3 is the 5 s process row; the idle blocks either side are 300 s and 311 s
+    assert "commands.csv line 3: min_dwell: mode process flown 5.000 s (line 3); its min_dwell_s is 60 s" in out
+    assert out.count(": min_dwell:") == 1
+
+
+def test_an_attitude_change_without_its_slew_row_breaks_slew(tmp_path, capsys):
+    rows = list(CONTRACT_ROWS)
+    del rows[4]
+    rows[4] = ("11:45:56.000", "12:00:00.000", "idle", "sun", "", "", 0.0, "", 0)
+    code, doc = _check_json(capsys, _contract_folder(tmp_path, rows))
+    assert code == 1
+    assert _rules_at(doc, 6) == {"slew"}
+    assert {v["rule"] for v in doc["violations"]} == {"slew"}
+    assert f"from {TRACK} (line 5) to sun without a slew row" in doc["violations"][0]["detail"]
+
+
+def test_a_short_slew_row_and_one_with_payload_break_slew(tmp_path, capsys):
+    rows = list(CONTRACT_ROWS)
+    rows[0] = ("11:30:00.000", "11:40:46.000", "idle", "sun", "", "", 0.0, "", 0)
+    rows[1] = ("11:40:46.000", "11:41:16.000", "slew", f"sun->{TRACK}", "sband", "", 0.0, "", 0)
+    code, doc = _check_json(capsys, _contract_folder(tmp_path, rows))
+    assert code == 1
+    slews = [v for v in doc["violations"] if v["line"] == 3]
+    assert [v["rule"] for v in slews] == ["slew", "slew"]
+    assert any(v["amount"] == pytest.approx(30.0) for v in slews)          # 30 s of a 60 s slew
+    assert any("payload or link (radios)" in v["detail"] for v in slews)
+
+
+def test_data_in_the_setup_row_breaks_setup_time(tmp_path, capsys):
+    rows = list(CONTRACT_ROWS)
+    rows[2] = ("11:41:16.000", "11:41:46.000", "s-pass", TRACK, "sband", "munich", 30.0, "1000000.0", 30000000)
+    code, doc = _check_json(capsys, _contract_folder(tmp_path, rows))
+    assert code == 1
+    assert _rules_at(doc, 4) == {"setup_time"}
+    block = [v for v in doc["violations"] if "keyed block" in v["detail"]]
+    assert len(block) == 1 and block[0]["amount"] == pytest.approx(30.0)
+
+
+def test_a_restarted_link_pays_setup_again(tmp_path, capsys):
+    """Two bursts in one pass: the second keyed block has no set-up row, so its first data is in
+    its own set-up time (the pass's set-up, paid 100 s before, does not cover it)."""
+    rows = list(CONTRACT_ROWS)
+    rows[3:4] = [("11:41:46.000", "11:43:00.000", "s-pass", TRACK, "sband", "munich", 74.0, "1000000.0", 74000000),
+                 ("11:43:00.000", "11:44:00.000", "s-pass", TRACK, "sband", "", 0.0, "", 0),
+                 ("11:44:00.000", "11:45:56.000", "s-pass", TRACK, "sband", "munich", 116.0, "1000000.0", 116000000)]
+    code, doc = _check_json(capsys, _contract_folder(tmp_path, rows))
+    assert code == 1
+    assert _rules_at(doc, 7) == {"setup_time"} and {v["rule"] for v in doc["violations"]} == {"setup_time"}
+
+
+def test_a_legacy_file_says_what_it_does_not_check(plan, capsys):
+    code, doc = _check_json(capsys, plan)
+    assert code == 0 and len(doc["notes"]) == 1 and "min_dwell, slew" in doc["notes"][0]
+    assert main(["check", str(plan)]) == 0
+    assert "note: commands.csv has no processed_bits column" in capsys.readouterr().out

@@ -258,3 +258,67 @@ def test_keep_refuses_a_start_off_the_kept_grid(day1, tmp_path, capsys):
     assert code == 2 and "step start of the kept plan" in err
     code, _, err = _run(["solve", CUBE, "--horizon", "1h", "--keep", day1], capsys)
     assert code == 2 and "--freeze" in err
+
+
+# ----------------------------------------------------------------------------- kept commands as written
+def _kept_copy(day1, tmp_path, edit=None):
+    """A copy of day 1's folder; ``edit(row)`` applied to every command that starts in 06:00-09:00."""
+    import shutil
+    d = tmp_path / "kept"
+    shutil.copytree(day1, d)
+    if edit is not None:
+        rows = list(csv.DictReader(open(d / "commands.csv")))
+        lines = [i + 2 for i, r in enumerate(rows) if "2025-03-20T06:00" <= r["start_utc"] < "2025-03-20T09:00"]
+        for i in lines:
+            edit(rows[i - 2])
+        with open(d / "commands.csv", "w", newline="") as fh:
+            w = csv.DictWriter(fh, fieldnames=list(rows[0]), lineterminator="\n")
+            w.writeheader()
+            w.writerows(rows)
+        return d, lines
+    return d, []
+
+
+def test_keep_flies_the_kept_commands_as_edited(day1, tmp_path, capsys):
+    """Day 1's commands edited to key the S-band transmitter (12 W with its bus) through 06:00-09:00,
+    from a measured 40 % at 05:59 (the floor is 30 %: 3.85 Wh above it, a quarter of an hour of
+    eclipse at 12 W): the kept commands flown at 1 s break the floor; exit 1 naming it and the line."""
+    def key_sband(r):
+        r.update(mode="s-pass", attitude="gs-track(axis=sband)", radios="sband")
+    kept, lines = _kept_copy(day1, tmp_path, key_sband)
+    state = tmp_path / "s.csv"
+    state.write_text("satellite,utc,soc\nCUBE-1,2025-03-20T05:59:00Z,0.40\n")
+    code, out, err = _run(["solve", CUBE, "--start", "2025-03-20T06:00:00Z", "--horizon", "4h", "--judge", "step",
+                           "--keep", kept, "--freeze", "3h", "--state", state], capsys)
+    assert code == 1, out + err
+    text = " ".join((out + err).split())
+    assert "the kept commands flown at 1 s over the frozen span find" in text
+    line = int(text.split("kept commands.csv line ")[1].split(":")[0])
+    assert line in lines and "battery_below_min" in text.split("kept commands.csv line ")[1][:40]
+
+
+def test_keep_refuses_a_folder_without_commands(day1, tmp_path, capsys):
+    kept, _ = _kept_copy(day1, tmp_path)
+    (kept / "commands.csv").unlink()               # as a relaxation's folder (solve --method lp) has none
+    code, _, err = _run(["solve", CUBE, "--start", "2025-03-20T06:00:00Z", "--horizon", "1h", "--keep", kept,
+                         "--freeze", "1h"], capsys)
+    assert code == 2 and len(err.strip().splitlines()) == 1
+    assert "--keep: commands.csv" in err and "relaxation" in err
+
+
+def test_keep_refuses_a_freeze_past_the_kept_commands(day1, capsys):
+    """Day 1 ends at 2025-03-21T00:00Z: from 23:00 one hour of commands is left to keep."""
+    code, _, err = _run(["solve", CUBE, "--start", "2025-03-20T23:00:00Z", "--horizon", "4h", "--keep", day1,
+                         "--freeze", "3h"], capsys)
+    assert code == 2 and len(err.strip().splitlines()) == 1
+    assert "--freeze: freeze: got '10800 s'; expected at most 3600 s" in err
+    assert "2025-03-21T00:00:00Z" in err
+
+
+def test_replay_without_a_comparable_row_is_bad_input(day1, tmp_path, capsys):
+    tm = tmp_path / "t.csv"
+    tm.write_text("satellite,utc,soc\nCUBE-9,2025-03-20T06:00:00Z,0.8\nCUBE-1,2025-03-22T06:00:00Z,0.8\n")
+    code, out, err = _run(["replay", day1, "--telemetry", tm], capsys)
+    assert code == 2 and out == "" and len(err.strip().splitlines()) == 1
+    assert "2 row(s): 1 outside the plan's span, 1 of satellites it does not fly" in err
+    assert "at least one row of CUBE-1 between 2025-03-20T00:00:00Z and 2025-03-21T00:00:00Z" in err

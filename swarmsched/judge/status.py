@@ -10,7 +10,8 @@ they reach us, so this table is keyed by cvxpy's status strings
 from __future__ import annotations
 
 __all__ = ["STATUSES", "CVXPY_STATUS", "HIGHS_STATUS", "map_status", "map_highs_status", "SOLUTION_STATUSES",
-           "EXIT_CODES", "CLEAN_STATUSES", "is_clean", "relaxation_of", "fine_verdict"]
+           "EXIT_CODES", "CLEAN_STATUSES", "is_clean", "relaxation_of", "fine_verdict",
+           "kept_verdict"]
 
 STATUSES = ("optimal", "heuristic", "time_limit", "interrupted", "infeasible", "violates", "unbounded", "error")
 
@@ -82,3 +83,23 @@ def fine_verdict(schedule, violations: list) -> None:
     schedule.info["status_before_fine_replay"] = schedule.status
     schedule.status = "violates"
     schedule.reason = f"the fine replay (1 s) finds {len(violations)} violation(s): {', '.join(kinds)}"
+
+
+def kept_verdict(schedule, violations: list) -> None:
+    """The verdict of the kept commands flown at 1 s over a frozen span (``solve --keep``): a
+    plan whose kept commands break a rule (``violations``: dicts with ``rule``, ``line``,
+    ``detail``) gets status ``violates`` (if it has not already) and a reason naming the first;
+    the violations join ``schedule.violations``."""
+    if not violations:
+        return
+    schedule.violations = list(schedule.violations) + [dict(v, kind=v["rule"]) for v in violations]
+    first = violations[0]
+    kinds = sorted({v["rule"] for v in violations})
+    text = (f"the kept commands flown at 1 s over the frozen span find {len(violations)} violation(s): "
+            f"{', '.join(kinds)}; first: kept commands.csv line {first['line']}: {first['rule']}: {first['detail']}")
+    if schedule.status in SOLUTION_STATUSES:
+        schedule.info["status_before_kept_commands"] = schedule.status
+        schedule.status = "violates"
+        schedule.reason = text + (f"; {schedule.reason}" if schedule.reason else "")
+    elif schedule.status == "violates":
+        schedule.reason = f"{schedule.reason}; {text}" if schedule.reason else text

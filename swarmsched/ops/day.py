@@ -11,11 +11,13 @@ from pathlib import Path
 from swarmsched.errors import InputError
 from swarmsched.geometry.timegrid import iso_utc
 from swarmsched.ops.inputs import load_plan_scenario
+from swarmsched.judge.status import kept_verdict
 from swarmsched.ops.keep import (
     Frozen,
     frozen_span,
     load_previous,
     plan_kept,
+    replay_frozen,
     start_from_previous,
 )
 from swarmsched.ops.state import STATE_MAX_AGE_S, StartState, apply_state, start_state
@@ -80,11 +82,14 @@ def prepare_day(instance: str, *, fidelity: str = "topological", horizon_s: floa
 
 def plan_day(day: DayInputs, method: str, **options):
     """``(schedule, trace)``: :func:`swarmsched.solvers.compare.plan`, or with a kept plan
-    :func:`swarmsched.ops.keep.plan_kept`."""
+    :func:`swarmsched.ops.keep.plan_kept` and the kept commands flown at 1 s over the frozen
+    span (:func:`swarmsched.ops.keep.replay_frozen`: a floor they break makes the plan ``violates``)."""
     if day.frozen is None:
         return plan(day.built.problem, method, **options)
     options.pop("start", None)
-    return plan_kept(day.built.problem, day.frozen, method, **options)
+    schedule, trace = plan_kept(day.built.problem, day.frozen, method, **options)
+    kept_verdict(schedule, replay_frozen(day.frozen, day.built, options.get("fidelity", "topological")))
+    return schedule, trace
 
 
 def _sha(path) -> str:

@@ -1,12 +1,14 @@
 """Keep what is uplinked: ``--keep PREV_DIR --freeze DURATION``.
 
-The previous plan's decisions (``PREV_DIR/schedule.npz``, on ``PREV_DIR/problem.npz``; its
-``commands.csv`` is their flyable form) over ``[start, start + freeze]`` fly unchanged.
-How: the frozen steps are **replayed**, not re-optimised.  The new horizon is split at the
-end of the frozen span; the frozen steps carry the previous plan's decisions as they are,
-the replay of them on the new problem (its start state: telemetry, or the previous plan's
-own prediction at the start) gives the state at the end of the span, and the rest of the
-horizon is planned from that state by any method.  A pass the frozen commands have begun
+The previous plan's commands (``PREV_DIR/commands.csv``, read as written: a team edits it
+before uplink) over ``[start, start + freeze]`` fly unchanged.  How: the frozen span is
+**replayed**, not re-optimised.  The commands of the span are flown at 1 s by the replay
+``swarmsched check`` uses (:func:`swarmsched.judge.command_replay.replay_commands`, from the
+new plan's start state: telemetry, or the previous plan's own prediction at the start); a
+floor they break there is the plan's violation (:func:`replay_frozen`).  The same commands,
+laid back on the plan's steps (:func:`commands_schedule`), are the decisions of the frozen
+steps; their step replay on the new problem gives the state at the end of the span, and the
+rest of the horizon is planned from that state by any method.  A pass the frozen commands have begun
 goes on without a second set-up (``ScheduleProblem.setup_paid``).  The two parts are joined
 and the whole plan is judged once on the whole horizon, so the judge sees no seam: one
 battery, one pair of buffers, each pass once.
@@ -17,9 +19,13 @@ previous plan's prediction the frozen commands still fly as uplinked - the repla
 says what they do from the measured state (and the judge flags a floor they now break),
 where fixed variables would make the program infeasible without saying why.
 
-The frozen span covers whole steps: ``freeze`` is rounded up to the step of the plan.  The
-new start must fall on the previous plan's step grid, inside its horizon, with the same
-step, satellites, modes, stations, radios and fidelity.
+The frozen span covers whole steps: ``freeze`` is rounded up to the step of the plan, and
+may not run past the end of the kept commands.  The new start must fall on the previous
+plan's step grid, inside its horizon, with the same step, satellites, modes, stations, radios
+and fidelity.  A folder without ``commands.csv`` (a relaxation's: a bound, not a plan) is
+refused.  A ``commands.csv`` written before ``processed_bits`` takes the processor's work,
+the collection and the used passes of the frozen steps from ``schedule.npz`` (stated in the
+frozen span's ``commands`` entry).
 """
 from __future__ import annotations
 
@@ -33,8 +39,11 @@ import numpy as np
 
 from swarmsched.errors import NO_VALUE, InputError, Problem
 from swarmsched.geometry.timegrid import iso_utc
+from swarmsched.judge.command_replay import one_second, replay_commands
 from swarmsched.judge.simulate import Trace, simulate
 from swarmsched.judge.verdict import judge
+from swarmsched.ops.planfolder import plan_commands
+from swarmsched.problem.commands import Command, is_legacy, transitions
 from swarmsched.problem.problem import ScheduleProblem, find_passes
 from swarmsched.problem.schedule import Schedule
 from swarmsched.problem.fidelity import at_fidelity
@@ -42,7 +51,7 @@ from swarmsched.solvers.methods import FLEET_METHODS, OPTIMAL_METHODS, solve
 from swarmsched.solvers.optimal import steady_state_energy_j, sustain_end_energy_j
 
 __all__ = ["PreviousPlan", "Frozen", "load_previous", "frozen_span", "start_from_previous", "plan_kept",
-           "PLAN_FILES"]
+           "commands_schedule", "replay_frozen", "PLAN_FILES"]
 
 #: Files of a ``solve --out`` folder that keeping and replaying a plan read.
 PLAN_FILES = ("problem.npz", "schedule.npz", "summary.json")
@@ -58,6 +67,7 @@ class PreviousPlan:
     trace: Trace
     summary: dict
     sha256: dict = field(default_factory=dict)
+    commands: list | None = None      # its commands.csv (times from its start), for --keep
 
 
 @dataclass
@@ -70,20 +80,31 @@ class Frozen:
     start_utc: object
     end_utc: object
     freeze_s: float
+    commands: list = field(default_factory=list)   # the kept commands of the span, times from its start
+
+    @property
+    def legacy(self) -> bool:
+        """The kept commands.csv has no processed_bits (its fallback: schedule.npz)."""
+        return is_legacy(self.commands)
 
     def as_dict(self) -> dict:
+        source = ("commands.csv as written (modes, radios, bits; processing, collection and used passes from "
+                  "schedule.npz: the file has no processed_bits)" if self.legacy else "commands.csv as written")
         return {"from": self.previous.folder, "start_utc": iso_utc(self.start_utc), "end_utc": iso_utc(self.end_utc),
                 "steps": int(self.steps), "freeze_s": float(self.freeze_s),
-                "span_s": float(self.steps * self.previous.problem.step_s),
-                "previous_files": dict(self.previous.sha256)}
+                "span_s": float(self.steps * self.previous.problem.step_s), "commands": source,
+                "kept_commands": len(self.commands), "previous_files": dict(self.previous.sha256)}
 
 
 def load_previous(folder: str | Path, option: str = "--keep") -> PreviousPlan:
-    """Read a plan folder (:data:`PLAN_FILES`) and replay it (the step judge)."""
+    """Read a plan folder (:data:`PLAN_FILES`) and replay it (the step judge); for ``--keep`` its
+    ``commands.csv`` too (refused where there is none)."""
     import hashlib
     d = Path(folder)
     if not d.is_dir():
         raise InputError.one(option, "plan folder", str(folder), "a folder written by solve --out")
+    if option == "--keep" and not (d / "commands.csv").is_file():
+        plan_commands(d, None, option)
     missing = [n for n in PLAN_FILES if not (d / n).is_file()]
     if missing:
         raise InputError(Problem(str(d), "", NO_VALUE, f"a plan folder written by solve --out (it lacks "
@@ -99,7 +120,8 @@ def load_previous(folder: str | Path, option: str = "--keep") -> PreviousPlan:
         raise InputError.one(str(d / "problem.npz"), "start_utc", None, "a plan on the clock (a UTC start)")
     sha = {n: hashlib.sha256((d / n).read_bytes()).hexdigest() for n in PLAN_FILES + ("commands.csv",)
            if (d / n).is_file()}
-    return PreviousPlan(str(d), problem, schedule, simulate(problem, schedule), summ, sha)
+    commands = plan_commands(d, problem.start_utc, option) if option == "--keep" else None
+    return PreviousPlan(str(d), problem, schedule, simulate(problem, schedule), summ, sha, commands)
 
 
 def frozen_span(previous: PreviousPlan, problem: ScheduleProblem, freeze_s: float, fidelity: str) -> Frozen:
@@ -122,9 +144,35 @@ def frozen_span(previous: PreviousPlan, problem: ScheduleProblem, freeze_s: floa
                              f"before its end {iso_utc(end)})")
     offset = int(round(offset))
     steps = int(math.ceil(freeze_s / problem.step_s - 1e-9))
+    commands = previous.commands or []
+    if commands:
+        ends = [max((c.end_s for c in commands if c.satellite == n), default=0.0) for n in prev.satellite_names]
+        left_s = min(ends) - lead_s
+        if steps * problem.step_s > left_s + 1e-3:
+            end = prev.start_utc + timedelta(seconds=lead_s + left_s)
+            raise InputError.one("--freeze", "freeze", f"{freeze_s:g} s",
+                                 f"at most {left_s:g} s: the kept commands end at {iso_utc(end)} (freeze whole "
+                                 f"steps of {problem.step_s:g} s)")
     steps = min(steps, prev.n_steps - offset, problem.n_steps)
     start = problem.start_utc
-    return Frozen(previous, offset, steps, start, start + timedelta(seconds=steps * problem.step_s), float(freeze_s))
+    kept = _shifted(commands, lead_s, steps * problem.step_s)
+    return Frozen(previous, offset, steps, start, start + timedelta(seconds=steps * problem.step_s), float(freeze_s),
+                  kept)
+
+
+def _shifted(commands: list[Command], lead_s: float, span_s: float) -> list[Command]:
+    """The commands inside ``[lead_s, lead_s + span_s)`` of the kept plan, times from ``lead_s``;
+    a command cut by the span keeps the share of its transmit time, bits and processing that
+    its kept part is of its length."""
+    out = []
+    for c in commands:
+        a, b = max(c.start_s - lead_s, 0.0), min(c.end_s - lead_s, span_s)
+        if b <= a:
+            continue
+        f = (b - a) / c.duration_s if c.duration_s > 0 else 0.0
+        out.append(replace(c, start_s=a, end_s=b, tx_s=c.tx_s * f, bits=c.bits * f,
+                           processed_bits=None if c.processed_bits is None else c.processed_bits * f))
+    return out
 
 
 def _paid_at(problem: ScheduleProblem, tx: np.ndarray, boundary: int, paid0: np.ndarray) -> np.ndarray:
@@ -171,6 +219,7 @@ def _part(sched: Schedule, name: str, a: int, b: int):
 
 
 def _frozen_schedule(frozen: Frozen) -> Schedule:
+    """The previous plan's decisions over the frozen steps (``schedule.npz``)."""
     prev, a = frozen.previous.schedule, frozen.offset
     b = a + frozen.steps
     arrays = {n: _part(prev, n, a, b) for n in ("duty", "tx_time", "bits", "processed_bits", "collected_bits",
@@ -178,6 +227,128 @@ def _frozen_schedule(frozen: Frozen) -> Schedule:
                                                "mode_collected_bits")}
     return Schedule(**arrays, method="kept", status="heuristic", link=prev.link, fidelity=prev.fidelity,
                     perpetual="off")
+
+
+def _step_overlaps(c: Command, dt: float, T: int) -> tuple[np.ndarray, np.ndarray]:
+    """``(steps, seconds)``: the steps command ``c`` overlaps and for how long [s]."""
+    t0, t1 = int(math.floor(c.start_s / dt)), min(int(math.ceil(c.end_s / dt)), T)
+    t = np.arange(t0, max(t1, t0))
+    sec = np.clip(np.minimum((t + 1) * dt, c.end_s) - np.maximum(t * dt, c.start_s), 0.0, None)
+    return t, sec
+
+
+def _neighbour_mode(p, ordered: list[Command], i: int, s: int, t: int) -> int | None:
+    """The mode a slew's time is booked to in the step model: of the rows either side, the one
+    with the higher load in step ``t``."""
+    names = []
+    for step in (-1, 1):
+        j = i + step
+        while 0 <= j < len(ordered) and ordered[j].is_slew:
+            j += step
+        if 0 <= j < len(ordered):
+            names.append(p.mode_names.index(ordered[j].mode))
+    return max(names, key=lambda m: p.load_stm_w[s, t, m]) if names else None
+
+
+def _data_room(p, s: int) -> np.ndarray:
+    """(T, G, K) seconds of each step a used pass can carry data in: the view less the set-up
+    (none for a pass set up before the horizon)."""
+    share = p.setup_share[s].copy()
+    ps = p.link_passes
+    for i in np.flatnonzero((ps.satellite == s) & (ps.start == 0)):
+        share[:, ps.station[i]] *= ~p.setup_paid[s, ps.station[i]][None, :]
+    return np.clip(p.visible[s][:, :, None] - share, 0.0, None) * p.step_s
+
+
+def _lay_data(p, s: int, c: Command, t: np.ndarray, sec: np.ndarray, room: np.ndarray, cap: np.ndarray,
+              tx: np.ndarray, bits: np.ndarray) -> None:
+    """Book a data row's transmit time and bits on its steps: on the seconds of each step where
+    its station is in view after the set-up and the link carries its rate, pro rata."""
+    for g_name in c.stations:
+        g = p.station_names.index(g_name)
+        ks = [p.radio_names.index(k) for k in c.radios if cap[:, g, p.radio_names.index(k)].any()]
+        if not ks:
+            continue
+        k = ks[0]
+        ok = cap[t, g, k] >= (c.rate_bps or 0.0) * (1 - 1e-6)
+        avail = np.minimum(sec, room[t, g, k]) * ok
+        weight = avail if avail.sum() > 1e-9 else sec
+        share = weight / weight.sum() if weight.sum() > 0 else weight
+        tx[s, t, g, k] += c.tx_s / len(c.stations) * share / p.step_s
+        bits[s, t, g, k] += c.bits / len(c.stations) * share
+
+
+def commands_schedule(p, commands: list[Command], fallback: Schedule | None = None) -> Schedule:
+    """The decisions per step of ``p`` that ``commands`` (times from ``p``'s start) fly.
+
+    Each row's time is its mode's duty in the steps it overlaps (a slew's, the duty of the
+    neighbouring mode with the higher load); a data row's transmit time and bits go to the
+    steps where its station is in view after the set-up and the link carries its rate, in
+    proportion to those seconds; a row's ``processed_bits`` to its steps in proportion to its
+    time there; collection at the collecting modes' rate; a keyed block with data marks its
+    pass used.  ``fallback``: the decisions whose processing, collection and used passes a
+    file without ``processed_bits`` takes."""
+    S, T, M, G, K = p.n_sat, p.n_steps, p.n_modes, p.n_stations, p.n_radios
+    dt = p.step_s
+    duty, proc = np.zeros((S, T, M)), np.zeros((S, T))
+    tx, bits = np.zeros((S, T, G, K)), np.zeros((S, T, G, K))
+    used = np.zeros((S, T, G, K), bool)
+    cap = p.rate_cap_bps(with_eta=True)
+    for s, name in enumerate(p.satellite_names):
+        ordered = sorted((c for c in commands if c.satellite == name), key=lambda c: (c.start_s, c.end_s))
+        room = _data_room(p, s)
+        for i, c in enumerate(ordered):
+            t, sec = _step_overlaps(c, dt, T)
+            for tt, ss in zip(t, sec):
+                m = _neighbour_mode(p, ordered, i, s, tt) if c.is_slew else p.mode_names.index(c.mode)
+                if m is not None:
+                    duty[s, tt, m] += ss / dt
+            if c.processed_bits and c.duration_s > 0:
+                proc[s, t] += c.processed_bits * sec / c.duration_s
+            if c.sends and c.stations and not c.is_slew:
+                _lay_data(p, s, c, t, sec, room, cap[s], tx, bits)
+        _mark_used(p, s, tx, used)
+    collected = (duty * p.collect_stm_bps * dt).sum(axis=2)
+    extra = {}
+    if fallback is not None and is_legacy(commands):
+        proc, collected, used = fallback.processed_bits, fallback.collected_bits, fallback.pass_used
+        extra = {"mode_processed_bits": fallback.mode_processed_bits, "mode_collected_bits": fallback.mode_collected_bits}
+    return Schedule(duty=duty, tx_time=tx, bits=bits, processed_bits=proc, collected_bits=collected,
+                    pass_used=np.asarray(used, bool), method="kept", status="heuristic",
+                    link=fallback.link if fallback is not None else "linear",
+                    fidelity=fallback.fidelity if fallback is not None else "topological", perpetual="off", **extra)
+
+
+def _mark_used(p, s: int, tx: np.ndarray, used: np.ndarray) -> None:
+    """The first step of every pass of ``p.link_passes`` that carries data (not one set up before the horizon)."""
+    ps = p.link_passes
+    for i in np.flatnonzero(ps.satellite == s):
+        g, a, b = ps.station[i], ps.start[i], ps.stop[i]
+        for k in np.flatnonzero(tx[s, a:b, g].sum(axis=0) > 1e-9):
+            if not (a == 0 and p.setup_paid[s, g, k]):
+                used[s, a, g, k] = True
+
+
+def replay_frozen(frozen: Frozen, built, fidelity: str) -> list[dict]:
+    """The kept commands of the frozen span flown at 1 s from the plan's start state
+    (:func:`~swarmsched.judge.command_replay.replay_commands`, the replay of ``swarmsched
+    check``): their ``battery_below_min`` violations, each with its line in the kept
+    ``commands.csv``."""
+    p = built.problem
+    span_s = frozen.steps * p.step_s
+    fine = one_second(built.scenario, span_s, fidelity, built.f_dr_override, bool(getattr(built, "eol", False)))
+    planned = _frozen_schedule(frozen).processed_bits if frozen.legacy else None
+    out = []
+    for s, sc in enumerate(built.scenario.spacecraft):
+        name = p.satellite_names[s]
+        mine = [c for c in frozen.commands if c.satellite == name]
+        if not mine or name not in fine:
+            continue
+        rep = replay_commands(mine, fine[name], transitions(sc.model), e0_j=float(p.battery_initial_j[s]),
+                              start_utc=frozen.start_utc, raw0_bits=float(p.raw_initial_bits[s]),
+                              planned_bits=None if planned is None else np.asarray(planned, float)[s])
+        out += rep.violations
+    return out
 
 
 def _join(problem: ScheduleProblem, first: Schedule, p_first, rest: Schedule, p_rest) -> dict:
@@ -198,11 +369,11 @@ def plan_kept(problem: ScheduleProblem, frozen: Frozen, method: str, *, fidelity
     """The plan of ``problem`` whose first ``frozen.steps`` steps are the kept plan's (module
     docstring): ``(schedule, trace)``, judged on the whole horizon."""
     n, T = frozen.steps, problem.n_steps
-    first = _frozen_schedule(frozen)
+    p_first = problem.window(0, n)
+    first = commands_schedule(p_first, frozen.commands, _frozen_schedule(frozen))
     if first.link == "shannon" and method != "conic" or first.link != "shannon" and method == "conic":
         raise InputError.one(frozen.previous.folder, "method", frozen.previous.schedule.method,
                              f"a plan with the same link model as --method {method} (linear or Shannon)")
-    p_first = problem.window(0, n)
     t_first = simulate(p_first, first)
     if n >= T:
         sched = replace(first, method=f"kept ({frozen.previous.schedule.method})")

@@ -7,7 +7,7 @@ compared, and for the SoC (points, 100 x fraction) and, where telemetry has them
 raw and processed buffers (bits): the largest absolute difference, the RMS difference,
 the bias (mean of measured minus predicted) and the first time the SoC difference exceeds
 the threshold.  Rows outside the plan's span, or of satellites it does not fly, are
-counted, not compared.
+counted, not compared; a file with no row to compare is bad input (InputError: it says why).
 
 :func:`export_telemetry` writes the plan's own prediction as a telemetry file, sampled every
 ``every_s`` and perturbed by a stated SoC offset and drift: the way to rehearse the loop (and
@@ -22,6 +22,7 @@ from pathlib import Path
 
 import numpy as np
 
+from swarmsched.errors import InputError
 from swarmsched.files import save_figure, write_atomic
 from swarmsched.geometry.timegrid import iso_utc
 from swarmsched.jsonout import SCHEMA_VERSION
@@ -86,13 +87,18 @@ def compare_telemetry(plan_dir, telemetry_file, threshold_points: float = DEFAUL
     names = set(p.satellite_names)
     skipped["unknown_satellite"] = sum(1 for r in rows if r.satellite not in names)
     compared = [v for v in sats.values() if v["rows"]]
+    if not compared:
+        end = iso_utc(p.start_utc + timedelta(seconds=horizon))
+        raise InputError.one(str(telemetry_file), "rows", f"{len(rows)} row(s): {skipped['outside_plan']} outside "
+                             f"the plan's span, {skipped['unknown_satellite']} of satellites it does not fly",
+                             f"at least one row of {', '.join(p.satellite_names)} between {iso_utc(p.start_utc)} "
+                             f"and {end} (nothing to compare the plan with)")
     doc = {"schema_version": SCHEMA_VERSION, "plan": str(plan_dir), "telemetry": {"file": str(telemetry_file),
            "sha256": sha, "rows": len(rows)}, "plan_start_utc": iso_utc(p.start_utc),
            "plan_end_utc": iso_utc(p.start_utc + timedelta(seconds=horizon)), "threshold_points": float(threshold_points),
            "prediction": "step replay of schedule.npz on problem.npz, linear between step boundaries",
-           "within_threshold": bool(compared) and all(v["within_threshold"] for v in compared),
-           "satellites": sats, "skipped_rows": skipped,
-           "reason": None if compared else "no telemetry row inside the plan's span for any of its satellites"}
+           "within_threshold": all(v["within_threshold"] for v in compared),
+           "satellites": sats, "skipped_rows": skipped, "reason": None}
     return doc, series
 
 

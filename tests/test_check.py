@@ -304,3 +304,37 @@ def test_a_legacy_file_says_what_it_does_not_check(plan, capsys):
     assert code == 0 and len(doc["notes"]) == 1 and "min_dwell, slew" in doc["notes"][0]
     assert main(["check", str(plan)]) == 0
     assert "note: commands.csv has no processed_bits column" in capsys.readouterr().out
+
+
+def test_parser_reads_the_contract_and_names_a_bad_cell():
+    from swarmsched.errors import InputError
+    from swarmsched.problem.commands import COMMAND_COLUMNS, parse_commands
+    start = _utc("2025-03-20T00:00:00Z")
+    head = ",".join(COMMAND_COLUMNS)
+    row = "CUBE-1,2025-03-20T00:00:00.000Z,2025-03-20T00:01:00.500Z,60.5,slew,sun->nadir,,,0,,0,0"
+    (c,) = parse_commands(f"{head}\n{row}\n", "x.csv", start)
+    assert c.is_slew and c.slew_attitudes == ("sun", "nadir") and c.rate_bps is None
+    assert c.duration_s == pytest.approx(60.5) and c.processed_bits == 0.0 and c.line == 2
+    with pytest.raises(InputError) as e:
+        parse_commands(f"{head}\n{row.replace('sun->nadir', 'nadir')}\n", "x.csv", start)
+    assert str(e.value).startswith("x.csv: line 2: attitude: got 'nadir'; expected FROM->TO")
+    with pytest.raises(InputError) as e:
+        parse_commands(f"{head}\n{row.replace(',0,,0,0', ',5,,5000,0')}\n", "x.csv", start)
+    assert str(e.value).startswith("x.csv: line 2: rate_bps: got ''; expected the rate of a row that sends")
+    with pytest.raises(InputError) as e:
+        parse_commands(f"{head}\n{row[:-1]}-1\n", "x.csv", start)
+    assert str(e.value) == "x.csv: line 2: processed_bits: got '-1'; expected a finite number >= 0"
+
+
+def test_transitions_of_a_model_with_and_without_the_keys():
+    """Defaults 60 s; a pair override in either direction, by label or profile name; the rate
+    form 180 deg / rate + settle (the worst-case angle)."""
+    from swarmsched.problem.commands import transitions
+    bare = transitions({"modes": [{"name": "idle"}, {"name": "image"}]})
+    assert bare.dwell_s("idle") == 60.0 and bare.slew_time_s("sun", "nadir") == 60.0
+    assert set(bare.defaulted) == {"min_dwell_s", "slew"}
+    t = transitions({"modes": [{"name": "idle", "min_dwell_s": 120.0}],
+                     "slew": {"rate_deg_s": 3.0, "settle_s": 10.0, "pairs": [{"from": "sun", "to": "gs-track",
+                                                                              "slew_s": 90.0}]}})
+    assert t.dwell_s("idle") == 120.0 and t.slew_time_s("gs-track(axis=sband)", "sun") == 90.0
+    assert t.slew_time_s("sun", "nadir") == pytest.approx(180.0 / 3.0 + 10.0)

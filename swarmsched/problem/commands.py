@@ -211,8 +211,8 @@ class Transitions:
     min_dwell_s : mode name -> shortest mode block [s]
     slew_s : slew time of an attitude change without its own [s]
     pairs : (from, to) attitude (label or profile name) -> slew time [s], either direction
-    settle_s, rate_deg_s : the rate form (``rate_deg_s`` None: not used); the angle between two
-        profiles changes along the orbit, so the rules hold the settle time as the least slew
+    settle_s, rate_deg_s : the rate form (``rate_deg_s`` None: not used): a change takes
+        ``180 deg / rate_deg_s + settle_s`` (the worst-case angle) unless ``slew_s`` is given
     load_w : load during a slew [W]; None: the higher of the neighbouring modes' loads
     defaulted : the keys the model does not give, which took their defaults
     """
@@ -234,8 +234,6 @@ class Transitions:
         for key in ((a, b), (b, a), (_bare(a), _bare(b)), (_bare(b), _bare(a))):
             if key in self.pairs:
                 return float(self.pairs[key])
-        if self.rate_deg_s is not None:
-            return float(self.settle_s)
         return float(self.slew_s)
 
 
@@ -246,7 +244,7 @@ def transitions(model) -> Transitions:
     dwell = {}
     for mode in _get(model, "modes") or []:
         value = _get(mode, "min_dwell_s")
-        dwell[mode.name] = DEFAULT_MIN_DWELL_S if value is None else float(value)
+        dwell[_get(mode, "name")] = DEFAULT_MIN_DWELL_S if value is None else float(value)
         if value is None and "min_dwell_s" not in defaulted:
             defaulted.append("min_dwell_s")
     slew = _get(model, "slew")
@@ -255,8 +253,10 @@ def transitions(model) -> Transitions:
     pairs = {}
     for pair in _get(slew, "pairs") or []:
         pairs[(str(_get(pair, "from", _get(pair, "from_"))), str(_get(pair, "to")))] = float(_get(pair, "slew_s"))
-    rate = _get(slew, "rate_deg_s")
+    rate, settle = _get(slew, "rate_deg_s"), float(_get(slew, "settle_s", 0.0) or 0.0)
     load = _get(slew, "load_w")
-    return Transitions(dwell, float(_get(slew, "slew_s", DEFAULT_SLEW_S) or DEFAULT_SLEW_S), pairs,
-                       float(_get(slew, "settle_s", 0.0) or 0.0), None if rate is None else float(rate),
+    change = _get(slew, "slew_s")
+    if change is None:
+        change = DEFAULT_SLEW_S if rate is None else 180.0 / float(rate) + settle
+    return Transitions(dwell, float(change), pairs, settle, None if rate is None else float(rate),
                        None if load is None else float(load), tuple(defaulted))

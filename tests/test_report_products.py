@@ -265,3 +265,35 @@ def test_user_guide_example_plans_every_pass():
     assert len(rows) == 4 and all(r["used"] for r in rows)
     # S-band closes at 1 Mbit/s with margin: the 3 m dish and a 6 dBi patch at <= 2500 km
     assert all(r["margin_db"] > 3.0 for r in rows)
+
+
+def test_gantt_draws_slews_and_keyed_blocks_from_the_command_rows():
+    """The contract rows of the 3U pass (tests/test_check.py): one slew row on the Gantt per slew
+    row, the one set-up row hatched, the one data row edged."""
+    from datetime import timedelta
+
+    from matplotlib.collections import PolyCollection
+
+    from swarmsched.problem.commands import Command
+    from swarmsched.report.figures import modes_figure
+    start = datetime(2025, 3, 20, 11, 30, tzinfo=timezone.utc)
+    built = build(load_scenario(str(ROOT / "instances" / "cubesat-3u-day.yaml")).model_copy(
+        update={"start_utc": start, "duration_s": 1800.0}))
+    track = "gs-track(axis=sband)"
+    rows = [(0, 616, "idle", "sun", (), (), 0.0), (616, 676, "slew", f"sun->{track}", (), (), 0.0),
+            (676, 706, "s-pass", track, ("sband",), ("munich",), 0.0),
+            (706, 956, "s-pass", track, ("sband",), ("munich",), 250.0),
+            (956, 1016, "slew", f"{track}->sun", (), (), 0.0), (1016, 1800, "idle", "sun", (), (), 0.0)]
+    cmds = [Command(i + 2, "CUBE-1", a, b, m, att, r, g, tx, 1e6 if tx else None, tx * 1e6, 0.0)
+            for i, (a, b, m, att, r, g, tx) in enumerate(rows)]
+    sched = solve(built.problem, "greedy")
+    fig = modes_figure(built, sched, simulate(built.problem, sched), commands=cmds)
+    ax = fig.axes[0]
+    assert [t.get_text() for t in ax.get_yticklabels()][-1] == "slew"
+    bars = [c for c in ax.collections if isinstance(c, PolyCollection)]
+    hatched = [c for c in bars if c.get_hatch() == "////"]
+    slews = [c for c in bars if c.get_hatch() == "xx"]
+    assert len(hatched) == 1 and len(slews) == 1 and len(slews[0].get_paths()) == 2
+    x0 = hatched[0].get_paths()[0].vertices[:, 0].min()
+    import matplotlib.dates as mdates
+    assert mdates.num2date(x0) == pytest.approx(start + timedelta(seconds=676), abs=timedelta(seconds=0.01))

@@ -4,13 +4,15 @@
   axis (seed 002 Fig. 3a);
 * ``data.png``: raw and downlink buffers and the cumulative downlinked data [Mbit] (Fig. 3b);
 * ``rates.png``: collection, processing and downlink rates [bit/s], log scale (Fig. 2b);
-* ``modes.png``: a Gantt chart of the commands flown (:mod:`swarmsched.report.commands`),
-  one row per mode of the model, unused modes included (a command shorter than
+* ``modes.png``: a Gantt chart of the commands flown, drawn from the ``commands.csv`` rows
+  (:mod:`swarmsched.report.commands`, read back by :mod:`swarmsched.problem.commands`): one
+  row per mode of the model, unused modes included, and a row of slews; a keyed block's
+  set-up (keyed, no data) hatched, its data rows edged (a command shorter than
   :data:`MIN_BAR_SHARE` of the horizon is drawn that wide, so that it shows).
 
 Every panel shades the satellite's eclipses (grey) and its access windows (green: used by the
 plan, blue: not used).  Every number comes from the replay (``Trace``) except the commands,
-which are the schedule's decisions put in flyable order.  Files are written atomically
+which are the plan's ``commands.csv``.  Files are written atomically
 (:func:`swarmsched.files.save_figure`).
 """
 from __future__ import annotations
@@ -21,8 +23,9 @@ import numpy as np
 
 from swarmsched.constants import J_PER_WH
 from swarmsched.files import save_figure
-from swarmsched.report.commands import satellite_slices
-from swarmsched.report.tables import _seen
+from swarmsched.problem.commands import parse_commands
+from swarmsched.report.commands import command_rows
+from swarmsched.report.tables import rows_to_csv
 
 __all__ = ["plan_figures", "write_figures", "FIGURE_NAMES"]
 
@@ -203,36 +206,82 @@ def rates_figure(built, schedule, trace):
     return _series_figure(built, trace, 2.6, "rates (step means)", draw)
 
 
-def modes_figure(built, schedule, trace):
-    """Gantt chart of the commands (flyable order), every mode of the model a row."""
+def _bar(c, t0: float, horizon_s: float) -> tuple[float, float]:
+    return t0 + c.start_s / 86400.0, max(c.end_s - c.start_s, MIN_BAR_SHARE * horizon_s) / 86400.0
+
+
+def _gantt_panel(ax, p, cmds: list, t0: float, cmap) -> tuple[set, set]:
+    """One satellite's commands as bars: each mode a row (a keyed row's set-up hatched, its data
+    edged), the slews on a last row; ``(modes flown, kinds drawn among set-up, data, slew)``."""
+    bars: dict[int, list] = {}
+    setup, data, slews = [], [], []
+    for c in cmds:
+        bar = _bar(c, t0, p.horizon_s)
+        if c.is_slew:
+            slews.append(bar)
+            continue
+        m = p.mode_names.index(c.mode)
+        bars.setdefault(m, []).append(bar)
+        if c.radios and c.stations:
+            (data if c.sends else setup).append((m, bar))
+    for m, spans in bars.items():
+        ax.broken_barh(spans, (m - 0.4, 0.8), color=cmap(MODE_COLORS[m % len(MODE_COLORS)]), lw=0, zorder=2)
+    for m, bar in setup:
+        ax.broken_barh([bar], (m - 0.4, 0.8), facecolor="white", edgecolor="0.2", hatch="////", lw=0.6, zorder=3)
+    for m, bar in data:
+        ax.broken_barh([bar], (m - 0.4, 0.8), facecolor="none", edgecolor="black", lw=0.9, zorder=3)
+    if slews:
+        ax.broken_barh(slews, (p.n_modes - 0.4, 0.8), facecolor="0.45", edgecolor="0.2", hatch="xx", lw=0.4,
+                       zorder=2)
+    kinds = {k for k, on in (("set-up", setup), ("data", data), ("slew", slews)) if on}
+    return set(bars), kinds
+
+
+def _gantt_patches(kinds: set) -> list:
+    from matplotlib.patches import Patch
+    patches = {"set-up": Patch(facecolor="white", edgecolor="0.2", hatch="////", label="set-up (keyed, no data)"),
+               "data": Patch(facecolor="none", edgecolor="black", label="data"),
+               "slew": Patch(facecolor="0.45", edgecolor="0.2", hatch="xx", label="slew")}
+    return [v for k, v in patches.items() if k in kinds]
+
+
+def plan_commands(built, schedule, trace) -> list:
+    """The plan's ``commands.csv`` rows (:func:`~swarmsched.report.commands.command_rows`) read
+    back by the one parser (:func:`swarmsched.problem.commands.parse_commands`)."""
+    text = rows_to_csv(command_rows(built, schedule, trace))
+    return parse_commands(text, "commands.csv", built.times_utc[0]) if text else []
+
+
+def modes_figure(built, schedule, trace, commands: list | None = None):
+    """Gantt chart of the commands (``commands.csv`` as written, or ``commands``: parsed rows),
+    every mode of the model a row, slews on a row of their own, each keyed block's set-up
+    hatched and its data edged."""
     import matplotlib.dates as mdates
 
     plt = _plt()
     p = built.problem
-    seen = _seen(built, schedule)
+    cmds = plan_commands(built, schedule, trace) if commands is None else commands
     used = _used_windows(built, trace)
     cmap = plt.get_cmap("tab20")
     t0 = mdates.date2num(built.times_utc[0])
-    fig, axes = _panels(plt, p.n_sat, 0.7 + 0.14 * p.n_modes, "modes flown (commands)")
-    for s, (ax, name) in enumerate(zip(axes, p.satellite_names)):
+    slewing = any(c.is_slew for c in cmds)
+    rows = p.n_modes + int(slewing)
+    fig, axes = _panels(plt, p.n_sat, 0.7 + 0.14 * rows, "modes flown (commands.csv)")
+    kinds: set = set()
+    for ax, name in zip(axes, p.satellite_names):
         _shade(ax, built, name, used)
-        bars: dict[int, list] = {}
-        for sl in satellite_slices(built, seen, schedule, s):
-            width_d = max(sl.end_s - sl.start_s, MIN_BAR_SHARE * p.horizon_s) / 86400.0
-            bars.setdefault(sl.mode, []).append((t0 + sl.start_s / 86400.0, width_d))
-        for m in range(p.n_modes):
-            if m in bars:
-                ax.broken_barh(bars[m], (m - 0.4, 0.8), color=cmap(MODE_COLORS[m % len(MODE_COLORS)]), lw=0, zorder=2)
-        ax.set_yticks(range(p.n_modes))
-        ax.set_yticklabels(p.mode_names, fontsize=7)
-        for m, label in enumerate(ax.get_yticklabels()):
-            if m not in bars:
+        flown, drawn = _gantt_panel(ax, p, [c for c in cmds if c.satellite == name], t0, cmap)
+        kinds |= drawn
+        ax.set_yticks(range(rows))
+        ax.set_yticklabels(list(p.mode_names) + (["slew"] if slewing else []), fontsize=7)
+        for m, label in enumerate(ax.get_yticklabels()[:p.n_modes]):
+            if m not in flown:
                 label.set_color("0.55")         # never flown in this plan
-        ax.set_ylim(p.n_modes - 0.5, -0.5)
+        ax.set_ylim(rows - 0.5, -0.5)
         ax.set_xlim(t0, t0 + p.horizon_s / 86400.0)
         ax.set_ylabel(name)
         _utc_axis(ax)
-    _legend(axes[0], _legend_patches())
+    _legend(axes[0], _legend_patches() + _gantt_patches(kinds))
     axes[-1].set_xlabel("UTC (grey labels: modes not flown)")
     fig.tight_layout()
     return fig

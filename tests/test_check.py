@@ -56,8 +56,11 @@ def _write(folder, rows):
 
 
 def _check_json(capsys, folder):
+    import jsonschema
     code = main(["check", str(folder), "--json"])
-    return code, json.loads(capsys.readouterr().out)
+    doc = json.loads(capsys.readouterr().out)
+    jsonschema.validate(doc, json.loads((ROOT / "docs" / "json-schema" / "check.json").read_text()))
+    return code, doc
 
 
 def test_check_reads_the_columns_solve_writes():

@@ -341,3 +341,27 @@ def test_transitions_of_a_model_with_and_without_the_keys():
                                                                               "slew_s": 90.0}]}})
     assert t.dwell_s("idle") == 120.0 and t.slew_time_s("gs-track(axis=sband)", "sun") == 90.0
     assert t.slew_time_s("sun", "nadir") == pytest.approx(180.0 / 3.0 + 10.0)
+
+
+def test_command_replay_hand_solved():
+    """1 s replay of hand-made rows (no sun; idle 1 W, downlink 3 W, set-up 50 J): idle 60 s, a
+    60 s slew between idle and downlink (at the higher load, 3 W), a keyed block 120-180 s,
+    60 s keyed with no station, a second block 240-300 s with no set-up row: two set-ups paid.
+    Drawn: 60 + 180 + 3 x 180 + 2 x 50 = 880 J."""
+    from swarmsched.judge.command_replay import OneSecond, replay_commands, setup_draws
+    from swarmsched.problem.commands import Command, transitions
+    from swarmsched.problem.problem import ScheduleProblem
+    p = ScheduleProblem.tiny(np.zeros(300), np.ones(300), step_s=1.0, setup_energy_j=50.0, capacity_j=1e4,
+                             initial_j=1e4, setup_time_s=np.array([[30.0]]))
+    one = OneSecond(p, [("gs0", 0.0, 300.0)], p.rate_cap_bps()[0], np.ones((1, 1), bool))
+    k, g = ("radio0",), ("gs0",)
+    rows = [(0, 60, "idle", "a", (), (), 0.0), (60, 120, "slew", "a->b", (), (), 0.0),
+            (120, 150, "downlink", "b", k, g, 0.0), (150, 180, "downlink", "b", k, g, 30.0),
+            (180, 240, "downlink", "b", k, (), 0.0), (240, 300, "downlink", "b", k, g, 60.0)]
+    cmds = [Command(i + 2, "sat0", a, b, m, att, r, st, tx, 1000.0 if tx else None, 1000.0 * tx, 0.0)
+            for i, (a, b, m, att, r, st, tx) in enumerate(rows)]
+    assert setup_draws(cmds, p, one) == [(0, 120.0), (0, 240.0)]
+    rep = replay_commands(cmds, one, transitions({"modes": []}), e0_j=1e4, start_utc=_utc("2025-03-20T00:00:00Z"))
+    assert rep.energy_j[-1] == pytest.approx(1e4 - 880.0, abs=1e-9)
+    assert rep.energy_j[120] == pytest.approx(1e4 - 60.0 - 180.0, abs=1e-9)
+    assert rep.downlinked_bits == pytest.approx(90000.0) and rep.violations == []

@@ -322,3 +322,29 @@ def test_replay_without_a_comparable_row_is_bad_input(day1, tmp_path, capsys):
     assert code == 2 and out == "" and len(err.strip().splitlines()) == 1
     assert "2 row(s): 1 outside the plan's span, 1 of satellites it does not fly" in err
     assert "at least one row of CUBE-1 between 2025-03-20T00:00:00Z and 2025-03-21T00:00:00Z" in err
+
+
+def test_kept_contract_commands_laid_on_the_steps_hand_solved():
+    """Four 60 s steps, no sun, the station in view in steps 1-2 (a pass from 60 s), set-up 30 s
+    and 50 J, 1000 bit/s, idle 1 W, transmitter 2 W.  The contract rows: idle, the set-up row
+    60-90 s, data 90-180 s (90 s, 90 kbit), idle.  On the steps: the data go 30 s in step 1
+    (after the set-up) and 60 s in step 2; the pass is used at step 1; the replay carries
+    90 kbit and ends at 1e4 - 1 x 240 - 2 x 120 - 50 J."""
+    from swarmsched.ops.keep import commands_schedule
+    from swarmsched.problem.commands import Command
+    p = ScheduleProblem.tiny(np.zeros(4), np.array([0.0, 1.0, 1.0, 0.0]), setup_time_s=np.array([[30.0]]),
+                             setup_energy_j=50.0, capacity_j=1e4, initial_j=1e4)
+    rows = [(0, 60, "idle", (), (), 0.0, None, 0.0), (60, 90, "downlink", ("radio0",), ("gs0",), 0.0, None, 0.0),
+            (90, 180, "downlink", ("radio0",), ("gs0",), 90.0, 1000.0, 90000.0),
+            (180, 240, "idle", (), (), 0.0, None, 0.0)]
+    cmds = [Command(i + 2, "sat0", a, b, m, "any", r, g, tx, rate, bits, 0.0)
+            for i, (a, b, m, r, g, tx, rate, bits) in enumerate(rows)]
+    sched = commands_schedule(p, cmds)
+    assert sched.duty[0].tolist() == [[1.0, 0.0], [0.0, 1.0], [0.0, 1.0], [1.0, 0.0]]
+    assert sched.tx_time[0, :, 0, 0].tolist() == pytest.approx([0.0, 0.5, 1.0, 0.0])
+    assert sched.bits[0, :, 0, 0].tolist() == pytest.approx([0.0, 30000.0, 60000.0, 0.0])
+    assert np.flatnonzero(sched.pass_used[0, :, 0, 0]).tolist() == [1]
+    trace = simulate(p, sched)
+    assert not trace.violations
+    assert trace.downlinked_bits == pytest.approx(90000.0)
+    assert trace.energy_j[0, -1] == pytest.approx(1e4 - 240.0 - 2.0 * 120.0 - 50.0, abs=1e-6)

@@ -35,8 +35,7 @@ from pathlib import Path
 from swarmsched.errors import InputError
 
 __all__ = ["Command", "COMMAND_COLUMNS", "LEGACY_COLUMNS", "SLEW_MODE", "read_commands", "parse_commands",
-           "is_legacy", "Transitions", "transitions", "DEFAULT_MIN_DWELL_S", "DEFAULT_SLEW_S",
-           "attitude_label"]
+           "is_legacy", "Transitions", "transitions", "DEFAULT_MIN_DWELL_S", "DEFAULT_SLEW_S"]
 
 #: Columns of ``commands.csv``, in order (the writer's and the parser's).
 COMMAND_COLUMNS = ("satellite", "start_utc", "end_utc", "duration_s", "mode", "attitude", "radios",
@@ -189,13 +188,6 @@ def _get(obj, key, default=None):
     if isinstance(obj, dict):
         return obj.get(key, default)
     return getattr(obj, key, default)
-
-
-def attitude_label(mode) -> str:
-    """The attitude column of a mode: its profile, with its options (``psi-cone(psi_deg=45)``)."""
-    opts = _get(mode, "attitude_options") or {}
-    extra = ",".join(f"{k}={v}" for k, v in sorted(opts.items()))
-    return f"{mode.attitude}({extra})" if extra else str(mode.attitude)
 
 
 def _bare(label: str) -> str:

@@ -348,3 +348,16 @@ def test_kept_contract_commands_laid_on_the_steps_hand_solved():
     assert not trace.violations
     assert trace.downlinked_bits == pytest.approx(90000.0)
     assert trace.energy_j[0, -1] == pytest.approx(1e4 - 240.0 - 2.0 * 120.0 - 50.0, abs=1e-6)
+
+
+def test_kept_slew_rows_are_booked_to_the_higher_load_neighbour():
+    """A 30 s slew between idle (1 W) and downlink (3 W) at the end of step 0: in the step model
+    it is downlink time (the higher load), so step 0 is half idle, half downlink."""
+    from swarmsched.ops.keep import commands_schedule
+    from swarmsched.problem.commands import Command
+    p = ScheduleProblem.tiny(np.zeros(2), np.array([0.0, 1.0]))
+    cmds = [Command(2, "sat0", 0, 30, "idle", "a", (), (), 0.0, None, 0.0, 0.0),
+            Command(3, "sat0", 30, 60, "slew", "a->b", (), (), 0.0, None, 0.0, 0.0),
+            Command(4, "sat0", 60, 120, "downlink", "b", ("radio0",), (), 0.0, None, 0.0, 0.0)]
+    sched = commands_schedule(p, cmds)
+    assert sched.duty[0].tolist() == [[0.5, 0.5], [0.0, 1.0]]

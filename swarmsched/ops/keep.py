@@ -281,16 +281,17 @@ def _lay_data(p, s: int, c: Command, t: np.ndarray, sec: np.ndarray, room: np.nd
 def commands_schedule(p, commands: list[Command], fallback: Schedule | None = None) -> Schedule:
     """The decisions per step of ``p`` that ``commands`` (times from ``p``'s start) fly.
 
-    Each row's time is its mode's duty in the steps it overlaps (a slew's, the duty of the
-    neighbouring mode with the higher load); a data row's transmit time and bits go to the
-    steps where its station is in view after the set-up and the link carries its rate, in
-    proportion to those seconds; a row's ``processed_bits`` to its steps in proportion to its
-    time there; collection at the collecting modes' rate; a keyed block with data marks its
-    pass used.  ``fallback``: the decisions whose processing, collection and used passes a
-    file without ``processed_bits`` takes."""
+    Each row's time is its mode's duty in the steps it overlaps (a slew's: :func:`_book_slews`);
+    a data row's transmit time and bits go to the steps where its station is in view after
+    the set-up and the link carries its rate, in proportion to those seconds; a row's
+    ``processed_bits`` to its steps in proportion to its time there; collection at the
+    collecting modes' rate; a keyed block with data marks its pass used.  ``fallback``: the
+    decisions whose processing, collection and used passes a file without ``processed_bits``
+    takes."""
     S, T, M, G, K = p.n_sat, p.n_steps, p.n_modes, p.n_stations, p.n_radios
     dt = p.step_s
     duty, proc = np.zeros((S, T, M)), np.zeros((S, T))
+    slew_s, slew_mode = np.zeros((S, T)), np.full((S, T), -1)
     tx, bits = np.zeros((S, T, G, K)), np.zeros((S, T, G, K))
     used = np.zeros((S, T, G, K), bool)
     cap = p.rate_cap_bps(with_eta=True)
@@ -299,15 +300,19 @@ def commands_schedule(p, commands: list[Command], fallback: Schedule | None = No
         room = _data_room(p, s)
         for i, c in enumerate(ordered):
             t, sec = _step_overlaps(c, dt, T)
-            for tt, ss in zip(t, sec):
-                m = _neighbour_mode(p, ordered, i, s, tt) if c.is_slew else p.mode_names.index(c.mode)
-                if m is not None:
-                    duty[s, tt, m] += ss / dt
+            if c.is_slew:
+                slew_s[s, t] += sec
+                for tt in t:
+                    m = _neighbour_mode(p, ordered, i, s, tt)
+                    slew_mode[s, tt] = -1 if m is None else m
+                continue
+            duty[s, t, p.mode_names.index(c.mode)] += sec / dt
             if c.processed_bits and c.duration_s > 0:
                 proc[s, t] += c.processed_bits * sec / c.duration_s
-            if c.sends and c.stations and not c.is_slew:
+            if c.sends and c.stations:
                 _lay_data(p, s, c, t, sec, room, cap[s], tx, bits)
         _mark_used(p, s, tx, used)
+    duty = _book_slews(duty, slew_s, slew_mode, dt)
     collected = (duty * p.collect_stm_bps * dt).sum(axis=2)
     extra = {}
     if fallback is not None and is_legacy(commands):
@@ -317,6 +322,15 @@ def commands_schedule(p, commands: list[Command], fallback: Schedule | None = No
                     pass_used=np.asarray(used, bool), method="kept", status="heuristic",
                     link=fallback.link if fallback is not None else "linear",
                     fidelity=fallback.fidelity if fallback is not None else "topological", perpetual="off", **extra)
+
+
+def _book_slews(duty: np.ndarray, slew_s: np.ndarray, slew_mode: np.ndarray, dt: float) -> np.ndarray:
+    """``duty`` with each step's slew seconds (S, T) booked to the mode ``slew_mode`` (S, T):
+    the neighbouring mode with the higher load (the step model has no slew of its own)."""
+    out = duty.copy()
+    s, t = np.nonzero((slew_s > 0) & (slew_mode >= 0))
+    np.add.at(out, (s, t, slew_mode[s, t]), slew_s[s, t] / dt)
+    return out
 
 
 def _mark_used(p, s: int, tx: np.ndarray, used: np.ndarray) -> None:

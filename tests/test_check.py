@@ -302,10 +302,16 @@ def test_a_restarted_link_pays_setup_again(tmp_path, capsys):
     assert _rules_at(doc, 7) == {"setup_time"} and {v["rule"] for v in doc["violations"]} == {"setup_time"}
 
 
-def test_a_legacy_file_says_what_it_does_not_check(plan, capsys):
-    code, doc = _check_json(capsys, plan)
+def test_a_legacy_file_says_what_it_does_not_check(plan, tmp_path, capsys):
+    """A commands.csv without the processed_bits column (as written before it existed)."""
+    folder = _copy(plan, tmp_path)
+    rows = _rows(folder)
+    for r in rows:
+        r.pop("processed_bits", None)
+    _write(folder, rows)
+    code, doc = _check_json(capsys, folder)
     assert code == 0 and len(doc["notes"]) == 1 and "min_dwell, slew" in doc["notes"][0]
-    assert main(["check", str(plan)]) == 0
+    assert main(["check", str(folder)]) == 0
     assert "note: commands.csv has no processed_bits column" in capsys.readouterr().out
 
 

@@ -56,14 +56,20 @@ def _write(folder, rows):
 
 
 def _check_json(capsys, folder):
+    import jsonschema
     code = main(["check", str(folder), "--json"])
-    return code, json.loads(capsys.readouterr().out)
+    doc = json.loads(capsys.readouterr().out)
+    jsonschema.validate(doc, json.loads((ROOT / "docs" / "json-schema" / "check.json").read_text()))
+    return code, doc
 
 
 def test_check_reads_the_columns_solve_writes():
-    from swarmsched.judge.check import COMMAND_COLUMNS
+    """The parser reads the writer's header: the contract's columns, or a file written before
+    processed_bits (read with the fallback its note states)."""
+    from swarmsched.problem.commands import COMMAND_COLUMNS, LEGACY_COLUMNS
     from swarmsched.report.commands import COMMAND_COLUMNS as WRITTEN
-    assert COMMAND_COLUMNS == WRITTEN
+    assert WRITTEN in (COMMAND_COLUMNS, LEGACY_COLUMNS)
+    assert COMMAND_COLUMNS[-1] == "processed_bits" and COMMAND_COLUMNS[:-1] == LEGACY_COLUMNS
 
 
 def test_check_passes_what_solve_wrote(plan, capsys):
@@ -350,3 +356,177 @@ def test_every_rule_has_a_negative_test():
               "station_satellites", "station_radios"}
     from swarmsched.judge.check import RULES
     assert set(RULES) - tested == {"rate_above_link"}
+
+
+# ----------------------------------------------------------------------------- dwell, slews, set-up
+CUBE = str(ROOT / "instances" / "cubesat-3u-day.yaml")
+TRACK = "gs-track(axis=sband)"
+#: A hand-written contract file for the 3U over 11:30-12:00 (the munich pass 11:41:15-11:46:01,
+#: S-band set-up 30 s): idle in sun, a 60 s slew to the station, the 30 s set-up keyed without
+#: data, 250 s of data at 1 Mbit/s inside the view, a 60 s slew back to sun, idle.
+CONTRACT_ROWS = [
+    ("11:30:00.000", "11:40:16.000", "idle", "sun", "", "", 0.0, "", 0),
+    ("11:40:16.000", "11:41:16.000", "slew", f"sun->{TRACK}", "", "", 0.0, "", 0),
+    ("11:41:16.000", "11:41:46.000", "s-pass", TRACK, "sband", "munich", 0.0, "", 0),
+    ("11:41:46.000", "11:45:56.000", "s-pass", TRACK, "sband", "munich", 250.0, "1000000.0", 250000000),
+    ("11:45:56.000", "11:46:56.000", "slew", f"{TRACK}->sun", "", "", 0.0, "", 0),
+    ("11:46:56.000", "12:00:00.000", "idle", "sun", "", "", 0.0, "", 0),
+]
+
+
+def _contract_folder(tmp_path, rows=CONTRACT_ROWS):
+    """A plan folder with the contract's commands.csv (``rows``: start, end, mode, attitude, radios,
+    stations, tx_s, rate_bps, bits) and the summary.json that names the 3U day at 11:30 for 30 min."""
+    from swarmsched.problem.commands import COMMAND_COLUMNS
+    folder = tmp_path / "contract"
+    folder.mkdir()
+    day = "2025-03-20T"
+    lines = [",".join(COMMAND_COLUMNS)]
+    for a, b, mode, att, radios, stations, tx, rate, bits in rows:
+        dur = (_utc(day + b + "Z") - _utc(day + a + "Z")).total_seconds()
+        lines.append(",".join(["CUBE-1", f"{day}{a}Z", f"{day}{b}Z", f"{dur:.3f}", mode, att, radios, stations,
+                               f"{tx}", rate, f"{bits}", "0"]))
+    (folder / "commands.csv").write_text("\n".join(lines) + "\n")
+    (folder / "summary.json").write_text(json.dumps({
+        "instance": CUBE, "fidelity": "topological",
+        "identity": {"horizon_s": 1800.0, "options": {"start": "2025-03-20T11:30:00Z"}}}))
+    return folder
+
+
+def test_contract_file_written_by_hand_is_flyable(tmp_path, capsys):
+    code, doc = _check_json(capsys, _contract_folder(tmp_path))
+    assert code == 0, doc["violations"]
+    assert doc["flyable"] and doc["commands"] == 6 and doc["notes"] == []
+
+
+def _rules_at(doc, line):
+    return {v["rule"] for v in doc["violations"] if v["line"] == line}
+
+
+def test_five_seconds_of_another_mode_break_min_dwell(tmp_path, capsys):
+    rows = list(CONTRACT_ROWS)
+    rows[0:1] = [("11:30:00.000", "11:35:00.000", "idle", "sun", "", "", 0.0, "", 0),
+                 ("11:35:00.000", "11:35:05.000", "process", "sun", "", "", 0.0, "", 0),
+                 ("11:35:05.000", "11:40:16.000", "idle", "sun", "", "", 0.0, "", 0)]
+    code = main(["check", str(_contract_folder(tmp_path, rows))])
+    out = capsys.readouterr().out
+    assert code == 1
+    # line 3 is the 5 s process row; the idle blocks either side are 300 s and 311 s
+    assert "commands.csv line 3: min_dwell: mode process flown 5.000 s (line 3); its min_dwell_s is 60 s" in out
+    assert out.count(": min_dwell:") == 1
+
+
+def test_an_attitude_change_without_its_slew_row_breaks_slew(tmp_path, capsys):
+    rows = list(CONTRACT_ROWS)
+    del rows[4]
+    rows[4] = ("11:45:56.000", "12:00:00.000", "idle", "sun", "", "", 0.0, "", 0)
+    code, doc = _check_json(capsys, _contract_folder(tmp_path, rows))
+    assert code == 1
+    assert _rules_at(doc, 6) == {"slew"}
+    assert {v["rule"] for v in doc["violations"]} == {"slew"}
+    assert f"from {TRACK} (line 5) to sun without a slew row" in doc["violations"][0]["detail"]
+
+
+def test_a_short_slew_row_and_one_with_payload_break_slew(tmp_path, capsys):
+    rows = list(CONTRACT_ROWS)
+    rows[0] = ("11:30:00.000", "11:40:46.000", "idle", "sun", "", "", 0.0, "", 0)
+    rows[1] = ("11:40:46.000", "11:41:16.000", "slew", f"sun->{TRACK}", "sband", "", 0.0, "", 0)
+    code, doc = _check_json(capsys, _contract_folder(tmp_path, rows))
+    assert code == 1
+    slews = [v for v in doc["violations"] if v["line"] == 3]
+    assert [v["rule"] for v in slews] == ["slew", "slew"]
+    assert any(v["amount"] == pytest.approx(30.0) for v in slews)          # 30 s of a 60 s slew
+    assert any("payload or link (radios)" in v["detail"] for v in slews)
+
+
+def test_data_in_the_setup_row_breaks_setup_time(tmp_path, capsys):
+    rows = list(CONTRACT_ROWS)
+    rows[2] = ("11:41:16.000", "11:41:46.000", "s-pass", TRACK, "sband", "munich", 30.0, "1000000.0", 30000000)
+    code, doc = _check_json(capsys, _contract_folder(tmp_path, rows))
+    assert code == 1
+    assert _rules_at(doc, 4) == {"setup_time"}
+    block = [v for v in doc["violations"] if "keyed block" in v["detail"]]
+    assert len(block) == 1 and block[0]["amount"] == pytest.approx(30.0)
+
+
+def test_a_restarted_link_pays_setup_again(tmp_path, capsys):
+    """Two bursts in one pass: the second keyed block has no set-up row, so its first data is in
+    its own set-up time (the pass's set-up, paid 100 s before, does not cover it)."""
+    rows = list(CONTRACT_ROWS)
+    rows[3:4] = [("11:41:46.000", "11:43:00.000", "s-pass", TRACK, "sband", "munich", 74.0, "1000000.0", 74000000),
+                 ("11:43:00.000", "11:44:00.000", "s-pass", TRACK, "sband", "", 0.0, "", 0),
+                 ("11:44:00.000", "11:45:56.000", "s-pass", TRACK, "sband", "munich", 116.0, "1000000.0", 116000000)]
+    code, doc = _check_json(capsys, _contract_folder(tmp_path, rows))
+    assert code == 1
+    assert _rules_at(doc, 7) == {"setup_time"} and {v["rule"] for v in doc["violations"]} == {"setup_time"}
+
+
+def test_a_legacy_file_says_what_it_does_not_check(plan, tmp_path, capsys):
+    """A commands.csv without the processed_bits column (as written before it existed)."""
+    folder = _copy(plan, tmp_path)
+    rows = _rows(folder)
+    for r in rows:
+        r.pop("processed_bits", None)
+    _write(folder, rows)
+    code, doc = _check_json(capsys, folder)
+    assert code == 0 and len(doc["notes"]) == 1 and "min_dwell, slew" in doc["notes"][0]
+    assert main(["check", str(folder)]) == 0
+    assert "note: commands.csv has no processed_bits column" in capsys.readouterr().out
+
+
+def test_parser_reads_the_contract_and_names_a_bad_cell():
+    from swarmsched.errors import InputError
+    from swarmsched.problem.commands import COMMAND_COLUMNS, parse_commands
+    start = _utc("2025-03-20T00:00:00Z")
+    head = ",".join(COMMAND_COLUMNS)
+    row = "CUBE-1,2025-03-20T00:00:00.000Z,2025-03-20T00:01:00.500Z,60.5,slew,sun->nadir,,,0,,0,0"
+    (c,) = parse_commands(f"{head}\n{row}\n", "x.csv", start)
+    assert c.is_slew and c.slew_attitudes == ("sun", "nadir") and c.rate_bps is None
+    assert c.duration_s == pytest.approx(60.5) and c.processed_bits == 0.0 and c.line == 2
+    with pytest.raises(InputError) as e:
+        parse_commands(f"{head}\n{row.replace('sun->nadir', 'nadir')}\n", "x.csv", start)
+    assert str(e.value).startswith("x.csv: line 2: attitude: got 'nadir'; expected FROM->TO")
+    with pytest.raises(InputError) as e:
+        parse_commands(f"{head}\n{row.replace(',0,,0,0', ',5,,5000,0')}\n", "x.csv", start)
+    assert str(e.value).startswith("x.csv: line 2: rate_bps: got ''; expected the rate of a row that sends")
+    with pytest.raises(InputError) as e:
+        parse_commands(f"{head}\n{row[:-1]}-1\n", "x.csv", start)
+    assert str(e.value) == "x.csv: line 2: processed_bits: got '-1'; expected a finite number >= 0"
+
+
+def test_transitions_of_a_model_with_and_without_the_keys():
+    """Defaults 60 s; a pair override in either direction, by label or profile name; the rate
+    form 180 deg / rate + settle (the worst-case angle)."""
+    from swarmsched.problem.commands import transitions
+    bare = transitions({"modes": [{"name": "idle"}, {"name": "image"}]})
+    assert bare.dwell_s("idle") == 60.0 and bare.slew_time_s("sun", "nadir") == 60.0
+    assert set(bare.defaulted) == {"min_dwell_s", "slew"}
+    t = transitions({"modes": [{"name": "idle", "min_dwell_s": 120.0}],
+                     "slew": {"rate_deg_s": 3.0, "settle_s": 10.0, "pairs": [{"from": "sun", "to": "gs-track",
+                                                                              "slew_s": 90.0}]}})
+    assert t.dwell_s("idle") == 120.0 and t.slew_time_s("gs-track(axis=sband)", "sun") == 90.0
+    assert t.slew_time_s("sun", "nadir") == pytest.approx(180.0 / 3.0 + 10.0)
+
+
+def test_command_replay_hand_solved():
+    """1 s replay of hand-made rows (no sun; idle 1 W, downlink 3 W, set-up 50 J): idle 60 s, a
+    60 s slew between idle and downlink (at the higher load, 3 W), a keyed block 120-180 s,
+    60 s keyed with no station, a second block 240-300 s with no set-up row: two set-ups paid.
+    Drawn: 60 + 180 + 3 x 180 + 2 x 50 = 880 J."""
+    from swarmsched.judge.command_replay import OneSecond, replay_commands, setup_draws
+    from swarmsched.problem.commands import Command, transitions
+    from swarmsched.problem.problem import ScheduleProblem
+    p = ScheduleProblem.tiny(np.zeros(300), np.ones(300), step_s=1.0, setup_energy_j=50.0, capacity_j=1e4,
+                             initial_j=1e4, setup_time_s=np.array([[30.0]]))
+    one = OneSecond(p, [("gs0", 0.0, 300.0)], p.rate_cap_bps()[0], np.ones((1, 1), bool))
+    k, g = ("radio0",), ("gs0",)
+    rows = [(0, 60, "idle", "a", (), (), 0.0), (60, 120, "slew", "a->b", (), (), 0.0),
+            (120, 150, "downlink", "b", k, g, 0.0), (150, 180, "downlink", "b", k, g, 30.0),
+            (180, 240, "downlink", "b", k, (), 0.0), (240, 300, "downlink", "b", k, g, 60.0)]
+    cmds = [Command(i + 2, "sat0", a, b, m, att, r, st, tx, 1000.0 if tx else None, 1000.0 * tx, 0.0)
+            for i, (a, b, m, att, r, st, tx) in enumerate(rows)]
+    assert setup_draws(cmds, p, one) == [(0, 120.0), (0, 240.0)]
+    rep = replay_commands(cmds, one, transitions({"modes": []}), e0_j=1e4, start_utc=_utc("2025-03-20T00:00:00Z"))
+    assert rep.energy_j[-1] == pytest.approx(1e4 - 880.0, abs=1e-9)
+    assert rep.energy_j[120] == pytest.approx(1e4 - 60.0 - 180.0, abs=1e-9)
+    assert rep.downlinked_bits == pytest.approx(90000.0) and rep.violations == []

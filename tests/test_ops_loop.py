@@ -259,3 +259,106 @@ def test_keep_refuses_a_start_off_the_kept_grid(day1, tmp_path, capsys):
     assert code == 2 and "step start of the kept plan" in err
     code, _, err = _run(["solve", CUBE, "--horizon", "1h", "--keep", day1], capsys)
     assert code == 2 and "--freeze" in err
+
+
+# ----------------------------------------------------------------------------- kept commands as written
+def _kept_copy(day1, tmp_path, edit=None):
+    """A copy of day 1's folder; ``edit(row)`` applied to every command that starts in 06:00-09:00."""
+    import shutil
+    d = tmp_path / "kept"
+    shutil.copytree(day1, d)
+    if edit is not None:
+        rows = list(csv.DictReader(open(d / "commands.csv")))
+        lines = [i + 2 for i, r in enumerate(rows) if "2025-03-20T06:00" <= r["start_utc"] < "2025-03-20T09:00"]
+        for i in lines:
+            edit(rows[i - 2])
+        with open(d / "commands.csv", "w", newline="") as fh:
+            w = csv.DictWriter(fh, fieldnames=list(rows[0]), lineterminator="\n")
+            w.writeheader()
+            w.writerows(rows)
+        return d, lines
+    return d, []
+
+
+def test_keep_flies_the_kept_commands_as_edited(day1, tmp_path, capsys):
+    """Day 1's commands edited to key the S-band transmitter (12 W with its bus) through 06:00-09:00,
+    from a measured 40 % at 05:59 (the floor is 30 %: 3.85 Wh above it, a quarter of an hour of
+    eclipse at 12 W): the kept commands flown at 1 s break the floor; exit 1 naming it and the line."""
+    def key_sband(r):
+        r.update(mode="s-pass", attitude="gs-track(axis=sband)", radios="sband")
+    kept, lines = _kept_copy(day1, tmp_path, key_sband)
+    state = tmp_path / "s.csv"
+    state.write_text("satellite,utc,soc\nCUBE-1,2025-03-20T05:59:00Z,0.40\n")
+    code, out, err = _run(["solve", CUBE, "--start", "2025-03-20T06:00:00Z", "--horizon", "4h", "--judge", "step",
+                           "--keep", kept, "--freeze", "3h", "--state", state], capsys)
+    assert code == 1, out + err
+    text = " ".join((out + err).split())
+    assert "the kept commands flown at 1 s over the frozen span find" in text
+    line = int(text.split("kept commands.csv line ")[1].split(":")[0])
+    assert line in lines and "battery_below_min" in text.split("kept commands.csv line ")[1][:40]
+
+
+def test_keep_refuses_a_folder_without_commands(day1, tmp_path, capsys):
+    kept, _ = _kept_copy(day1, tmp_path)
+    (kept / "commands.csv").unlink()               # as a relaxation's folder (solve --method lp) has none
+    code, _, err = _run(["solve", CUBE, "--start", "2025-03-20T06:00:00Z", "--horizon", "1h", "--keep", kept,
+                         "--freeze", "1h"], capsys)
+    assert code == 2 and len(err.strip().splitlines()) == 1
+    assert "--keep: commands.csv" in err and "relaxation" in err
+
+
+def test_keep_refuses_a_freeze_past_the_kept_commands(day1, capsys):
+    """Day 1 ends at 2025-03-21T00:00Z: from 23:00 one hour of commands is left to keep."""
+    code, _, err = _run(["solve", CUBE, "--start", "2025-03-20T23:00:00Z", "--horizon", "4h", "--keep", day1,
+                         "--freeze", "3h"], capsys)
+    assert code == 2 and len(err.strip().splitlines()) == 1
+    assert "--freeze: freeze: got '10800 s'; expected at most 3600 s" in err
+    assert "2025-03-21T00:00:00Z" in err
+
+
+def test_replay_without_a_comparable_row_is_bad_input(day1, tmp_path, capsys):
+    tm = tmp_path / "t.csv"
+    tm.write_text("satellite,utc,soc\nCUBE-9,2025-03-20T06:00:00Z,0.8\nCUBE-1,2025-03-22T06:00:00Z,0.8\n")
+    code, out, err = _run(["replay", day1, "--telemetry", tm], capsys)
+    assert code == 2 and out == "" and len(err.strip().splitlines()) == 1
+    assert "2 row(s): 1 outside the plan's span, 1 of satellites it does not fly" in err
+    assert "at least one row of CUBE-1 between 2025-03-20T00:00:00Z and 2025-03-21T00:00:00Z" in err
+
+
+def test_kept_contract_commands_laid_on_the_steps_hand_solved():
+    """Four 60 s steps, no sun, the station in view in steps 1-2 (a pass from 60 s), set-up 30 s
+    and 50 J, 1000 bit/s, idle 1 W, transmitter 2 W.  The contract rows: idle, the set-up row
+    60-90 s, data 90-180 s (90 s, 90 kbit), idle.  On the steps: the data go 30 s in step 1
+    (after the set-up) and 60 s in step 2; the pass is used at step 1; the replay carries
+    90 kbit and ends at 1e4 - 1 x 240 - 2 x 120 - 50 J."""
+    from swarmsched.ops.keep import commands_schedule
+    from swarmsched.problem.commands import Command
+    p = ScheduleProblem.tiny(np.zeros(4), np.array([0.0, 1.0, 1.0, 0.0]), setup_time_s=np.array([[30.0]]),
+                             setup_energy_j=50.0, capacity_j=1e4, initial_j=1e4)
+    rows = [(0, 60, "idle", (), (), 0.0, None, 0.0), (60, 90, "downlink", ("radio0",), ("gs0",), 0.0, None, 0.0),
+            (90, 180, "downlink", ("radio0",), ("gs0",), 90.0, 1000.0, 90000.0),
+            (180, 240, "idle", (), (), 0.0, None, 0.0)]
+    cmds = [Command(i + 2, "sat0", a, b, m, "any", r, g, tx, rate, bits, 0.0)
+            for i, (a, b, m, r, g, tx, rate, bits) in enumerate(rows)]
+    sched = commands_schedule(p, cmds)
+    assert sched.duty[0].tolist() == [[1.0, 0.0], [0.0, 1.0], [0.0, 1.0], [1.0, 0.0]]
+    assert sched.tx_time[0, :, 0, 0].tolist() == pytest.approx([0.0, 0.5, 1.0, 0.0])
+    assert sched.bits[0, :, 0, 0].tolist() == pytest.approx([0.0, 30000.0, 60000.0, 0.0])
+    assert np.flatnonzero(sched.pass_used[0, :, 0, 0]).tolist() == [1]
+    trace = simulate(p, sched)
+    assert not trace.violations
+    assert trace.downlinked_bits == pytest.approx(90000.0)
+    assert trace.energy_j[0, -1] == pytest.approx(1e4 - 240.0 - 2.0 * 120.0 - 50.0, abs=1e-6)
+
+
+def test_kept_slew_rows_are_booked_to_the_higher_load_neighbour():
+    """A 30 s slew between idle (1 W) and downlink (3 W) at the end of step 0: in the step model
+    it is downlink time (the higher load), so step 0 is half idle, half downlink."""
+    from swarmsched.ops.keep import commands_schedule
+    from swarmsched.problem.commands import Command
+    p = ScheduleProblem.tiny(np.zeros(2), np.array([0.0, 1.0]))
+    cmds = [Command(2, "sat0", 0, 30, "idle", "a", (), (), 0.0, None, 0.0, 0.0),
+            Command(3, "sat0", 30, 60, "slew", "a->b", (), (), 0.0, None, 0.0, 0.0),
+            Command(4, "sat0", 60, 120, "downlink", "b", ("radio0",), (), 0.0, None, 0.0, 0.0)]
+    sched = commands_schedule(p, cmds)
+    assert sched.duty[0].tolist() == [[0.5, 0.5], [0.0, 1.0]]

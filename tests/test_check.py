@@ -353,7 +353,7 @@ def test_every_rule_has_a_negative_test():
     which no scenario has: every radio lists its rates)."""
     tested = {"outside_view", "commands_overlap", "rate_not_listed", "bits_above_rate", "command_after_horizon",
               "radio_not_keyed", "commands_gap", "battery_below_min", "setup_time", "min_pass",
-              "station_satellites", "station_radios"}
+              "station_satellites", "station_radios", "min_dwell", "slew"}
     from swarmsched.judge.check import RULES
     assert set(RULES) - tested == {"rate_above_link"}
 

@@ -341,7 +341,7 @@ def _mark_used(p, s: int, tx: np.ndarray, used: np.ndarray) -> None:
     ps = p.link_passes
     for i in np.flatnonzero(ps.satellite == s):
         g, a, b = ps.station[i], ps.start[i], ps.stop[i]
-        for k in np.flatnonzero(tx[s, a:b, g].sum(axis=0) > 1e-9):
+        for k in np.flatnonzero(tx[s, a:b, g].sum(axis=0) > TX_USED_SHARE):
             if not (a == 0 and p.setup_paid[s, g, k]):
                 used[s, a, g, k] = True
 
@@ -353,7 +353,7 @@ def replay_frozen(frozen: Frozen, built, fidelity: str) -> list[dict]:
     ``commands.csv``."""
     p = built.problem
     span_s = frozen.steps * p.step_s
-    fine = one_second(built.scenario, span_s, fidelity, built.f_dr_override, bool(getattr(built, "eol", False)))
+    fine = one_second(built.scenario, span_s, fidelity, built.options)
     planned = _frozen_schedule(frozen).processed_bits if frozen.legacy else None
     out = []
     for s, sc in enumerate(built.scenario.spacecraft):

@@ -48,7 +48,8 @@ OPTIMAL_METHODS = ("lp", "milp", "conic")
 #: Clarabel's default switch to dual-only scaling once a step is shorter than 0.1
 #: (InsufficientProgress on the RAX days, whose radios run at their one listed rate):
 #: keeping the primal-dual scaling down to steps of 1e-3 reaches the optimum.  SCS (first
-#: order) is the last resort, and an inaccurate SCS point is not a plan.
+#: order) is the last resort where no Clarabel setting reached even its reduced
+#: tolerances, and an inaccurate SCS point is not a plan.
 CONIC_ATTEMPTS = (
     ("CLARABEL", "step 0.9", dict(max_step_fraction=0.9, linesearch_backtrack_step=0.5)),
     ("CLARABEL", "step 0.95, primal-dual scaling to step 1e-3",
@@ -315,6 +316,9 @@ def _solve_cvxpy(model: LinearModel, method: str, time_limit_s, mip_gap, verbose
         attempts = CONIC_ATTEMPTS
     tried, kept, status_text = [], None, None
     for i, (name, label, opts) in enumerate(attempts):
+        if name == "SCS" and kept is not None:
+            # a Clarabel point within its reduced tolerances is already nearer than SCS gets
+            break
         opts = dict(opts)
         if name == "CLARABEL":
             tol = float(np.clip(1e-9 * bits_ub_mbit, 1e-10, 1e-8))

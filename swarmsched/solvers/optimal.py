@@ -44,18 +44,20 @@ OPTIMAL_METHODS = ("lp", "milp", "conic")
 #: returns an optimum.  Shorter interior-point steps (0.9 of the way to the cone
 #: boundary) with a firmer line search keep Clarabel's iterates central on multi-day
 #: Shannon programs, where most in-view steps sit at the transmitter's power cap.
-#: A program that starts from a fixed state (every rule but ``cyclic``) stalls there with
-#: Clarabel's default switch to dual-only scaling once a step is shorter than 0.1
-#: (InsufficientProgress on the RAX days, whose radios run at their one listed rate):
-#: keeping the primal-dual scaling down to steps of 1e-3 reaches the optimum.  SCS (first
-#: order) is the last resort where no Clarabel setting reached even its reduced
-#: tolerances, and an inaccurate SCS point is not a plan.
+#: A program that starts from a fixed state (every rule but ``cyclic``) can stall there
+#: with Clarabel's default switch to dual-only scaling once a step is shorter than 0.1
+#: (InsufficientProgress on rax-1day-fdr4, whose radios run at their one listed rate):
+#: keeping the primal-dual scaling down to steps of 1e-3 reaches the optimum.  Without
+#: equilibration the steady state of tle-fleet (three satellites) reaches it too, where
+#: the other settings end within the reduced tolerances only.  SCS (first order) is the
+#: last resort where no Clarabel setting reached even its reduced tolerances, and an
+#: inaccurate SCS point is not a plan.
 CONIC_ATTEMPTS = (
     ("CLARABEL", "step 0.9", dict(max_step_fraction=0.9, linesearch_backtrack_step=0.5)),
     ("CLARABEL", "step 0.95, primal-dual scaling to step 1e-3",
      dict(max_step_fraction=0.95, min_switch_step_length=1e-3)),
-    ("CLARABEL", "step 0.9, primal-dual scaling to step 1e-4",
-     dict(max_step_fraction=0.9, linesearch_backtrack_step=0.5, min_switch_step_length=1e-4)),
+    ("CLARABEL", "step 0.9, no equilibration",
+     dict(max_step_fraction=0.9, linesearch_backtrack_step=0.5, equilibrate_enable=False)),
     ("SCS", "eps 1e-8", dict(eps_abs=1e-8, eps_rel=1e-8, max_iters=200_000)),
 )
 _TIME_OPTION = {"CLARABEL": "time_limit", "SCS": "time_limit_secs"}

@@ -46,7 +46,13 @@ def test_notebook_matches_its_paired_script(path):
            [(c.cell_type, c.source) for c in text.cells], f"{path.name}: run jupytext --sync {script.name}"
 
 
-@pytest.mark.parametrize("path", NOTEBOOKS, ids=lambda p: p.stem)
+#: Walkthroughs that take 15-20 s of CPU each (the RAX day's plans and the two-day swarm):
+#: run with ``pytest -m slow``; the default run executes the others and checks every pair.
+SLOW_NOTEBOOKS = {"rax-data-and-energy", "swarm-scheduling"}
+
+
+@pytest.mark.parametrize("path", [pytest.param(p, marks=pytest.mark.slow) if p.stem in SLOW_NOTEBOOKS else p
+                                  for p in NOTEBOOKS], ids=lambda p: p.stem)
 def test_notebook_executes(path, monkeypatch):
     # The kernel inherits this environment: no GUI backend, and the repo root as cwd.
     monkeypatch.setenv("MPLBACKEND", "Agg")

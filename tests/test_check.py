@@ -146,7 +146,7 @@ def test_compare_at_maximum_fidelity(capsys):
     rows = {r["plan"]: r for r in doc["rows"]}
     # the LP row's figure in the table is its bound, at least the MILP's replay
     from swarmsched.cli.tables import compare_records
-    shown = {r["plan"]: r["downlinked_bits"] for r in compare_records(doc)}
+    shown = {r["plan"]: r["figure_bits"] for r in compare_records(doc)}
     assert shown["lp"] == rows["lp"]["bound_bits"] and shown["lp"] >= rows["milp"]["downlinked_bits"] - 1.0
     for h in ("greedy", "energy-aware", "rolling"):
         assert rows[h]["fidelity"] == "maximum"

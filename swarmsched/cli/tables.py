@@ -12,6 +12,7 @@ from dataclasses import dataclass
 from typing import Any, Callable
 
 from swarmsched.cli.display import fixed
+from swarmsched.jsonout import strict
 
 __all__ = ["COMPARE_COLUMNS", "compare_table", "compare_csv", "compare_records", "fitted_table"]
 
@@ -49,8 +50,9 @@ def _onboard(row: dict) -> float:
 
 
 def _figure_bits(row: dict):
-    """A plan's downlinked bits (its replay); a bound's (kind ``bound``, the LP relaxation) is
-    its bound, not the replay of its relaxed decisions, which can be below the plans it bounds."""
+    """The row's figure [bit]: a plan's downlinked bits (its replay); a bound's (kind ``bound``,
+    the LP relaxation) its bound, not the replay of its relaxed decisions, which can be below
+    the plans it bounds (that replay is in ``downlinked_bits``)."""
     if row.get("kind") == "bound" and row.get("bound_bits") is not None:
         return row["bound_bits"]
     return row["downlinked_bits"]
@@ -60,7 +62,8 @@ COMPARE_COLUMNS = (
     Column("plan", "plan", True, lambda r: r["plan"], str),
     Column("kind", "kind", True, lambda r: r["kind"], str),
     Column("status", "status", True, lambda r: r["status"], str),
-    Column("downlinked_bits", "Mbit", True, lambda r: _figure_bits(r), _mbit),
+    Column("figure_bits", "Mbit", True, _figure_bits, _mbit),
+    Column("downlinked_bits", "downlinked [Mbit]", False, lambda r: r["downlinked_bits"], _mbit),
     Column("step_downlinked_bits", "step replay [Mbit]", False,
            lambda r: r["step"]["downlinked_bits"] if r.get("step") else None, _mbit),
     Column("gain_over_greedy", "vs\ngreedy", True, lambda r: r["gain_over_greedy"], _gain),
@@ -126,8 +129,9 @@ def compare_table(doc: dict, title: str, *, wide: bool = False, fine: bool = Fal
 
 
 def compare_records(doc: dict) -> list[dict]:
-    """Every column of every row, in the units their keys name (for ``--csv``)."""
-    return [{c.key: c.value(r) for c in COMPARE_COLUMNS} for r in doc["rows"]]
+    """Every column of every row, in the units their keys name (for ``--csv``), rounded as the
+    JSON rounds them (:func:`swarmsched.jsonout.strict`)."""
+    return [strict({c.key: c.value(r) for c in COMPARE_COLUMNS}) for r in doc["rows"]]
 
 
 def compare_csv(doc: dict) -> str:

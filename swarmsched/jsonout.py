@@ -20,39 +20,37 @@ def versioned(document: dict[str, Any]) -> dict[str, Any]:
     return {"schema_version": SCHEMA_VERSION, **{k: v for k, v in document.items() if k != "schema_version"}}
 
 
-#: Significant digits of every float written: a double's last digits are round-off
-#: (0.1 + 0.2 = 0.30000000000000004), no figure here is known to 12 digits.
-SIGNIFICANT_DIGITS = 12
-#: Keys ending in a unit: their floats are rounded to a millionth of the unit (a millionth of
-#: a bit, a joule, a second, a watt, a degree is round-off of the solvers' arithmetic, so
-#: ``-2.5e-07`` bits left on board is 0).
-UNIT_SUFFIXES = ("_bits", "_bit", "_mbit", "_j", "_kj", "_wh", "_w", "_s", "_bps", "_km", "_m", "_deg", "_hz",
-                 "_db")
-UNIT_DECIMALS = 6
+#: Significant digits of every float written: the last one or two of a double's 17 are
+#: round-off (0.1 + 0.2 = 0.30000000000000004); 15 keep every figure to 1e-14 of itself.
+SIGNIFICANT_DIGITS = 15
+#: Keys of a number of bits: their floats are rounded to a millionth of a bit (a bit count
+#: below that is the solvers' round-off, so ``-2.5e-07`` bits left on board is 0).
+BIT_SUFFIXES = ("_bits", "_bit")
+BIT_DECIMALS = 6
 
 
-def _number(x: float, unit: bool) -> float | None:
+def _number(x: float, bits: bool) -> float | None:
     if not math.isfinite(x):
         return None
-    if unit:
-        x = round(x, UNIT_DECIMALS)
+    if bits:
+        x = round(x, BIT_DECIMALS)
     x = float(f"{x:.{SIGNIFICANT_DIGITS}g}")
     return x + 0.0          # -0.0 -> 0.0
 
 
-def strict(value: Any, _unit: bool = False) -> Any:
+def strict(value: Any, _bits: bool = False) -> Any:
     """``value`` as strict JSON values: NaN and infinities become null (a reader outside
     Python cannot parse them), NumPy scalars and arrays plain numbers and lists, tuples lists;
-    every float to :data:`SIGNIFICANT_DIGITS` significant digits, under a key with a unit
-    suffix (:data:`UNIT_SUFFIXES`) also to a millionth of the unit, and never ``-0.0``."""
+    every float to :data:`SIGNIFICANT_DIGITS` significant digits, under a key of bits
+    (:data:`BIT_SUFFIXES`) also to a millionth of a bit, and never ``-0.0``."""
     if isinstance(value, dict):
-        return {str(k): strict(v, str(k).lower().endswith(UNIT_SUFFIXES)) for k, v in value.items()}
+        return {str(k): strict(v, str(k).lower().endswith(BIT_SUFFIXES)) for k, v in value.items()}
     if isinstance(value, (list, tuple)):
-        return [strict(v, _unit) for v in value]
+        return [strict(v, _bits) for v in value]
     if hasattr(value, "tolist") and not isinstance(value, (str, bytes)):   # NumPy scalar or array
-        return strict(value.tolist(), _unit)
+        return strict(value.tolist(), _bits)
     if isinstance(value, float):
-        return _number(value, _unit)
+        return _number(value, _bits)
     return value
 
 

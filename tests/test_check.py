@@ -409,7 +409,7 @@ def test_five_seconds_of_another_mode_break_min_dwell(tmp_path, capsys):
                  ("11:35:00.000", "11:35:05.000", "process", "sun", "", "", 0.0, "", 0),
                  ("11:35:05.000", "11:40:16.000", "idle", "sun", "", "", 0.0, "", 0)]
     code = main(["check", str(_contract_folder(tmp_path, rows))])
-    out = capsys.readouterr().out
+    out = " ".join(capsys.readouterr().out.split())   # the console folds long lines
     assert code == 1
     # line 3 is the 5 s process row; the idle blocks either side are 300 s and 311 s
     assert "commands.csv line 3: min_dwell: mode process flown 5.000 s (line 3); its min_dwell_s is 60 s" in out

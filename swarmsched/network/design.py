@@ -19,7 +19,7 @@ import yaml
 
 from swarmsched.network.catalogue import Candidate, load_catalogue
 from swarmsched.network.costs import Costs, load_costs, period_factors
-from swarmsched.network.select import COST_ITEMS, NetworkOptions, Selection, select_network, station_candidates
+from swarmsched.network.select import COST_ITEMS, NetworkOptions, Selection, select_network, shut_others, station_candidates
 from swarmsched.ops.inputs import load_plan_scenario
 from swarmsched.problem.build import build
 from swarmsched.problem.problem import ScheduleProblem, find_passes, link_support
@@ -83,16 +83,6 @@ def network_scenario(inputs: NetworkInputs, chosen: list[str], *, duration_s: fl
     doc["step_s"] = float(step_s)
     doc["start_utc"] = inputs.scenario.start_utc.isoformat().replace("+00:00", "Z")
     return yaml.safe_dump(doc, sort_keys=False, allow_unicode=True)
-
-
-def shut_others(problem: ScheduleProblem, candidates: list[Candidate], chosen) -> ScheduleProblem:
-    """The problem with every candidate station not in ``chosen`` out of view."""
-    cand_of = station_candidates(problem.station_names, candidates)
-    keep = {i for i, c in enumerate(candidates) if c.name in set(chosen)}
-    shut = np.array([c >= 0 and c not in keep for c in cand_of], bool)
-    vis = problem.visible.copy()
-    vis[:, :, shut] = 0.0
-    return problem.copy(visible=vis)
 
 
 def plan_cost(problem: ScheduleProblem, candidates: list[Candidate], costs: Costs, chosen, schedule,

@@ -23,6 +23,7 @@ Scaled units: data in Mbit (the program's), cost in kUSD where it is the objecti
 """
 from __future__ import annotations
 
+import time
 from dataclasses import dataclass, field
 
 import numpy as np
@@ -33,12 +34,16 @@ from swarmsched.network.costs import Costs, period_factors
 from swarmsched.problem.fidelity import at_fidelity, is_exclusive
 from swarmsched.problem.infeasibility import infeasibility_reason
 from swarmsched.problem.problem import ScheduleProblem
+from swarmsched.heuristics.greedy import greedy_keeping
 from swarmsched.solvers.model import LinearModel, solve_highs
+from swarmsched.solvers.optimal import _mip_start
 from swarmsched.solvers.program import MBIT, Index, build_program
 
 __all__ = ["NetworkOptions", "Selection", "OBJECTIVES", "select_network", "station_candidates", "add_gap",
-           "COST_ITEMS", "TIE_BREAK_MBIT"]
+           "shut_others", "COST_ITEMS", "TIE_BREAK_MBIT"]
 
+#: Share of the selection's time limit the greedy plan of its MIP start may take.
+START_SHARE = 0.1
 #: What a network design optimises.
 OBJECTIVES = ("max-data", "min-cost", "min-gap")
 #: The parts of a network's cost, in the order they are reported.
@@ -55,7 +60,8 @@ class NetworkOptions:
     ``budget_usd`` None: no budget; ``min_data_bits`` over the period (None: none);
     ``period_s`` the contract period the costs and data are counted over; ``perpetual`` the
     plan's end rule (``from-start``, ``cyclic`` or ``off``: the selection and the flown plan
-    keep the same one); ``time_limit_s`` and ``mip_gap`` of the selection MILP."""
+    keep the same one); ``time_limit_s`` and ``mip_gap`` of the selection MILP (the time
+    limit includes the greedy plan of its MIP start); ``mip_start`` False: no MIP start."""
 
     objective: str = "max-data"
     budget_usd: float | None = None
@@ -65,6 +71,7 @@ class NetworkOptions:
     perpetual: str = "from-start"
     time_limit_s: float | None = None
     mip_gap: float = 1e-4
+    mip_start: bool = True
 
 
 @dataclass
@@ -101,6 +108,16 @@ def station_candidates(station_names, candidates: list[Candidate]) -> np.ndarray
     return np.array([of.get(n, -1) for n in station_names], int)
 
 
+def shut_others(problem: ScheduleProblem, candidates: list[Candidate], chosen) -> ScheduleProblem:
+    """The problem with every candidate station not in ``chosen`` out of view."""
+    cand_of = station_candidates(problem.station_names, candidates)
+    keep = {i for i, c in enumerate(candidates) if c.name in set(chosen)}
+    shut = np.array([c >= 0 and c not in keep for c in cand_of], bool)
+    vis = problem.visible.copy()
+    vis[:, :, shut] = 0.0
+    return problem.copy(visible=vis)
+
+
 def _csr(rows, cols, vals, shape):
     return sp.csr_matrix((np.broadcast_to(np.asarray(vals, float), np.shape(rows)),
                           (np.asarray(rows), np.asarray(cols))), shape=shape)
@@ -114,6 +131,8 @@ class _Vars:
     q: object
     l: object
     terms: list
+    l_cand: np.ndarray       # the candidate of each licence binary
+    c_prov: np.ndarray       # the provider of each candidate
 
 
 def _add_network(m: LinearModel, ix: Index, cand_of: np.ndarray, candidates, costs: Costs, opts) -> _Vars:
@@ -139,6 +158,7 @@ def _add_network(m: LinearModel, ix: Index, cand_of: np.ndarray, candidates, cos
         m.add_rows("network_open", [(l, sp.identity(keys.size, format="csr")),
                                     (o, -_csr(np.arange(keys.size), keys // S, 1.0, (keys.size, n_c)))], hi=0.0)
     m.add_rows("network_provider", [(o, sp.identity(n_c, format="csr")), (q, -_csr(np.arange(n_c), c_prov, 1.0, (n_c, q.size)))], hi=0.0)
+    _link_binaries(m, ix, cand_of, o)
     fee = lambda key: np.array([f[key] for f in costs.fees])
     months, usage = period_factors(opts.period_s, p.horizon_s)
     terms = [(q, np.array([costs.integration_usd.get(n, 0.0) for n in costs.providers]), "integration_usd"),
@@ -151,7 +171,42 @@ def _add_network(m: LinearModel, ix: Index, cand_of: np.ndarray, candidates, cos
         yc = cand_of[ix.y_vars.station]
         terms.append((m.blocks["y"], np.where(yc >= 0, fee("per_pass_usd")[np.maximum(yc, 0)], 0.0) * usage, "per_pass_usd"))
     _add_caps(m, o, q, c_prov, candidates, costs)
-    return _Vars(o=o, q=q, l=l, terms=[t for t in terms if t[0] is not None and t[0].size])
+    return _Vars(o=o, q=q, l=l, terms=[t for t in terms if t[0] is not None and t[0].size], l_cand=keys // S,
+                 c_prov=c_prov)
+
+
+def _link_binaries(m: LinearModel, ix: Index, cand_of: np.ndarray, o) -> None:
+    """``network_pass_open`` ``y <= o`` and ``network_owner_open`` ``v <= o``: a candidate's
+    pass and owner binaries only where it is contracted (implied through ``w``, but the
+    relaxation is tighter with the binaries linked directly)."""
+    for row, name, found in (("network_pass_open", "y", ix.y_vars), ("network_owner_open", "v", ix.v_vars)):
+        if found is None or name not in m.blocks:
+            continue
+        c = cand_of[found.station]
+        sel = np.flatnonzero(c >= 0)
+        if sel.size:
+            b = m.blocks[name]
+            n = np.arange(sel.size)
+            m.add_rows(row, [(b, _csr(n, sel, 1.0, (sel.size, b.size))), (o, -_csr(n, c[sel], 1.0, (sel.size, o.size)))],
+                       hi=0.0)
+
+
+def _owned_start(problem: ScheduleProblem, m: LinearModel, ix: Index, v: _Vars, candidates, costs: Costs,
+                 opts) -> dict | None:
+    """The MIP start: the greedy plan on the owned and required stations (a network that
+    needs no decision), its pass choices as the plan's binaries, the required stations, their
+    providers and licences open, every other candidate closed."""
+    deadline = None if opts.time_limit_s is None else time.perf_counter() + START_SHARE * float(opts.time_limit_s)
+    owned = shut_others(problem, candidates, costs.require_stations)
+    plan = greedy_keeping(owned, fidelity=opts.fidelity, perpetual=opts.perpetual, deadline=deadline)
+    start = _mip_start(m, ix, plan) or {}
+    req = np.array([c.name in costs.require_stations for c in candidates], float)
+    start["o"] = req
+    start["l"] = req[v.l_cand]
+    q = np.array([name in costs.require_providers for name in costs.providers], float)
+    q[v.c_prov[req > 0]] = 1.0
+    start["q"] = q
+    return start
 
 
 def _add_caps(m: LinearModel, o, q, c_prov, candidates, costs: Costs) -> None:
@@ -233,7 +288,11 @@ def select_network(problem: ScheduleProblem, candidates: list[Candidate], costs:
     if opts.objective != "min-cost":
         for b, c, _ in v.terms:
             m.add_cost(b, -eps * np.asarray(c))
-    res = solve_highs(m, time_limit_s=opts.time_limit_s, mip_gap=opts.mip_gap)
+    t0 = time.perf_counter()
+    start = _owned_start(problem, m, ix, v, candidates, costs, opts) if opts.mip_start else None
+    limit = None if opts.time_limit_s is None else max(float(opts.time_limit_s) - (time.perf_counter() - t0), 1e-3)
+    res = solve_highs(m, time_limit_s=limit, mip_gap=opts.mip_gap, start=start)
+    res.seconds = time.perf_counter() - t0          # the start's greedy plan included
     return _read(m, ix, v, res, candidates, costs, opts, eps)
 
 

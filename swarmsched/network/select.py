@@ -8,7 +8,8 @@ discrete rates, set-up, exclusivity), and adds
 * ``o`` one binary per candidate (all its antennas), ``q`` per provider, ``l`` per
   (candidate, satellite) that can meet (its licence);
 * ``network_licence``: a candidate's transmit shares ``w <= visible * l``;
-  ``network_open``: ``l <= o``; ``network_provider``: ``o <= q``;
+  ``network_open``: ``l <= o``; ``network_provider``: ``o <= q``; ``network_pass_open``
+  and ``network_owner_open``: a candidate's pass and owner binaries ``y, v <= o``;
 * the cost [USD] over the period (:mod:`swarmsched.network.costs`): integration on ``q``,
   set-up and monthly on ``o``, per satellite on ``l``, per pass on the pass binaries ``y``,
   per minute on ``w``; ``network_budget``: cost <= budget;
@@ -18,6 +19,9 @@ discrete rates, set-up, exclusivity), and adds
 * the objective: ``max-data`` the plan's utility (less 1e-3 Mbit per all-in network cost, a
   tie-breaker toward the cheaper of equal networks); ``min-cost`` the cost; ``min-gap`` the
   longest time without a contact [h] (:func:`add_gap`), less the same tie-breaker.
+
+HiGHS starts from the greedy plan on the owned and required stations (a MIP start), so a
+selection stopped at its time limit has a network and a gap against the full problem's bound.
 
 Scaled units: data in Mbit (the program's), cost in kUSD where it is the objective.
 """

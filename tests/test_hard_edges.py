@@ -503,6 +503,7 @@ def test_a_held_output_is_refused_and_a_dead_holder_is_no_lock(tmp_path):
     assert not lock.exists()
 
 
+@pytest.mark.slow
 def test_two_concurrent_solves_into_one_out_never_both_succeed(tmp_path):
     import subprocess
     import sys

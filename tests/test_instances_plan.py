@@ -255,6 +255,7 @@ def _exclusive(res, p):
         assert not [v for v in tr.violations if v.kind == "station_shared"]
 
 
+@pytest.mark.slow
 def test_swarmex_sci_actualized_exclusivity_6h():
     bp = _built("swarmex-sci.yaml", horizon_s=6 * 3600)
     p = bp.problem

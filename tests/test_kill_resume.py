@@ -79,7 +79,8 @@ def montecarlo_reference(tmp_path_factory):
     return out.read_bytes()
 
 
-@pytest.mark.parametrize("sig", [signal.SIGINT, signal.SIGKILL], ids=["SIGINT", "SIGKILL"])
+@pytest.mark.parametrize("sig", [signal.SIGINT, pytest.param(signal.SIGKILL, marks=pytest.mark.slow)],
+                         ids=["SIGINT", "SIGKILL"])
 def test_sweep_killed_then_resumed_equals_one_run(tmp_path, sweep_reference, sig):
     out = tmp_path / "sweep.csv"
     journal = tmp_path / "sweep.csv.partial.csv"
@@ -94,7 +95,8 @@ def test_sweep_killed_then_resumed_equals_one_run(tmp_path, sweep_reference, sig
     _no_temporaries(tmp_path)
 
 
-@pytest.mark.parametrize("sig", [signal.SIGINT, signal.SIGKILL], ids=["SIGINT", "SIGKILL"])
+@pytest.mark.parametrize("sig", [signal.SIGINT, pytest.param(signal.SIGKILL, marks=pytest.mark.slow)],
+                         ids=["SIGINT", "SIGKILL"])
 def test_montecarlo_killed_then_resumed_equals_one_run(tmp_path, montecarlo_reference, sig):
     out = tmp_path / "mc.csv"
     journal = tmp_path / "mc.csv.mean0.7.partial.csv"

@@ -48,7 +48,7 @@ def _scipy_milp_of(path):
     return sign * res.fun + lp.offset_, list(lp.col_names_), list(lp.row_names_)
 
 
-@pytest.mark.parametrize("suffix", [".mps", ".lp"])
+@pytest.mark.parametrize("suffix", [".mps", pytest.param(".lp", marks=pytest.mark.slow)])
 def test_exported_milp_solved_by_scipy_gives_the_same_optimum(tmp_path, suffix):
     p = _problem("qb50-1day.yaml", horizon_s=2 * 3600.0, sats=(0, 1))     # two satellites that share passes
     path = tmp_path / f"fleet{suffix}"

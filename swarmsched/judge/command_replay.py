@@ -37,7 +37,7 @@ from swarmsched.problem.build import BuildOptions, fine_build
 from swarmsched.problem.commands import Command, Transitions, is_legacy
 from swarmsched.problem.fidelity import at_fidelity
 
-__all__ = ["OneSecond", "one_second", "CommandReplay", "replay_commands", "keyed_blocks", "KeyedBlock",
+__all__ = ["neighbours", "OneSecond", "one_second", "CommandReplay", "replay_commands", "keyed_blocks", "KeyedBlock",
            "keyed_radios", "violation", "REPLAY_STEP_S"]
 
 #: Grid of the command replay [s].
@@ -195,7 +195,8 @@ def _cover(a: float, b: float, n: int) -> tuple[int, np.ndarray]:
     return ia, np.clip(np.minimum(j + 1.0, b) - np.maximum(j, a), 0.0, 1.0)
 
 
-def _neighbours(ordered: list[Command], i: int) -> list[int]:
+def neighbours(ordered: list[Command], i: int) -> list[int]:
+    """Indices of the rows either side of row ``i`` of ``ordered`` that are not slews."""
     out = []
     for step in (-1, 1):
         j = i + step
@@ -219,7 +220,7 @@ def _slices_j(ordered: list[Command], p, n: int, trans: Transitions, processing_
             continue
         sl = slice(a, a + cov.size)
         if c.is_slew:
-            nb = [p.mode_names.index(ordered[j].mode) for j in _neighbours(ordered, i)]
+            nb = [p.mode_names.index(ordered[j].mode) for j in neighbours(ordered, i)]
             if not nb:
                 continue
             lw = trans.load_w if trans.load_w is not None else load[sl][:, nb].max(axis=1)

@@ -39,7 +39,7 @@ import numpy as np
 
 from swarmsched.errors import NO_VALUE, InputError, Problem
 from swarmsched.geometry.timegrid import iso_utc
-from swarmsched.judge.command_replay import one_second, replay_commands
+from swarmsched.judge.command_replay import neighbours, one_second, replay_commands
 from swarmsched.judge.simulate import Trace, simulate
 from swarmsched.judge.status import has_plan
 from swarmsched.judge.tolerances import TX_USED_SHARE
@@ -243,13 +243,7 @@ def _step_overlaps(c: Command, dt: float, T: int) -> tuple[np.ndarray, np.ndarra
 def _neighbour_mode(p, ordered: list[Command], i: int, s: int, t: int) -> int | None:
     """The mode a slew's time is booked to in the step model: of the rows either side, the one
     with the higher load in step ``t``."""
-    names = []
-    for step in (-1, 1):
-        j = i + step
-        while 0 <= j < len(ordered) and ordered[j].is_slew:
-            j += step
-        if 0 <= j < len(ordered):
-            names.append(p.mode_names.index(ordered[j].mode))
+    names = [p.mode_names.index(ordered[j].mode) for j in neighbours(ordered, i)]
     return max(names, key=lambda m: p.load_stm_w[s, t, m]) if names else None
 
 

@@ -462,7 +462,7 @@ def test_a_restarted_link_pays_setup_again(tmp_path, capsys):
 
 
 def test_a_legacy_file_says_what_it_does_not_check(plan, tmp_path, capsys):
-    """A commands.csv without the processed_bits column (as written before it existed)."""
+    """A commands.csv in the slice form (no processed_bits column, as `solve` writes it)."""
     folder = _copy(plan, tmp_path)
     rows = _rows(folder)
     for r in rows:
@@ -471,7 +471,7 @@ def test_a_legacy_file_says_what_it_does_not_check(plan, tmp_path, capsys):
     code, doc = _check_json(capsys, folder)
     assert code == 0 and len(doc["notes"]) == 1 and "min_dwell, slew" in doc["notes"][0]
     assert main(["check", str(folder)]) == 0
-    assert "note: commands.csv has no processed_bits column" in capsys.readouterr().out
+    assert "note: commands.csv is in the slice form" in " ".join(capsys.readouterr().out.split())
 
 
 def test_parser_reads_the_contract_and_names_a_bad_cell():

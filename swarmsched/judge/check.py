@@ -42,7 +42,7 @@ Rules (:data:`RULES`; each bad command is named with its line in ``commands.csv`
 
 A file written before ``processed_bits`` (:func:`~swarmsched.problem.commands.is_legacy`) has no
 set-up rows or slew rows: ``min_dwell``, ``slew`` and the keyed-block ``setup_time`` are not
-checked on it, and the result says so in ``notes`` (solve again to re-write it).
+checked on it, and the result says so in ``notes``.
 
 Times are compared to the millisecond (:data:`~swarmsched.judge.tolerances.COMMAND_TIME_TOL_S`: the file's rounding plus the
 access refinement).  A satellite, mode, radio or station the scenario does not have is an
@@ -99,9 +99,9 @@ RULES = {
 }
 
 #: The note of a file without ``processed_bits`` (module docstring).
-LEGACY_NOTE = ("commands.csv has no processed_bits column (written before slew and set-up rows): min_dwell, slew "
-               "and the keyed-block setup_time are not checked and processing comes from the plan's steps; "
-               "solve again to re-write it")
+LEGACY_NOTE = ("commands.csv is in the slice form (no processed_bits column, no slew or set-up rows, as "
+               "`solve` writes it): min_dwell, slew and the keyed-block setup_time are checked only on the "
+               "block form, and processing comes from the plan's schedule.csv")
 
 
 @dataclass

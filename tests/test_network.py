@@ -175,6 +175,13 @@ def _run(argv, capsys):
     ("duplicate name", ("sri", "not already used")),
     ("no radio in common", ("frequency_bands", "band of the spacecraft")),
     ("negative fee in the costs", ("providers.a.integration_usd", "USD >= 0")),
+    ("latitude 95", ("geometry.coordinates[1]", "95.0", "[-90, 90]")),
+    ("longitude 400", ("geometry.coordinates[0]", "400.0", "[-180, 360]")),
+    ("provider without a price", ("providers.b", "missing b")),
+    ("require a mapping", ("require[0]", "a string")),
+    ("catalogue of 17 MB", ("17.0 MB", "at most 16 MB")),
+    ("binary catalogue", ("not UTF-8", "FeatureCollection")),
+    ("a front of 1000 points", ("--pareto", "1000", "from 2 to 50")),
 ])
 def test_bad_catalogue_or_costs_is_one_line_exit_2(case, words, tmp_path, capsys):
     feats = [_feature(*s) for s in SITES[:3]]
@@ -190,11 +197,25 @@ def test_bad_catalogue_or_costs_is_one_line_exit_2(case, words, tmp_path, capsys
     elif case == "no radio in common":
         del feats[2]["properties"]["radios"]
         feats[2]["properties"]["frequency_bands"] = ["X", "Ka"]
-    else:
+    elif case == "latitude 95":
+        feats[0]["geometry"]["coordinates"] = [15.0, 95.0]
+    elif case == "longitude 400":
+        feats[0]["geometry"]["coordinates"] = [400.0, 40.0]
+    elif case == "provider without a price":
+        del costs["providers"]["b"]
+    elif case == "require a mapping":
+        costs["require"] = [{"sri": 1}]
+    elif case == "negative fee in the costs":
         costs["providers"]["a"]["integration_usd"] = -1
     scen, cat, cost = _write(tmp_path, feats, costs)
+    if case == "catalogue of 17 MB":
+        with open(cat, "r+b") as f:
+            f.truncate(17 * 2**20)
+    elif case == "binary catalogue":
+        Path(cat).write_bytes(bytes(range(128, 256)) * 8)
+    extra = ["--pareto", "1000"] if case == "a front of 1000 points" else []
     out = tmp_path / "out"
-    code, err = _run(["network", scen, "--catalogue", cat, "--costs", cost, "--out", str(out)], capsys)
+    code, err = _run(["network", scen, "--catalogue", cat, "--costs", cost, "--out", str(out)] + extra, capsys)
     assert code == 2 and len(err) == 1 and err[0].startswith("error: ")
     assert all(w in err[0] for w in words), err[0]
     assert not out.exists() or not any(out.iterdir())

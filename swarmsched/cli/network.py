@@ -31,6 +31,7 @@ NETWORK_PERPETUAL = ("from-start", "cyclic", "off")
 
 
 def _check(objective, budget, min_data, period, pareto, time_limit, mip_gap, perpetual, step) -> float:
+    from swarmsched.network.design import check_pareto
     from swarmsched.network.select import OBJECTIVES
     if objective not in OBJECTIVES:
         raise InputError.one("--objective", "objective", objective, "one of " + ", ".join(OBJECTIVES))
@@ -42,8 +43,8 @@ def _check(objective, budget, min_data, period, pareto, time_limit, mip_gap, per
             raise InputError.one(option, "", value, what)
     if mip_gap is not None and not 0 <= mip_gap < 1:
         raise InputError.one("--mip-gap", "MIP gap", mip_gap, "a fraction in [0, 1)")
-    if pareto is not None and pareto < 2:
-        raise InputError.one("--pareto", "points", pareto, "a whole number >= 2")
+    if pareto is not None:
+        check_pareto(pareto)
     if objective == "min-cost" and min_data is None:
         raise InputError.one("--min-data", "", None, "the data the cheapest network must bring down (--objective min-cost)")
     return parse_duration(period, "--period")

@@ -39,11 +39,15 @@ from swarmsched.errors import InputError, Problem
 from swarmsched.scenario.schema import GroundStation, Scenario
 from swarmsched.scenario.sources import read_stations_csv
 
-__all__ = ["Candidate", "load_catalogue", "DEFAULT_MASK_DEG", "FEE_KEYS", "GSOPT_FEE_KEYS", "antenna_name"]
+__all__ = ["Candidate", "load_catalogue", "DEFAULT_MASK_DEG", "FEE_KEYS", "GSOPT_FEE_KEYS", "antenna_name",
+           "MAX_CATALOGUE_BYTES"]
 
 #: Elevation mask [deg] of a catalogue station that gives none (gsopt's ScenarioGenerator
 #: ``_provider_elevation_min`` default).
 DEFAULT_MASK_DEG = 10.0
+#: Largest catalogue file read [bytes]: about 30,000 GeoJSON stations, far beyond any
+#: provider list (gsopt's hold tens); a larger file is refused before it is parsed.
+MAX_CATALOGUE_BYTES = 16 * 1024 * 1024
 #: The fees a station or provider can carry [USD]: one-off set-up, per 30 days, per
 #: satellite licensed (one-off), per pass used, per minute transmitted.
 FEE_KEYS = ("setup_usd", "monthly_usd", "per_satellite_usd", "per_pass_usd", "per_minute_usd")
@@ -116,6 +120,11 @@ def _feature_station(file: str, i: int, feature, radios: dict) -> Candidate:
         raise InputError.one(file, f"{where}.geometry.coordinates", coords,
                              "a GeoJSON Point [lon_deg, lat_deg] or [lon_deg, lat_deg, alt_m]")
     lon, lat = (_number(file, where, f"geometry.coordinates[{j}]", coords[j]) for j in (0, 1))
+    if not -180.0 <= lon <= 360.0:
+        raise InputError.one(file, f"{where}.geometry.coordinates[0]", lon, "a longitude [deg] in [-180, 360]")
+    if not -90.0 <= lat <= 90.0:
+        raise InputError.one(file, f"{where}.geometry.coordinates[1]", lat,
+                             "a latitude [deg] in [-90, 90] (GeoJSON order is [lon_deg, lat_deg])")
     alt = _number(file, where, "geometry.coordinates[2]", coords[2]) if len(coords) == 3 else 0.0
     provider = props.get("provider")
     if not isinstance(provider, str) or not provider.strip():
@@ -184,6 +193,8 @@ def _geojson(path: Path, radios: dict) -> list[Candidate]:
         doc = json.loads(path.read_text(encoding="utf-8"))
     except FileNotFoundError:
         raise InputError.one(file, "", "missing", "an existing GeoJSON catalogue or stations CSV") from None
+    except UnicodeDecodeError:
+        raise InputError.one(file, "", "not UTF-8 text", "a GeoJSON FeatureCollection (UTF-8 JSON text)") from None
     except (OSError, ValueError) as error:
         raise InputError.one(file, "", str(error)[:60], "a GeoJSON FeatureCollection") from None
     if not isinstance(doc, dict) or doc.get("type") != "FeatureCollection" or not isinstance(doc.get("features"), list):
@@ -211,6 +222,10 @@ def load_catalogue(path: str | Path, scenario: Scenario) -> list[Candidate]:
     radios = _radios(scenario)
     if not path.is_file():
         raise InputError.one(str(path), "", str(path), "an existing GeoJSON catalogue (.geojson) or stations CSV")
+    size = path.stat().st_size
+    if size > MAX_CATALOGUE_BYTES:
+        raise InputError.one(str(path), "", f"{size / 2**20:.1f} MB",
+                             f"a catalogue of at most {MAX_CATALOGUE_BYTES // 2**20} MB")
     cands = _csv(path, radios) if path.suffix.lower() == ".csv" else _geojson(path, radios)
     if not cands:
         raise InputError.one(str(path), "features", [], "at least one candidate station")

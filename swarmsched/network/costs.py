@@ -84,6 +84,10 @@ def _mapping(file, at, value) -> dict:
 def _provider_entries(file, data, providers) -> tuple[dict, dict, dict]:
     defaults, integration, caps = {}, {}, {}
     entries = _mapping(file, "providers", data.get("providers"))
+    missing = [p for p in providers if p not in entries]
+    if missing:
+        raise InputError.one(file, f"providers.{missing[0]}", "no entry", "an entry for every provider of the "
+                             "catalogue (its integration_usd, 0 if none): missing " + ", ".join(missing))
     for name, entry in entries.items():
         if name not in providers:
             raise InputError.one(file, "providers", name, "a provider of the catalogue (" + ", ".join(sorted(providers)) + ")")
@@ -95,10 +99,6 @@ def _provider_entries(file, data, providers) -> tuple[dict, dict, dict]:
         if "max_stations" in entry:
             caps[name] = _count(file, f"providers.{name}.max_stations", entry["max_stations"])
         defaults[name] = {k: _fee(file, f"providers.{name}.{k}", entry[k]) for k in FEE_KEYS if k in entry}
-    missing = sorted(set(providers) - set(entries))
-    if missing:
-        raise InputError.one(file, "providers", missing[0], "an entry for every provider of the catalogue (its "
-                             "integration_usd, 0 if none): missing " + ", ".join(missing))
     return defaults, integration, caps
 
 
@@ -139,6 +139,8 @@ def load_costs(path: str | Path, candidates: list[Candidate]) -> Costs:
     if not isinstance(require, list):
         raise InputError.one(file, "require", require, "a list of station or provider names")
     for i, name in enumerate(require):
+        if not isinstance(name, str):
+            raise InputError.one(file, f"require[{i}]", name, "a station or provider name (a string)")
         if name not in names and name not in providers:
             raise InputError.one(file, f"require[{i}]", name, "a station or provider of the catalogue")
     return Costs(providers=providers, fees=tuple(fees), integration_usd=integration, provider_max=caps,

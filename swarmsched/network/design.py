@@ -17,6 +17,7 @@ from pathlib import Path
 import numpy as np
 import yaml
 
+from swarmsched.errors import InputError
 from swarmsched.network.catalogue import Candidate, load_catalogue
 from swarmsched.network.costs import Costs, load_costs, period_factors
 from swarmsched.network.select import COST_ITEMS, NetworkOptions, Selection, select_network, shut_others, station_candidates
@@ -27,7 +28,12 @@ from swarmsched.scenario.yamlio import read_yaml
 from swarmsched.solvers.compare import plan
 
 __all__ = ["NetworkInputs", "load_network", "build_all", "network_scenario", "shut_others", "plan_cost",
-           "longest_gap_s", "pareto_front", "flown_on_problem"]
+           "longest_gap_s", "pareto_front", "flown_on_problem", "check_pareto", "PARETO_MAX"]
+
+#: Most points of a cost-vs-data front: each is a selection MILP and a plan with its replay
+#: (tens of seconds on a day's problem), and a front of a few candidates has few distinct
+#: networks; 50 points already resolve any step of the front a catalogue can give.
+PARETO_MAX = 50
 
 
 @dataclass
@@ -145,7 +151,9 @@ def _point(problem, inputs, opts, sel: Selection, budget) -> dict:
 def pareto_front(problem: ScheduleProblem, inputs: NetworkInputs, opts: NetworkOptions, n: int) -> list[dict]:
     """``n`` max-data networks at budgets evenly spaced from the cheapest network (the
     min-cost one, meeting ``opts.min_data_bits`` if given) to the all-in one (every
-    candidate the orbit sees), each with its plan's replayed data and cost."""
+    candidate the orbit sees), each with its plan's replayed data and cost.  ``n`` in
+    2..:data:`PARETO_MAX` (InputError otherwise)."""
+    check_pareto(n)
     cheapest = select_network(problem, inputs.candidates, inputs.costs, replace(opts, objective="min-cost", budget_usd=None))
     lo = cheapest.planned_cost_usd or 0.0
     seen = [c.name for c in inputs.candidates
@@ -161,6 +169,13 @@ def pareto_front(problem: ScheduleProblem, inputs: NetworkInputs, opts: NetworkO
         points.append(_point(problem, inputs, opts, sel, float(budget)) if usable else
                       {"budget_usd": _usd(budget), "status": sel.status, "reason": sel.reason})
     return points
+
+
+def check_pareto(n) -> int:
+    """``n`` if it is a usable number of front points, else InputError (one line)."""
+    if isinstance(n, bool) or not isinstance(n, int) or not 2 <= n <= PARETO_MAX:
+        raise InputError.one("--pareto", "points", n, f"a whole number from 2 to {PARETO_MAX}")
+    return n
 
 
 def _usd(x) -> float | None:

@@ -139,3 +139,23 @@ def test_cli_refuses_a_rule_a_heuristic_cannot_keep(capsys):
     with pytest.raises(InputError) as lib:
         solve(p, "greedy", perpetual="cyclic")
     assert code == 2 and out == "" and err.strip() == f"error: {lib.value}"
+
+
+@pytest.mark.parametrize("method, options, argv", [
+    ("lp", dict(robust_passes=-1), ["--robust-passes", "-1"]),
+    ("rolling", dict(orbits=0), ["--orbits", "0"]),
+    ("decompose", dict(workers=-1), ["--workers", "-1"]),
+])
+def test_cli_and_library_refuse_a_bad_count_in_the_same_line(method, options, argv, capsys):
+    """A count out of range is refused by check_options, one line, the same from the command
+    line (exit 2, nothing on stdout) and from the library."""
+    from pathlib import Path
+
+    from swarmsched.cli import main
+    rax = Path(__file__).resolve().parents[1] / "instances" / "rax-1day.yaml"
+    code = main(["solve", str(rax), "--method", method, *argv])
+    out, err = capsys.readouterr()
+    with pytest.raises(InputError) as lib:
+        solve(ScheduleProblem.tiny([5.0, 5.0], [1.0, 1.0]), method, **options)
+    assert code == 2 and out == "" and err.strip() == f"error: {lib.value}"
+    assert str(lib.value).startswith(argv[0] + ":") and len(err.strip().splitlines()) == 1

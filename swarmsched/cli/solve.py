@@ -338,12 +338,12 @@ def solve(
     perpetual: Optional[str] = typer.Option(None, "--perpetual", help="sustain (default of the optimal and fleet methods: start from the scenario's state, end with at least the lower of the start energy and the steady-state level) | cyclic (the steady state: start chosen, end >= start) | from-start | off (default of the heuristics, the only rule they plan to)"),
     one_mode_per_step: bool = typer.Option(False, "--one-mode-per-step", help="milp: one mode per step (binary duty cycles; for short horizons)"),
     exclusivity: str = typer.Option("step", "--exclusivity", help="lp | milp: station sharing per step (hand-over at any step end) or per contact (hand-over where a pass starts or stops); decompose always uses contacts"),
-    orbits: int = typer.Option(2, "--orbits", help="rolling: orbits planned ahead [count]", min=1),
+    orbits: int = typer.Option(2, "--orbits", help="rolling: orbits planned ahead [count]"),
     judge: str = typer.Option("auto", "--judge", help="replay that judges the plan: auto (default: fine where its work estimate allows, a week of ten satellites; else step) | step | fine (1 s, geometry recomputed)"),
     truncate_at_decay: bool = typer.Option(False, "--truncate-at-decay", help="plan only up to the last step a decaying satellite can be propagated (said in every product); otherwise such a satellite is refused"),
     export: Optional[str] = typer.Option(None, "--export", help="also write the LP/MILP as FILE.mps or FILE.lp"),
     scheduler: Optional[str] = typer.Option(None, "--scheduler", help="decompose: address of an existing Dask scheduler (tcp://host:8786)"),
-    workers: Optional[int] = typer.Option(None, "--workers", help="decompose: LocalCluster worker processes [count] (default 2; 0: serial)", min=0),
+    workers: Optional[int] = typer.Option(None, "--workers", help="decompose: LocalCluster worker processes [count] (default 2; 0: serial)"),
     out: Optional[str] = typer.Option(None, "--out", help="folder for schedule.csv, passes.csv, timeline.csv, summary.json, problem.npz, commands.csv, passes.ics, report.html (replaced as a whole)"),
     force: bool = typer.Option(False, "--force", help="replace an --out folder that already holds files"),
     plot: bool = typer.Option(False, "--plot", help="also energy/data/rates/modes PNGs in --out"),
@@ -354,7 +354,7 @@ def solve(
     tle_file: Optional[str] = typer.Option(None, "--tle-file", help=TLE_FILE_HELP),
     keep: Optional[str] = typer.Option(None, "--keep", help="a solve --out folder whose commands fly unchanged over --freeze"),
     freeze: Optional[str] = typer.Option(None, "--freeze", help="span from --start kept from --keep (90m, 3h; whole steps)"),
-    robust_passes: int = typer.Option(0, "--robust-passes", help="lp/milp: plan for the most data guaranteed if any G passes are lost (a pass-loss budget) [count]; the summary gives nominal and guaranteed figures", min=0),
+    robust_passes: int = typer.Option(0, "--robust-passes", help="lp/milp: plan for the most data guaranteed if any G passes are lost (a pass-loss budget) [count]; the summary gives nominal and guaranteed figures"),
     link_confidence: Optional[float] = typer.Option(None, "--link-confidence", help="each X/Ka-band link's rate closes with this probability [fraction] (ITU-R P.618 rain fade at 1 - confidence)"),
 ) -> None:
     """Plan an instance and replay the plan; every figure comes from the replay."""
@@ -437,7 +437,7 @@ def compare(
     f_dr: Optional[float] = typer.Option(None, "--f-dr", help="data-rate factor for every radio [ratio]"),
     time_limit: Optional[float] = typer.Option(None, "--time-limit", help="solver time limit per plan [s]"),
     mip_gap: Optional[float] = typer.Option(None, "--mip-gap", help="relative MIP gap [fraction], in [0, 1)"),
-    orbits: int = typer.Option(2, "--orbits", help="rolling: orbits planned ahead [count]", min=1),
+    orbits: int = typer.Option(2, "--orbits", help="rolling: orbits planned ahead [count]"),
     judge: str = typer.Option("auto", "--judge", help="replay that judges every plan: auto (default: fine where its work estimate allows; else step) | step | fine (1 s, geometry recomputed)"),
     truncate_at_decay: bool = typer.Option(False, "--truncate-at-decay", help="plan only up to the last step a decaying satellite can be propagated (said in every product); otherwise such a satellite is refused"),
     wide: bool = typer.Option(False, "--wide", help="every column on the console (the default fits a 100-column terminal)"),
@@ -453,7 +453,7 @@ def compare(
     from rich.markup import escape
 
     from swarmsched.solvers.compare import compare_plans
-    _check_options(None, _options(fidelity, time_limit, mip_gap), horizon, step, f_dr, judge)
+    _check_options(None, _options(fidelity, time_limit, mip_gap, orbits=orbits), horizon, step, f_dr, judge)
     if csv_out is not None:
         if Path(csv_out).suffix.lower() != ".csv":
             raise InputError.one("--csv", "", csv_out, "a .csv file name")

@@ -134,6 +134,11 @@ def check_options(method: str | None, options: SolveOptions) -> SolveOptions:
     g = o.robust_passes
     if isinstance(g, bool) or not isinstance(g, (int, np.integer)) or g < 0:
         raise InputError.one("--robust-passes", "robust_passes", g, "a whole number of passes >= 0")
+    for option, name, value, lo, what in (("--orbits", "orbits", o.orbits, 1, "a whole number of orbits >= 1"),
+                                          ("iterations", "iterations", o.iterations, 1, "a whole number of rounds >= 1"),
+                                          ("--workers", "workers", o.workers, 0, "a whole number of processes >= 0 (0: serial)")):
+        if value is not None and (isinstance(value, bool) or not isinstance(value, (int, np.integer)) or value < lo):
+            raise InputError.one(option, name, value, what)
     if o.export_path is not None and Path(o.export_path).suffix.lower() not in (".mps", ".lp"):
         raise InputError.one("--export", "model file", o.export_path, _ONLY["export_path"][2])
     if method is None:

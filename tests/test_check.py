@@ -129,6 +129,24 @@ def test_check_bad_input_is_one_line_and_exit_2(plan, tmp_path, capsys):
     assert "commands.csv" in capsys.readouterr().err
 
 
+@pytest.mark.parametrize("field, value, words", [
+    ("duration_s", "-60.0", "line 5: duration_s: got '-60.0'; expected a finite number >= 0"),
+    ("duration_s", "1.0", "line 5: duration_s: got '1.0'; expected end_utc - start_utc = "),
+    ("mode", "warp", "commands.csv: line 5: mode: got 'warp'; expected one of "),
+    ("satellite", "GHOST", "commands.csv: line 5: satellite: got 'GHOST'; expected one of "),
+])
+def test_check_refuses_a_row_that_contradicts_itself_or_the_scenario(plan, tmp_path, capsys, field, value, words):
+    """A duration that is not end - start, or a name the scenario lacks, is one line naming
+    commands.csv (not only its folder), the line, the field and the value; exit 2."""
+    folder = _copy(plan, tmp_path)
+    rows = _rows(folder)
+    rows[3][field] = value
+    _write(folder, rows)
+    assert main(["check", str(folder)]) == 2
+    err = capsys.readouterr().err.strip()
+    assert words in err and str(folder / "commands.csv") in err and len(err.splitlines()) == 1, err
+
+
 def test_time_limited_milp_keeps_the_cyclic_rule():
     """A limit too short for the solver returns the greedy plan under the rule: a cyclic plan
     that ends with at least its start energy and replays without a violation."""

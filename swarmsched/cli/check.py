@@ -12,6 +12,9 @@ from swarmsched.cli.solve import _console
 from swarmsched.jsonout import dumps
 from swarmsched.ops.inputs import load_plan_scenario
 
+#: Violations printed on the console (the count is printed in full; --json lists all).
+SHOWN_VIOLATIONS = 50
+
 
 @app.command()
 def check(
@@ -36,9 +39,11 @@ def check(
                          f"({result.fidelity}, 1 s): {verdict}"))
         for note in result.notes:
             con.print(escape(f"  note: {note}"))
-        for v in result.violations:
+        for v in result.violations[:SHOWN_VIOLATIONS]:
             where = f"line {v['line']}" if v["line"] is not None else v["satellite"]
             con.print(escape(f"  commands.csv {where}: {v['rule']}: {v['detail']}"))
+        if len(result.violations) > SHOWN_VIOLATIONS:
+            con.print(escape(f"  ... and {len(result.violations) - SHOWN_VIOLATIONS} more (--json lists every one)"))
         for name, b in result.battery.items():
             con.print(escape(f"  {name}: SoC at 1 s start {100 * b['initial_soc']:.2f} %, min "
                              f"{100 * b['min_soc']:.2f} %, end {100 * b['final_soc']:.2f} % (floor "

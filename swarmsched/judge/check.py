@@ -52,6 +52,7 @@ expected.
 from __future__ import annotations
 
 import math
+import os
 from dataclasses import dataclass, field
 
 import numpy as np
@@ -339,9 +340,10 @@ def check_commands(commands: list[Command], scenario, *, horizon_s: float, fidel
         plan step (default: processing at its rate while raw data wait)
     """
     fine = one_second(scenario, horizon_s, fidelity, options)
+    file = os.path.join(plan_dir, "commands.csv")     # the file the lines of a message are in
     for name, f in fine.items():
-        _names(plan_dir or "commands.csv", [c for c in commands if c.satellite == name], f.problem)
-    _names(plan_dir or "commands.csv", [c for c in commands if c.satellite not in fine],
+        _names(file, [c for c in commands if c.satellite == name], f.problem)
+    _names(file, [c for c in commands if c.satellite not in fine],
            next(iter(fine.values())).problem)
     start = start_utc or next(iter(fine.values())).problem.start_utc
     models = {sc.name: sc.model for sc in scenario.spacecraft}

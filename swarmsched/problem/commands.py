@@ -54,6 +54,9 @@ DEFAULT_SLEW_S = 60.0
 NO_TX_S = 1e-3
 #: Bits below which a row sends or processes nothing [bit] (the file's whole bits).
 NO_BITS = 1.0
+#: Largest difference between a row's ``duration_s`` and ``end_utc - start_utc`` [s]: the
+#: writer rounds each of the three to the millisecond.
+DURATION_TOL_S = 2e-3
 
 
 @dataclass(frozen=True)
@@ -144,6 +147,10 @@ def _times(file, i: int, r: dict, start_utc: datetime) -> tuple[float, float]:
 
 def _row(file, i: int, r: dict, start_utc: datetime, legacy: bool) -> Command:
     start_s, end_s = _times(file, i, r, start_utc)
+    duration_s = _number(file, i, "duration_s", r["duration_s"])
+    if abs(duration_s - (end_s - start_s)) > DURATION_TOL_S:
+        raise InputError.one(file, f"line {i}: duration_s", r["duration_s"],
+                             f"end_utc - start_utc = {end_s - start_s:.3f} s")
     split = lambda s: tuple(x for x in s.split("+") if x)
     nums = {n: _number(file, i, n, r[n]) for n in ("tx_s", "bits")}
     rate = _number(file, i, "rate_bps", r["rate_bps"], empty_ok=True)

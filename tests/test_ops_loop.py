@@ -307,6 +307,21 @@ def test_keep_refuses_a_folder_without_commands(day1, tmp_path, capsys):
     assert "--keep: commands.csv" in err and "relaxation" in err
 
 
+@pytest.mark.parametrize("cut", ["header only", "mid-line"])
+def test_keep_refuses_a_truncated_commands_file(day1, tmp_path, capsys, cut):
+    """A commands.csv cut after its header (nothing to fly over the freeze) or inside a row is
+    one line naming the file, exit 2, nothing planned."""
+    kept, _ = _kept_copy(day1, tmp_path)
+    text = (kept / "commands.csv").read_text()
+    head, first = text.splitlines()[:2]
+    (kept / "commands.csv").write_text(head + "\n" if cut == "header only" else head + "\n" + first[:30])
+    code, out, err = _run(["solve", CUBE, "--start", "2025-03-20T06:00:00Z", "--horizon", "1h", "--keep", kept,
+                           "--freeze", "1h"], capsys)
+    assert code == 2 and out == "" and len(err.strip().splitlines()) == 1, err
+    assert str(kept / "commands.csv") in err
+    assert ("no command" if cut == "header only" else "line 2: got ") in err
+
+
 def test_keep_refuses_a_freeze_past_the_kept_commands(day1, capsys):
     """Day 1 ends at 2025-03-21T00:00Z: from 23:00 one hour of commands is left to keep."""
     code, _, err = _run(["solve", CUBE, "--start", "2025-03-20T23:00:00Z", "--horizon", "4h", "--keep", day1,

@@ -147,9 +147,12 @@ def frozen_span(previous: PreviousPlan, problem: ScheduleProblem, freeze_s: floa
     offset = int(round(offset))
     steps = int(math.ceil(freeze_s / problem.step_s - 1e-9))
     commands = previous.commands or []
+    if previous.commands is not None and not commands:
+        raise InputError.one(str(Path(where) / "commands.csv"), "", "no command",
+                             "the commands flown over the freeze (rows after the header)")
     if commands:
         ends = [max((c.end_s for c in commands if c.satellite == n), default=0.0) for n in prev.satellite_names]
-        left_s = min(ends) - lead_s
+        left_s = max(min(ends) - lead_s, 0.0)
         if steps * problem.step_s > left_s + 1e-3:
             end = prev.start_utc + timedelta(seconds=lead_s + left_s)
             raise InputError.one("--freeze", "freeze", f"{freeze_s:g} s",

@@ -274,3 +274,15 @@ def test_antennas_are_stations_of_their_own(tmp_path):
     scen, cat, _ = _write(tmp_path, feats)
     with pytest.raises(InputError, match="not already used"):
         load_catalogue(cat, load_scenario(scen))
+
+
+def test_contradicting_caps_are_infeasible_with_their_reason(tmp_path, capsys):
+    """A required station with max_stations 0 admits no network: status infeasible, the
+    reason names both, exit 1 and nothing written."""
+    costs = {"providers": {"a": {}, "b": {}}, "max_stations": 0, "require": ["sri"]}
+    scen, cat, cost = _write(tmp_path, [_feature(*s) for s in SITES[:3]], costs)
+    out = tmp_path / "out"
+    code, err = _run(["network", scen, "--catalogue", cat, "--costs", cost, "--out", str(out)], capsys)
+    assert code == 1 and len(err) == 1 and err[0].startswith("status infeasible:"), err
+    assert "max_stations 0" in err[0] and "require sri" in err[0]
+    assert not out.exists() or not any(out.iterdir())

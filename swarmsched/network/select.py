@@ -263,6 +263,18 @@ def _cost_rows(terms):
     return [(b, np.asarray(c, float)[None, :]) for b, c, _ in terms]
 
 
+
+def _limits(opts: NetworkOptions, costs: Costs) -> list[str]:
+    """The budget, data floor, caps and requirements a network must meet, for a reason."""
+    out = [f"budget {opts.budget_usd:g} USD" if opts.budget_usd is not None else "",
+           f"min data {opts.min_data_bits / 1e6:g} Mbit over the period" if opts.min_data_bits is not None else "",
+           f"max_stations {costs.max_stations}" if costs.max_stations is not None else "",
+           f"max_providers {costs.max_providers}" if costs.max_providers is not None else "",
+           ", ".join(f"{p} max_stations {n}" for p, n in costs.provider_max.items()),
+           "require " + ", ".join(costs.require_stations + costs.require_providers)
+           if costs.require_stations or costs.require_providers else ""]
+    return [x for x in out if x] or ["the orbit brings no usable pass over a candidate"]
+
 def select_network(problem: ScheduleProblem, candidates: list[Candidate], costs: Costs,
                    opts: NetworkOptions) -> Selection:
     """The network that ``opts.objective`` prefers, within the budget and caps, for the
@@ -323,10 +335,8 @@ def _read(m, ix, v: _Vars, res, candidates, costs: Costs, opts, eps) -> Selectio
         if energy is not None:
             out.reason = f"no plan with any network: {energy}"
         elif res.status == "infeasible":
-            out.reason = "no network within the budget, caps and requirements meets them (" + ", ".join(
-                x for x in (f"budget {opts.budget_usd:g} USD" if opts.budget_usd is not None else "",
-                            f"min data {opts.min_data_bits / 1e6:g} Mbit" if opts.min_data_bits is not None else "")
-                if x) + ")"
+            out.reason = "no network within the budget, caps and requirements meets them (" + "; ".join(
+                _limits(opts, costs)) + ")"
         return out
     x = res.x
     chosen = np.flatnonzero(m.value(x, "o") > 0.5)

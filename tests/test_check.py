@@ -548,3 +548,17 @@ def test_command_replay_hand_solved():
     assert rep.energy_j[-1] == pytest.approx(1e4 - 880.0, abs=1e-9)
     assert rep.energy_j[120] == pytest.approx(1e4 - 60.0 - 180.0, abs=1e-9)
     assert rep.downlinked_bits == pytest.approx(90000.0) and rep.violations == []
+
+
+@pytest.mark.parametrize("attitude", ["A->", "->B", "A->B->C", "AB"])
+def test_a_slew_row_names_one_attitude_each_side(attitude):
+    """A slew row's attitude is FROM->TO, one label each side of one arrow."""
+    from swarmsched.errors import InputError
+    from swarmsched.problem.commands import COMMAND_COLUMNS, parse_commands
+    row = ["SAT", "2025-03-20T00:00:00.000Z", "2025-03-20T00:01:00.000Z", "60.0", "slew", attitude,
+           "", "", "0.0", "", "0", "0"]
+    text = ",".join(COMMAND_COLUMNS) + "\n" + ",".join(row) + "\n"
+    with pytest.raises(InputError, match=r"cmd.csv: line 2: attitude: got '.*'; expected FROM->TO"):
+        parse_commands(text, "cmd.csv", _utc("2025-03-20T00:00:00.000Z"))
+    ok = text.replace(attitude, "sun->nadir")
+    assert parse_commands(ok, "cmd.csv", _utc("2025-03-20T00:00:00.000Z"))[0].slew_attitudes == ("sun", "nadir")

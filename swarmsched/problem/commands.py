@@ -159,7 +159,7 @@ def _row(file, i: int, r: dict, start_utc: datetime, legacy: bool) -> Command:
                 split(r["stations"]), nums["tx_s"], rate, nums["bits"], processed)
     if c.is_slew:
         a, b = c.slew_attitudes
-        if not a or not b or SLEW_ARROW not in c.attitude:
+        if not a or not b or SLEW_ARROW not in c.attitude or SLEW_ARROW in b:
             raise InputError.one(file, f"line {i}: attitude", c.attitude,
                                  f"FROM{SLEW_ARROW}TO on a {SLEW_MODE} row (the attitudes of the rows either side)")
     if c.sends and (c.rate_bps is None):

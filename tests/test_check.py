@@ -129,6 +129,24 @@ def test_check_bad_input_is_one_line_and_exit_2(plan, tmp_path, capsys):
     assert "commands.csv" in capsys.readouterr().err
 
 
+@pytest.mark.parametrize("field, value, words", [
+    ("duration_s", "-60.0", "line 5: duration_s: got '-60.0'; expected a finite number >= 0"),
+    ("duration_s", "1.0", "line 5: duration_s: got '1.0'; expected end_utc - start_utc = "),
+    ("mode", "warp", "commands.csv: line 5: mode: got 'warp'; expected one of "),
+    ("satellite", "GHOST", "commands.csv: line 5: satellite: got 'GHOST'; expected one of "),
+])
+def test_check_refuses_a_row_that_contradicts_itself_or_the_scenario(plan, tmp_path, capsys, field, value, words):
+    """A duration that is not end - start, or a name the scenario lacks, is one line naming
+    commands.csv (not only its folder), the line, the field and the value; exit 2."""
+    folder = _copy(plan, tmp_path)
+    rows = _rows(folder)
+    rows[3][field] = value
+    _write(folder, rows)
+    assert main(["check", str(folder)]) == 2
+    err = capsys.readouterr().err.strip()
+    assert words in err and str(folder / "commands.csv") in err and len(err.splitlines()) == 1, err
+
+
 def test_time_limited_milp_keeps_the_cyclic_rule():
     """A limit too short for the solver returns the greedy plan under the rule: a cyclic plan
     that ends with at least its start energy and replays without a violation."""
@@ -530,3 +548,17 @@ def test_command_replay_hand_solved():
     assert rep.energy_j[-1] == pytest.approx(1e4 - 880.0, abs=1e-9)
     assert rep.energy_j[120] == pytest.approx(1e4 - 60.0 - 180.0, abs=1e-9)
     assert rep.downlinked_bits == pytest.approx(90000.0) and rep.violations == []
+
+
+@pytest.mark.parametrize("attitude", ["A->", "->B", "A->B->C", "AB"])
+def test_a_slew_row_names_one_attitude_each_side(attitude):
+    """A slew row's attitude is FROM->TO, one label each side of one arrow."""
+    from swarmsched.errors import InputError
+    from swarmsched.problem.commands import COMMAND_COLUMNS, parse_commands
+    row = ["SAT", "2025-03-20T00:00:00.000Z", "2025-03-20T00:01:00.000Z", "60.0", "slew", attitude,
+           "", "", "0.0", "", "0", "0"]
+    text = ",".join(COMMAND_COLUMNS) + "\n" + ",".join(row) + "\n"
+    with pytest.raises(InputError, match=r"cmd.csv: line 2: attitude: got '.*'; expected FROM->TO"):
+        parse_commands(text, "cmd.csv", _utc("2025-03-20T00:00:00.000Z"))
+    ok = text.replace(attitude, "sun->nadir")
+    assert parse_commands(ok, "cmd.csv", _utc("2025-03-20T00:00:00.000Z"))[0].slew_attitudes == ("sun", "nadir")

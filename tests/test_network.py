@@ -253,3 +253,32 @@ def test_antennas_are_stations_of_their_own(tmp_path):
     scen, cat, _ = _write(tmp_path, feats)
     with pytest.raises(InputError, match="not already used"):
         load_catalogue(cat, load_scenario(scen))
+
+
+def _knapsack():
+    """max 3 a + 2 b, a + b <= 1.5, a, b binary: relaxed optimum 4 (a = 1, b = 0.5, by hand),
+    integer optimum 3 (a = 1)."""
+    from swarmsched.program.model import LinearModel
+    m = LinearModel()
+    x = m.add_var("x", 2, 0.0, 1.0, integer=True)
+    m.add_rows("cap", [(x, [[1.0, 1.0]])], hi=1.5)
+    m.add_cost(x, [3.0, 2.0])
+    return m
+
+
+def test_lagrangian_bound_is_weak_duality_by_hand():
+    from swarmsched.program.model import lagrangian_bound
+    m = _knapsack()
+    assert lagrangian_bound(m, [0.0]) == pytest.approx(5.0)     # every column at its upper bound
+    assert lagrangian_bound(m, [2.0]) == pytest.approx(4.0)     # 1.5 x 2 + (3 - 2) x 1: the LP optimum
+    assert lagrangian_bound(m, [-1.0]) == float("inf")          # the row has no lower side to price
+
+
+def test_relaxation_bound_and_fixed_start_by_hand():
+    from swarmsched.program.model import fixed_integers, relaxation_bound, solve_highs
+    m = _knapsack()
+    assert relaxation_bound(m) == pytest.approx(4.0, abs=1e-6)
+    assert relaxation_bound(m) >= 4.0 - 1e-9
+    assert fixed_integers(m, {}) is None
+    done = solve_highs(fixed_integers(m, {"x": [1.0, 0.0]}))
+    assert done.status == "optimal" and done.objective == pytest.approx(3.0)

@@ -40,7 +40,7 @@ from swarmsched.problem.infeasibility import infeasibility_reason
 from swarmsched.problem.problem import ScheduleProblem
 from swarmsched.heuristics.greedy import greedy_keeping
 from swarmsched.program.families import MBIT, Index, build_program
-from swarmsched.program.model import LinearModel, solve_highs
+from swarmsched.program.model import HighsResult, LinearModel, fixed_integers, relaxation_bound, solve_highs
 from swarmsched.solvers.optimal import _mip_start
 
 __all__ = ["NetworkOptions", "Selection", "OBJECTIVES", "select_network", "station_candidates", "add_gap",
@@ -294,10 +294,46 @@ def select_network(problem: ScheduleProblem, candidates: list[Candidate], costs:
             m.add_cost(b, -eps * np.asarray(c))
     t0 = time.perf_counter()
     start = _owned_start(problem, m, ix, v, candidates, costs, opts) if opts.mip_start else None
-    limit = None if opts.time_limit_s is None else max(float(opts.time_limit_s) - (time.perf_counter() - t0), 1e-3)
-    res = solve_highs(m, time_limit_s=limit, mip_gap=opts.mip_gap, start=start)
+    res = _solve(m, start, opts, t0)
     res.seconds = time.perf_counter() - t0          # the start's greedy plan included
     return _read(m, ix, v, res, candidates, costs, opts, eps)
+
+
+def _left_s(opts, t0: float) -> float | None:
+    return None if opts.time_limit_s is None else max(float(opts.time_limit_s) - (time.perf_counter() - t0), 1e-3)
+
+
+def _gap(bound: float, objective: float) -> float:
+    """HiGHS's relative gap of a maximisation: (bound - incumbent) / |incumbent|."""
+    return max(bound - objective, 0.0) / max(abs(objective), 1e-9)
+
+
+def _solve(m: LinearModel, start: dict | None, opts, t0: float) -> HighsResult:
+    """The selection MILP, its bound certified first where that is cheaper.
+
+    With a MIP start: the start's completion (one LP, its integers fixed) and the bound of the
+    relaxation (:func:`~swarmsched.program.model.relaxation_bound`, interior point without
+    crossover: on a week of steps it finishes where HiGHS's dual simplex root does not).  The
+    start within ``opts.mip_gap`` of that bound is optimal at that gap (the bound is on the
+    full problem, every candidate); else HiGHS's branch and bound from the start, and its
+    bound is the lower of its own and the relaxation's (both valid)."""
+    bound, done = None, None
+    if start is not None:
+        fixed = fixed_integers(m, start)
+        done = None if fixed is None else solve_highs(fixed, time_limit_s=_left_s(opts, t0))
+        if done is not None and done.status == "optimal" and done.x is not None:
+            bound = relaxation_bound(m, time_limit_s=_left_s(opts, t0))
+            if bound is not None and _gap(bound, done.objective) <= opts.mip_gap:
+                return HighsResult(status="optimal", x=done.x, objective=done.objective, bound=bound,
+                                   gap=_gap(bound, done.objective), seconds=0.0,
+                                   detail="the start is within the gap of the relaxation's bound")
+    res = solve_highs(m, time_limit_s=_left_s(opts, t0), mip_gap=opts.mip_gap, start=start)
+    if res.x is None and res.status in ("time_limit", "interrupted") and done is not None and done.x is not None:
+        res.x, res.objective = done.x, done.objective       # stopped before it took the start: the start
+    if bound is not None and (res.bound is None or bound < res.bound):
+        res.bound = bound
+        res.gap = None if res.x is None else _gap(bound, res.objective)
+    return res
 
 
 def _read(m, ix, v: _Vars, res, candidates, costs: Costs, opts, eps) -> Selection:

@@ -21,7 +21,7 @@ from __future__ import annotations
 import contextlib
 import os
 import sys
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 
 import numpy as np
 import scipy.sparse as sp
@@ -29,7 +29,8 @@ import scipy.sparse as sp
 from swarmsched.judge.status import map_highs_status
 from swarmsched.progress import watch_mip
 
-__all__ = ["VarBlock", "LinearModel", "HighsResult", "solve_highs", "keep_interrupted", "to_cvxpy", "write_model"]
+__all__ = ["VarBlock", "LinearModel", "HighsResult", "solve_highs", "keep_interrupted", "to_cvxpy", "write_model",
+           "relaxation_bound", "fixed_integers"]
 
 
 @dataclass
@@ -331,6 +332,69 @@ def solve_highs(model: LinearModel, *, time_limit_s: float | None = None, mip_ga
     if status == "interrupted" and bound is not None and (not has_x or bound < obj - 1e-9 * max(1.0, abs(obj))):
         bound, gap = None, None     # stopped before the search had a bound (HiGHS reports 0)
     return HighsResult(status=status, x=x, objective=obj, bound=bound, gap=gap, seconds=seconds, detail=text)
+
+
+def lagrangian_bound(model: LinearModel, row_dual: np.ndarray) -> float:
+    """The Lagrangian value of row duals ``row_dual``: an upper bound on the maximum of the
+    model's relaxation for any duals (weak duality; a dual of the wrong sign on a side without
+    a finite limit, or a reduced cost pushing a column toward an infinite bound, gives
+    ``inf``).  ``row_dual[i] > 0`` prices the upper side of row ``i``, ``< 0`` the lower side
+    (HiGHS's convention when maximising)."""
+    A, lo, hi = model.matrix()
+    lb, ub = model.bounds()
+    y = np.asarray(row_dual, float)
+    d = model.objective() - A.T @ y
+    with np.errstate(invalid="ignore"):
+        rows = np.where(y > 0, y * hi, 0.0) + np.where(y < 0, y * lo, 0.0)
+        cols = np.where(d > 0, d * ub, 0.0) + np.where(d < 0, d * lb, 0.0)
+    total = float(np.sum(rows) + np.sum(cols))
+    return total if np.isfinite(total) else float("inf")
+
+
+def relaxation_bound(model: LinearModel, *, time_limit_s: float | None = None) -> float | None:
+    """An upper bound on the model's maximum with its integers relaxed (so on the MILP's too),
+    from HiGHS's interior point method without crossover (the LP's root, fast on long
+    horizons where the MILP's dual simplex root is not): the Lagrangian value of the duals
+    it stops with (:func:`lagrangian_bound`), valid whatever their accuracy.  None when the
+    solve stops without duals (time limit, infeasible)."""
+    import highspy
+    global _INTERRUPT_REQUESTED
+    with _quiet_stdout(True):
+        h = highspy.Highs()
+        h.setOptionValue("output_flag", False)
+        h.setOptionValue("solver", "ipm")
+        h.setOptionValue("run_crossover", "off")
+        if time_limit_s is not None:
+            h.setOptionValue("time_limit", float(max(time_limit_s, 1e-3)))
+        lp = _highs_lp(model, names=False)
+        lp.integrality_ = []
+        h.passModel(lp)
+        interrupted = _run_interruptible(h)
+    if interrupted:
+        if not _KEEP_INTERRUPTED:
+            raise KeyboardInterrupt
+        _INTERRUPT_REQUESTED = True
+        return None
+    sol = h.getSolution()
+    if map_highs_status(h.modelStatusToString(h.getModelStatus())) != "optimal" or not sol.dual_valid:
+        return None
+    bound = lagrangian_bound(model, np.asarray(sol.row_dual, float))
+    return bound if np.isfinite(bound) else None
+
+
+def fixed_integers(model: LinearModel, values: dict) -> LinearModel | None:
+    """The model with every integer block fixed at ``values[name]`` (continuous columns
+    fixed at those values), so a MIP start's completion is one LP; None when ``values``
+    misses an integer block."""
+    if any(b.integer and b.size and b.name not in values for b in model.blocks.values()):
+        return None
+    lb, ub = list(model.lb), list(model.ub)
+    blocks = {}
+    for i, (name, b) in enumerate(model.blocks.items()):
+        blocks[name] = VarBlock(b.name, b.start, b.size, False)
+        if b.integer and b.size:
+            lb[i] = ub[i] = np.asarray(values[name], float).copy()
+    return replace(model, blocks=blocks, lb=lb, ub=ub)
 
 
 def write_model(model: LinearModel, path: str) -> None:

@@ -277,8 +277,9 @@ def test_lagrangian_bound_is_weak_duality_by_hand():
 def test_relaxation_bound_and_fixed_start_by_hand():
     from swarmsched.program.model import fixed_integers, relaxation_bound, solve_highs
     m = _knapsack()
-    assert relaxation_bound(m) == pytest.approx(4.0, abs=1e-6)
-    assert relaxation_bound(m) >= 4.0 - 1e-9
+    relaxed = relaxation_bound(m)
+    assert relaxed.bound == pytest.approx(4.0, abs=1e-6) and relaxed.bound >= 4.0 - 1e-9
+    assert relaxed.x == pytest.approx([1.0, 0.5], abs=1e-6)
     assert fixed_integers(m, {}) is None
     done = solve_highs(fixed_integers(m, {"x": [1.0, 0.0]}))
     assert done.status == "optimal" and done.objective == pytest.approx(3.0)

@@ -195,22 +195,31 @@ def _link_binaries(m: LinearModel, ix: Index, cand_of: np.ndarray, o) -> None:
                        hi=0.0)
 
 
-def _owned_start(problem: ScheduleProblem, m: LinearModel, ix: Index, v: _Vars, candidates, costs: Costs,
-                 opts) -> dict | None:
-    """The MIP start: the greedy plan on the owned and required stations (a network that
-    needs no decision), its pass choices as the plan's binaries, the required stations, their
-    providers and licences open, every other candidate closed."""
+def _network_start(problem: ScheduleProblem, m: LinearModel, ix: Index, v: _Vars, candidates, costs: Costs,
+                   opts, names) -> dict | None:
+    """A MIP start on the network of the owned stations and the candidates ``names``: the
+    greedy plan through it, its pass choices as the plan's binaries, those candidates with
+    the required providers and their own open, a licence for every satellite the plan sends
+    through one (:func:`_owned_start`: the required stations alone)."""
     deadline = None if opts.time_limit_s is None else time.perf_counter() + START_SHARE * float(opts.time_limit_s)
-    owned = shut_others(problem, candidates, costs.require_stations)
-    plan = greedy_keeping(owned, fidelity=opts.fidelity, perpetual=opts.perpetual, deadline=deadline)
+    network = shut_others(problem, candidates, names)
+    plan = greedy_keeping(network, fidelity=opts.fidelity, perpetual=opts.perpetual, deadline=deadline)
     start = _mip_start(m, ix, plan) or {}
-    req = np.array([c.name in costs.require_stations for c in candidates], float)
-    start["o"] = req
-    start["l"] = req[v.l_cand]
+    names = set(names)
+    open_ = np.array([c.name in names for c in candidates], float)
+    start["o"] = open_
+    start["l"] = open_[v.l_cand]
     q = np.array([name in costs.require_providers for name in costs.providers], float)
-    q[v.c_prov[req > 0]] = 1.0
+    q[v.c_prov[open_ > 0]] = 1.0
     start["q"] = q
     return start
+
+
+def _owned_start(problem: ScheduleProblem, m: LinearModel, ix: Index, v: _Vars, candidates, costs: Costs,
+                 opts) -> dict | None:
+    """The MIP start on the network that needs no decision: the owned and required stations,
+    every other candidate closed."""
+    return _network_start(problem, m, ix, v, candidates, costs, opts, list(costs.require_stations))
 
 
 def _add_caps(m: LinearModel, o, q, c_prov, candidates, costs: Costs) -> None:
@@ -294,7 +303,8 @@ def select_network(problem: ScheduleProblem, candidates: list[Candidate], costs:
             m.add_cost(b, -eps * np.asarray(c))
     t0 = time.perf_counter()
     start = _owned_start(problem, m, ix, v, candidates, costs, opts) if opts.mip_start else None
-    res = _solve(m, start, opts, t0)
+    names = lambda o: sorted(set(costs.require_stations) | {c.name for c, on in zip(candidates, o) if on})
+    res = _solve(m, start, opts, t0, lambda o: _network_start(problem, m, ix, v, candidates, costs, opts, names(o)))
     res.seconds = time.perf_counter() - t0          # the start's greedy plan included
     return _read(m, ix, v, res, candidates, costs, opts, eps)
 
@@ -308,31 +318,46 @@ def _gap(bound: float, objective: float) -> float:
     return max(bound - objective, 0.0) / max(abs(objective), 1e-9)
 
 
-def _solve(m: LinearModel, start: dict | None, opts, t0: float) -> HighsResult:
+def _complete(m: LinearModel, start: dict | None, opts, t0: float) -> tuple[HighsResult, dict] | None:
+    """A MIP start's completion: one LP with its integers fixed; None if it is not feasible."""
+    fixed = None if start is None else fixed_integers(m, start)
+    done = None if fixed is None else solve_highs(fixed, time_limit_s=_left_s(opts, t0))
+    return (done, start) if done is not None and done.status == "optimal" and done.x is not None else None
+
+
+def _solve(m: LinearModel, start: dict | None, opts, t0: float, start_on) -> HighsResult:
     """The selection MILP, its bound certified first where that is cheaper.
 
     With a MIP start: the start's completion (one LP, its integers fixed) and the bound of the
     relaxation (:func:`~swarmsched.program.model.relaxation_bound`, interior point without
-    crossover: on a week of steps it finishes where HiGHS's dual simplex root does not).  The
-    start within ``opts.mip_gap`` of that bound is optimal at that gap (the bound is on the
-    full problem, every candidate); else HiGHS's branch and bound from the start, and its
-    bound is the lower of its own and the relaxation's (both valid)."""
-    bound, done = None, None
+    crossover: on a week of steps it finishes where HiGHS's dual simplex root does not); the
+    relaxation rounded (the candidates it opens at least half, ``start_on(o)``) is a second
+    start, completed the same way.  The better start within ``opts.mip_gap`` of the bound is
+    optimal at that gap (the bound is on the full problem, every candidate); else HiGHS's
+    branch and bound from it, and its bound is the lower of its own and the relaxation's
+    (both valid)."""
+    best, relaxed = None, None
     if start is not None:
-        fixed = fixed_integers(m, start)
-        done = None if fixed is None else solve_highs(fixed, time_limit_s=_left_s(opts, t0))
-        if done is not None and done.status == "optimal" and done.x is not None:
-            bound = relaxation_bound(m, time_limit_s=_left_s(opts, t0))
-            if bound is not None and _gap(bound, done.objective) <= opts.mip_gap:
-                return HighsResult(status="optimal", x=done.x, objective=done.objective, bound=bound,
-                                   gap=_gap(bound, done.objective), seconds=0.0,
-                                   detail="the start is within the gap of the relaxation's bound")
-    res = solve_highs(m, time_limit_s=_left_s(opts, t0), mip_gap=opts.mip_gap, start=start)
-    if res.x is None and res.status in ("time_limit", "interrupted") and done is not None and done.x is not None:
-        res.x, res.objective = done.x, done.objective       # stopped before it took the start: the start
-    if bound is not None and (res.bound is None or bound < res.bound):
-        res.bound = bound
-        res.gap = None if res.x is None else _gap(bound, res.objective)
+        best = _complete(m, start, opts, t0)
+        relaxed = relaxation_bound(m, time_limit_s=_left_s(opts, t0)) if best is not None else None
+    if relaxed is not None:
+        o = m.value(relaxed.x, "o") >= 0.5
+        if np.any(o & (start["o"] < 0.5)):
+            other = _complete(m, start_on(o), opts, t0)
+            if other is not None and other[0].objective > best[0].objective:
+                best = other
+        if _gap(relaxed.bound, best[0].objective) <= opts.mip_gap:
+            done = best[0]
+            return HighsResult(status="optimal", x=done.x, objective=done.objective, bound=relaxed.bound,
+                               gap=_gap(relaxed.bound, done.objective), seconds=0.0,
+                               detail="a start within the gap of the relaxation's bound")
+    res = solve_highs(m, time_limit_s=_left_s(opts, t0), mip_gap=opts.mip_gap,
+                      start=start if best is None else best[1])
+    if res.x is None and res.status in ("time_limit", "interrupted") and best is not None:
+        res.x, res.objective = best[0].x, best[0].objective     # stopped before it took the start: the start
+    if relaxed is not None and (res.bound is None or relaxed.bound < res.bound):
+        res.bound = relaxed.bound
+        res.gap = None if res.x is None else _gap(relaxed.bound, res.objective)
     return res
 
 

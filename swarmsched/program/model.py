@@ -351,12 +351,13 @@ def lagrangian_bound(model: LinearModel, row_dual: np.ndarray) -> float:
     return total if np.isfinite(total) else float("inf")
 
 
-def relaxation_bound(model: LinearModel, *, time_limit_s: float | None = None) -> float | None:
+def relaxation_bound(model: LinearModel, *, time_limit_s: float | None = None) -> HighsResult | None:
     """An upper bound on the model's maximum with its integers relaxed (so on the MILP's too),
     from HiGHS's interior point method without crossover (the LP's root, fast on long
-    horizons where the MILP's dual simplex root is not): the Lagrangian value of the duals
-    it stops with (:func:`lagrangian_bound`), valid whatever their accuracy.  None when the
-    solve stops without duals (time limit, infeasible)."""
+    horizons where the MILP's dual simplex root is not): ``bound`` the Lagrangian value of
+    the duals it stops with (:func:`lagrangian_bound`), valid whatever their accuracy; ``x``
+    its relaxed (fractional) primal point.  None when the solve stops without duals (time
+    limit, infeasible)."""
     import highspy
     global _INTERRUPT_REQUESTED
     with _quiet_stdout(True):
@@ -376,10 +377,15 @@ def relaxation_bound(model: LinearModel, *, time_limit_s: float | None = None) -
         _INTERRUPT_REQUESTED = True
         return None
     sol = h.getSolution()
-    if map_highs_status(h.modelStatusToString(h.getModelStatus())) != "optimal" or not sol.dual_valid:
+    text = h.modelStatusToString(h.getModelStatus())
+    if map_highs_status(text) != "optimal" or not sol.dual_valid:
         return None
     bound = lagrangian_bound(model, np.asarray(sol.row_dual, float))
-    return bound if np.isfinite(bound) else None
+    if not np.isfinite(bound):
+        return None
+    x = np.asarray(sol.col_value, float)
+    return HighsResult(status="optimal", x=x, objective=float(model.objective() @ x), bound=bound, gap=None,
+                       seconds=float(h.getRunTime()), detail=text)
 
 
 def fixed_integers(model: LinearModel, values: dict) -> LinearModel | None:

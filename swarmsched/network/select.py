@@ -22,6 +22,9 @@ discrete rates, set-up, exclusivity), and adds
 
 HiGHS starts from the greedy plan on the owned and required stations (a MIP start), so a
 selection stopped at its time limit has a network and a gap against the full problem's bound.
+Before the branch and bound (:func:`_solve`): the relaxation's bound by interior point (a
+Lagrangian bound, valid on the full problem) and a second start from the relaxation rounded;
+a start within the gap of that bound is optimal at that gap without the MILP's root.
 
 Scaled units: data in Mbit (the program's), cost in kUSD where it is the objective.
 """

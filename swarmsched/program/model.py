@@ -30,7 +30,7 @@ from swarmsched.judge.status import map_highs_status
 from swarmsched.progress import watch_mip
 
 __all__ = ["VarBlock", "LinearModel", "HighsResult", "solve_highs", "keep_interrupted", "to_cvxpy", "write_model",
-           "relaxation_bound", "fixed_integers"]
+           "lagrangian_bound", "relaxation_bound", "fixed_integers"]
 
 
 @dataclass
@@ -389,9 +389,9 @@ def relaxation_bound(model: LinearModel, *, time_limit_s: float | None = None) -
 
 
 def fixed_integers(model: LinearModel, values: dict) -> LinearModel | None:
-    """The model with every integer block fixed at ``values[name]`` (continuous columns
-    fixed at those values), so a MIP start's completion is one LP; None when ``values``
-    misses an integer block."""
+    """The model with every integer block fixed at ``values[name]`` (as continuous columns
+    with both bounds at those values), so a MIP start's completion is one LP; None when
+    ``values`` misses an integer block."""
     if any(b.integer and b.size and b.name not in values for b in model.blocks.values()):
         return None
     lb, ub = list(model.lb), list(model.ub)
@@ -399,7 +399,8 @@ def fixed_integers(model: LinearModel, values: dict) -> LinearModel | None:
     for i, (name, b) in enumerate(model.blocks.items()):
         blocks[name] = VarBlock(b.name, b.start, b.size, False)
         if b.integer and b.size:
-            lb[i] = ub[i] = np.asarray(values[name], float).copy()
+            lb[i] = np.asarray(values[name], float).copy()
+            ub[i] = lb[i].copy()
     return replace(model, blocks=blocks, lb=lb, ub=ub)
 
 

@@ -95,8 +95,8 @@ def test_sweep_killed_then_resumed_equals_one_run(tmp_path, sweep_reference, sig
     _no_temporaries(tmp_path)
 
 
-@pytest.mark.parametrize("sig", [signal.SIGINT, pytest.param(signal.SIGKILL, marks=pytest.mark.slow)],
-                         ids=["SIGINT", "SIGKILL"])
+@pytest.mark.slow     # the sweep's kill-and-resume keeps the same resume path in the default run
+@pytest.mark.parametrize("sig", [signal.SIGINT, signal.SIGKILL], ids=["SIGINT", "SIGKILL"])
 def test_montecarlo_killed_then_resumed_equals_one_run(tmp_path, montecarlo_reference, sig):
     out = tmp_path / "mc.csv"
     journal = tmp_path / "mc.csv.mean0.7.partial.csv"

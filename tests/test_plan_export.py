@@ -62,8 +62,8 @@ def test_exported_milp_solved_by_scipy_gives_the_same_optimum(tmp_path, suffix):
     assert any(r.startswith("station_shared_") for r in rows)     # the exclusivity rows are in the file
 
 
-@pytest.mark.parametrize("name", [n if n != "qb50-1day.yaml" else pytest.param(n, marks=pytest.mark.slow)
-                                  for n in SHIPPED])
+@pytest.mark.parametrize("name", [n if n not in ("qb50-1day.yaml", "swarmex-sci.yaml")
+                                  else pytest.param(n, marks=pytest.mark.slow) for n in SHIPPED])
 @pytest.mark.parametrize("method", ["lp", "milp"])
 def test_cvxpy_and_highs_builds_give_the_same_objective(name, method):
     p = _problem(name, sats=(0, 1, 3) if name.startswith("qb50") else None)

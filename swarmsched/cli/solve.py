@@ -26,6 +26,7 @@ from swarmsched.comms.rainfade import CONFIDENCE_RANGE
 from swarmsched.errors import InputError, Interrupted
 from swarmsched.files import check_output_dir, check_output_path, run_folder, run_identity, write_atomic
 from swarmsched.jsonout import dumps
+from swarmsched.judge.status import has_plan
 from swarmsched.ops.assumptions import assumption_lines, plan_assumptions
 from swarmsched.ops.inputs import parse_utc
 from swarmsched.ops.state import STATE_MAX_AGE_S
@@ -359,7 +360,6 @@ def solve(
 ) -> None:
     """Plan an instance and replay the plan; every figure comes from the replay."""
     from swarmsched.ops.day import plan_day
-    from swarmsched.judge.status import has_plan
     from swarmsched.report.tables import summary
     options, _ = _check_options(method, _options(
         fidelity, time_limit, mip_gap, perpetual=perpetual, one_mode_per_step=one_mode_per_step,
@@ -416,7 +416,6 @@ def solve(
 
 
 def _compare_json(instance, built, rows, judge: str = "step") -> dict:
-    from swarmsched.judge.status import has_plan
     from swarmsched.report.tables import SCHEMA_VERSION, pass_rows, summary
     out = []
     for r in rows:

@@ -44,7 +44,7 @@ from swarmsched.problem.problem import ScheduleProblem
 from swarmsched.heuristics.greedy import greedy_keeping
 from swarmsched.program.families import MBIT, Index, build_program
 from swarmsched.program.model import HighsResult, LinearModel, fixed_integers, relaxation_bound, solve_highs
-from swarmsched.solvers.optimal import _mip_start
+from swarmsched.solvers.optimal import mip_start
 
 __all__ = ["NetworkOptions", "Selection", "OBJECTIVES", "select_network", "station_candidates", "add_gap",
            "shut_others", "COST_ITEMS", "TIE_BREAK_MBIT"]
@@ -207,7 +207,7 @@ def _network_start(problem: ScheduleProblem, m: LinearModel, ix: Index, v: _Vars
     deadline = None if opts.time_limit_s is None else time.perf_counter() + START_SHARE * float(opts.time_limit_s)
     network = shut_others(problem, candidates, names)
     plan = greedy_keeping(network, fidelity=opts.fidelity, perpetual=opts.perpetual, deadline=deadline)
-    start = _mip_start(m, ix, plan) or {}
+    start = mip_start(m, ix, plan) or {}
     names = set(names)
     open_ = np.array([c.name in names for c in candidates], float)
     start["o"] = open_

@@ -47,7 +47,7 @@ from swarmsched.solvers.reductions import (
 from swarmsched.program.robust import guaranteed_utility
 
 __all__ = ["solve_optimal", "OPTIMAL_METHODS", "CONIC_ATTEMPTS", "export_model", "PERPETUAL", "program_of",
-           "steady_state_energy_j"]
+           "steady_state_energy_j", "mip_start"]
 
 #: The conic method's solver ladder (name, label, settings), tried in order until one
 #: returns an optimum.  Shorter interior-point steps (0.9 of the way to the cone
@@ -183,7 +183,7 @@ def _solve_program(problem: ScheduleProblem, p: ScheduleProblem, method: str, o:
         # a MIP start is completed by HiGHS with an LP that its time limit does not stop: under
         # a time limit the start is kept aside instead and returned if the solver does worse
         res = solve_highs(model, time_limit_s=left, mip_gap=o.mip_gap, verbose=o.verbose,
-                          start=_mip_start(model, ix, start) if method == "milp" and left is None else None)
+                          start=mip_start(model, ix, start) if method == "milp" and left is None else None)
     sched = _schedule_from(p, model, ix, res, method, fidelity, perpetual, build_s, fallback)
     if end_energy_j is not None:
         sched.end_energy_j = np.asarray(end_energy_j, float).copy()
@@ -343,7 +343,7 @@ def _solve_cvxpy(model: LinearModel, method: str, time_limit_s, mip_gap, verbose
     return res
 
 
-def _mip_start(model: LinearModel, ix: Index, start: Schedule | None) -> dict | None:
+def mip_start(model: LinearModel, ix: Index, start: Schedule | None) -> dict | None:
     """Integer values of a heuristic plan: the passes it uses at its rates and the
     satellite each shared station serves (HiGHS completes the continuous part)."""
     if start is None or not has_plan(start):
